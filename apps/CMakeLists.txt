@@ -1,0 +1,7 @@
+# The `pkm` command-line tool: one binary, CLI11 subcommands (apps are thin).
+find_package(CLI11 REQUIRED)
+file(GLOB PKM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pkm/*.cpp)
+add_executable(pkm ${PKM_APP_SOURCES})
+target_link_libraries(pkm PRIVATE pkm::core pkm_io CLI11::CLI11)
+pkm_set_warnings(pkm)
+install(TARGETS pkm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

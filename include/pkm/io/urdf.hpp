@@ -1,0 +1,25 @@
+#pragma once
+/// \file urdf.hpp
+/// The URDF route for a robot description (docs/robot-format.md §URDF):
+/// each leg an ordinary branch base → slider (prismatic) → rod (revolute) →
+/// massless cut link at the spherical joint, the platform hung from leg 1,
+/// each loop closure a top-level <loop_joint type="spherical"> element and the
+/// actuated joints marked by <transmission> elements.
+
+#include <string>
+
+#include "pkm/io/robot_file.hpp"
+
+namespace pkm::io {
+
+/// URDF text for a parametric 3-PRS (what `pkm urdf --robot X` writes).
+std::string write_prs3_urdf(const prs3::Parameters<double>& parameters,
+                            const std::string& robot_name);
+
+/// Reads the geometry and inertia of a 3-PRS from URDF text into `parameters`
+/// (keys the URDF cannot hold — chart, actuator, limits — are left as given).
+/// Throws RobotFileError naming `file_label` and the offending element.
+void read_prs3_urdf(const std::string& urdf_text, const std::string& file_label,
+                    prs3::Parameters<double>& parameters);
+
+}  // namespace pkm::io

@@ -1,0 +1,184 @@
+#pragma once
+/// \file model.hpp
+/// The immutable description of a 3-PRS machine (geometry, inertia, actuator,
+/// limits) and the per-leg constants derived from it once at construction.
+///
+/// Frames (docs/conventions.md): base frame W with origin at the centre of the
+/// circle through the columns, Z up. Column i stands at azimuth φᵢ; its slider
+/// point is A_i = R uᵢ + hᵢ e_z with uᵢ = (cos φᵢ, sin φᵢ, 0). The revolute axis
+/// is tᵢ = e_z × uᵢ, so rod i stays in the vertical plane through the Z axis
+/// and column i. The spherical joint sits at b_i = r uᵢ' in the platform frame
+/// P (uᵢ' at the platform-joint azimuth, by default the column azimuth).
+
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "pkm/core/rigid_body.hpp"
+#include "pkm/core/rotation.hpp"
+#include "pkm/core/scalar.hpp"
+#include "pkm/core/types.hpp"
+
+namespace pkm::prs3 {
+
+/// Where the slider sits relative to the platform joint it drives.
+enum class SliderBranch {
+  kAbove,  ///< hᵢ = B_iz + √(l² − ρᵢ²)  (Huang 2025 eq. (9))
+  kBelow,  ///< hᵢ = B_iz − √(l² − ρᵢ²)  (Wang 2016 eq. (5))
+};
+
+template <class Scalar>
+struct RodInertia {
+  Scalar mass_kg{0};
+  Scalar com_from_slider_m{0};  ///< distance of the COM from the R joint A_i along the rod
+  /// About the COM in the rod frame: x along the rod (A→B), y along the hinge axis tᵢ,
+  /// z = x × y.
+  Mat3<Scalar> inertia_com_L{Mat3<Scalar>::Zero()};
+};
+
+template <class Scalar>
+struct ActuatorParameters {
+  Scalar screw_lead_m{0.005};            ///< slider travel per motor revolution, m
+  Scalar efficiency{1};                  ///< screw efficiency η (Huang 2025 eq. (56))
+  Scalar rotor_inertia_kgm2{0};          ///< motor + screw inertia about the screw axis
+  Scalar rated_torque_Nm{1};             ///< for per-mille torque units (CiA 402 0x6071)
+  Scalar encoder_counts_per_rev{131072};  ///< motor encoder resolution
+  Scalar encoder_noise_counts{0};        ///< standard deviation of the encoder noise, counts
+};
+
+template <class Scalar>
+struct Limits {
+  Scalar slider_min_m{-INFINITY};
+  Scalar slider_max_m{INFINITY};
+  Scalar rod_angle_max_rad{std::numbers::pi / 2};  ///< |rod angle from the column|
+  Scalar force_max_N{INFINITY};                    ///< |Fᵢ| saturation
+  Scalar min_jacobian_rcond{1e-6};                 ///< below: reported as near-singular
+};
+
+/// Everything a robot file says about a 3-PRS. Plain data; see Model for the
+/// derived constants. All lengths in m, angles in rad, masses in kg.
+template <class Scalar>
+struct Parameters {
+  RotationChart rotation_chart{RotationChart::kZyx};
+  SliderBranch slider_branch{SliderBranch::kAbove};
+  Scalar base_radius_m{0};      ///< R
+  Scalar platform_radius_m{0};  ///< r
+  Scalar rod_length_m{0};       ///< l
+  std::array<Scalar, 3> column_azimuth_rad{Scalar(0), Scalar(2 * std::numbers::pi / 3),
+                                           Scalar(4 * std::numbers::pi / 3)};
+  std::array<Scalar, 3> platform_joint_azimuth_rad{column_azimuth_rad};
+  Vec3<Scalar> gravity_W{Scalar(0), Scalar(0), Scalar(-9.81)};  ///< m/s²
+  RigidBodyInertia<Scalar> platform{};  ///< platform frame P, origin at the joint-circle centre
+  RigidBodyInertia<Scalar> payload{};   ///< rigidly fixed to the platform, frame P
+  RodInertia<Scalar> rod{};
+  Scalar slider_mass_kg{0};
+  ActuatorParameters<Scalar> actuator{};
+  Limits<Scalar> limits{};
+
+  template <class NewScalar>
+  Parameters<NewScalar> cast() const {
+    Parameters<NewScalar> p;
+    p.rotation_chart = rotation_chart;
+    p.slider_branch = slider_branch;
+    p.base_radius_m = NewScalar(base_radius_m);
+    p.platform_radius_m = NewScalar(platform_radius_m);
+    p.rod_length_m = NewScalar(rod_length_m);
+    for (int i = 0; i < 3; ++i) {
+      p.column_azimuth_rad[i] = NewScalar(column_azimuth_rad[i]);
+      p.platform_joint_azimuth_rad[i] = NewScalar(platform_joint_azimuth_rad[i]);
+    }
+    p.gravity_W = gravity_W.template cast<NewScalar>();
+    p.platform = platform.template cast<NewScalar>();
+    p.payload = payload.template cast<NewScalar>();
+    p.rod.mass_kg = NewScalar(rod.mass_kg);
+    p.rod.com_from_slider_m = NewScalar(rod.com_from_slider_m);
+    p.rod.inertia_com_L = rod.inertia_com_L.template cast<NewScalar>();
+    p.slider_mass_kg = NewScalar(slider_mass_kg);
+    p.actuator.screw_lead_m = NewScalar(actuator.screw_lead_m);
+    p.actuator.efficiency = NewScalar(actuator.efficiency);
+    p.actuator.rotor_inertia_kgm2 = NewScalar(actuator.rotor_inertia_kgm2);
+    p.actuator.rated_torque_Nm = NewScalar(actuator.rated_torque_Nm);
+    p.actuator.encoder_counts_per_rev = NewScalar(actuator.encoder_counts_per_rev);
+    p.actuator.encoder_noise_counts = NewScalar(actuator.encoder_noise_counts);
+    p.limits.slider_min_m = NewScalar(limits.slider_min_m);
+    p.limits.slider_max_m = NewScalar(limits.slider_max_m);
+    p.limits.rod_angle_max_rad = NewScalar(limits.rod_angle_max_rad);
+    p.limits.force_max_N = NewScalar(limits.force_max_N);
+    p.limits.min_jacobian_rcond = NewScalar(limits.min_jacobian_rcond);
+    return p;
+  }
+};
+
+/// Immutable model: the parameters plus per-leg constants computed once.
+/// Construct from validated Parameters (pkm::io::load_robot validates; see
+/// check_parameters in parameter_check.hpp).
+template <class Scalar>
+class Model {
+ public:
+  Model() = default;
+  explicit Model(const Parameters<Scalar>& parameters) : parameters_(parameters) {
+    using std::abs;
+    using std::cos;
+    using std::sin;
+    const Parameters<Scalar>& p = parameters_;
+    for (int i = 0; i < 3; ++i) {
+      const Scalar phi = p.column_azimuth_rad[i];
+      u_W_[i] << cos(phi), sin(phi), Scalar(0);
+      t_W_[i] << -sin(phi), cos(phi), Scalar(0);
+      p_WC_[i] = p.base_radius_m * u_W_[i];
+      const Scalar psi = p.platform_joint_azimuth_rad[i];
+      b_P_[i] << p.platform_radius_m * cos(psi), p.platform_radius_m * sin(psi), Scalar(0);
+    }
+    // The closed-form parasitic motion (docs/kinematics.md §3) needs columns
+    // 120° apart with the platform joints at the same azimuths.
+    equally_spaced_ = true;
+    const double two_pi_3 = 2.0 * std::numbers::pi / 3.0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = std::remainder(
+          value_of(p.column_azimuth_rad[i]) - value_of(p.column_azimuth_rad[0]) - i * two_pi_3,
+          2.0 * std::numbers::pi);
+      const double dj = std::remainder(
+          value_of(p.platform_joint_azimuth_rad[i]) - value_of(p.column_azimuth_rad[i]),
+          2.0 * std::numbers::pi);
+      if (std::abs(d) > 1e-12 || std::abs(dj) > 1e-12) equally_spaced_ = false;
+    }
+    const Scalar phi0 = p.column_azimuth_rad[0];
+    cos_3phi0_ = cos(Scalar(3) * phi0);
+    sin_3phi0_ = sin(Scalar(3) * phi0);
+    branch_sign_ = p.slider_branch == SliderBranch::kAbove ? Scalar(1) : Scalar(-1);
+  }
+
+  const Parameters<Scalar>& parameters() const { return parameters_; }
+
+  /// Unit radial direction of column i (world).
+  const Vec3<Scalar>& column_direction(int i) const { return u_W_[i]; }
+  /// Revolute (hinge) axis of leg i (world), tᵢ = e_z × uᵢ.
+  const Vec3<Scalar>& hinge_axis(int i) const { return t_W_[i]; }
+  /// Foot of column i (slider point at h = 0), world.
+  const Vec3<Scalar>& column_foot(int i) const { return p_WC_[i]; }
+  /// Spherical joint i in the platform frame.
+  const Vec3<Scalar>& platform_joint(int i) const { return b_P_[i]; }
+  /// +1 for SliderBranch::kAbove, −1 for kBelow.
+  const Scalar& branch_sign() const { return branch_sign_; }
+  bool equally_spaced() const { return equally_spaced_; }
+  const Scalar& cos_3phi0() const { return cos_3phi0_; }
+  const Scalar& sin_3phi0() const { return sin_3phi0_; }
+
+  template <class NewScalar>
+  Model<NewScalar> cast() const {
+    return Model<NewScalar>(parameters_.template cast<NewScalar>());
+  }
+
+ private:
+  Parameters<Scalar> parameters_{};
+  std::array<Vec3<Scalar>, 3> u_W_{};
+  std::array<Vec3<Scalar>, 3> t_W_{};
+  std::array<Vec3<Scalar>, 3> p_WC_{};
+  std::array<Vec3<Scalar>, 3> b_P_{};
+  Scalar branch_sign_{1};
+  Scalar cos_3phi0_{1};
+  Scalar sin_3phi0_{0};
+  bool equally_spaced_{true};
+};
+
+}  // namespace pkm::prs3

@@ -1,0 +1,102 @@
+#pragma once
+/// \file parasitic_motion.hpp
+/// The parasitic coordinates (x, y, γ) of a 3-PRS platform as functions of
+/// (α, β): the three plane constraints tᵢ·B_i = 0 (Huang 2025 eq. (6),
+/// Wang 2016 eq. (3)). Closed form for columns 120° apart (any phase φ₀, either
+/// chart), Newton on the plane equations otherwise. Derivation:
+/// docs/kinematics.md §3. Neither depends on z.
+
+#include <algorithm>
+#include <cmath>
+
+#include "pkm/core/rotation.hpp"
+#include "pkm/core/scalar.hpp"
+#include "pkm/core/status.hpp"
+#include "pkm/prs3/model.hpp"
+
+namespace pkm::prs3 {
+
+template <class Scalar>
+struct ParasiticMotion {
+  Scalar x_m{0}, y_m{0}, gamma_rad{0};
+};
+
+/// Closed form, valid when model.equally_spaced(). docs/kinematics.md eq. (K7)–(K9).
+/// Summing the three plane equations gives R₂₁ = R₁₂, hence γ:
+///   zyx: tan γ = sin α sin β / (cos α + cos β)   (Huang 2025 eq. (8))
+///   xyz: tan γ = −sin α sin β / (cos α + cos β)  (Wang 2016 eq. (4))
+/// and the two remaining equations give, with δ = (R₂₂ − R₁₁)/2,
+///   x = r (R₁₂ sin 3φ₀ − δ cos 3φ₀),  y = −r (R₁₂ cos 3φ₀ + δ sin 3φ₀).
+template <class Scalar>
+ParasiticMotion<Scalar> compute_parasitic_motion_closed_form(const Model<Scalar>& model,
+                                                             const Scalar& alpha,
+                                                             const Scalar& beta) {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  const Parameters<Scalar>& p = model.parameters();
+  const Scalar sa = sin(alpha), ca = cos(alpha), sb = sin(beta), cb = cos(beta);
+  const Scalar num = p.rotation_chart == RotationChart::kZyx ? sa * sb : -(sa * sb);
+  ParasiticMotion<Scalar> out;
+  out.gamma_rad = atan2(num, ca + cb);
+  const Mat3<Scalar> R = rotation_from_angles(p.rotation_chart, alpha, beta, out.gamma_rad);
+  const Scalar r12 = R(0, 1);
+  const Scalar delta = (R(1, 1) - R(0, 0)) / Scalar(2);
+  const Scalar r = p.platform_radius_m;
+  out.x_m = r * (r12 * model.sin_3phi0() - delta * model.cos_3phi0());
+  out.y_m = -r * (r12 * model.cos_3phi0() + delta * model.sin_3phi0());
+  return out;
+}
+
+/// Newton on the three plane equations tᵢ·(p + R(α,β,γ) bᵢ) = 0 in (x, y, γ), with
+/// the analytic Jacobian ∂/∂γ (R b) = E_γ × (R b). Works for any column layout.
+/// Returns kNotConverged if |residual| > 1e-14·r after `max_iterations`.
+template <class Scalar>
+KinematicsStatus solve_parasitic_motion_numerically(const Model<Scalar>& model,
+                                                    const Scalar& alpha, const Scalar& beta,
+                                                    ParasiticMotion<Scalar>& out,
+                                                    int max_iterations = 30) {
+  using std::abs;
+  const Parameters<Scalar>& p = model.parameters();
+  Vec3<Scalar> unknown(Scalar(0), Scalar(0), Scalar(0));
+  const double tolerance = 1e-15 * value_of(p.platform_radius_m) + 1e-300;
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    const Mat3<Scalar> R = rotation_from_angles(p.rotation_chart, alpha, beta, unknown[2]);
+    const Vec3<Scalar> e_gamma =
+        angular_velocity_map(p.rotation_chart, alpha, beta, unknown[2]).col(2);
+    Vec3<Scalar> residual;
+    Mat3<Scalar> jacobian;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3<Scalar>& t = model.hinge_axis(i);
+      const Vec3<Scalar> r_PB = R * model.platform_joint(i);
+      residual[i] = t[0] * unknown[0] + t[1] * unknown[1] + t.dot(r_PB);
+      jacobian(i, 0) = t[0];
+      jacobian(i, 1) = t[1];
+      jacobian(i, 2) = t.dot(e_gamma.cross(r_PB));
+    }
+    double max_residual = 0;
+    for (int i = 0; i < 3; ++i) max_residual = std::max(max_residual, std::abs(value_of(residual[i])));
+    if (max_residual <= tolerance && iteration > 0) {
+      out = {unknown[0], unknown[1], unknown[2]};
+      return KinematicsStatus::kOk;
+    }
+    const Scalar det = jacobian.determinant();
+    if (std::abs(value_of(det)) < 1e-300) return KinematicsStatus::kConstraintSingular;
+    unknown -= jacobian.inverse() * residual;
+  }
+  out = {unknown[0], unknown[1], unknown[2]};
+  return KinematicsStatus::kNotConverged;
+}
+
+/// The parasitic motion by whichever route the model's layout allows.
+template <class Scalar>
+KinematicsStatus compute_parasitic_motion(const Model<Scalar>& model, const Scalar& alpha,
+                                          const Scalar& beta, ParasiticMotion<Scalar>& out) {
+  if (model.equally_spaced()) {
+    out = compute_parasitic_motion_closed_form(model, alpha, beta);
+    return KinematicsStatus::kOk;
+  }
+  return solve_parasitic_motion_numerically(model, alpha, beta, out);
+}
+
+}  // namespace pkm::prs3

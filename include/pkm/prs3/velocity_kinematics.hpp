@@ -1,0 +1,122 @@
+#pragma once
+/// \file velocity_kinematics.hpp
+/// Velocity-level kinematics of the 3-PRS at a configuration: the actuation
+/// and constraint Jacobians (Wang 2016 eq. (6)–(8)), the map from
+/// q̇ = (ż, α̇, β̇) to the platform twist and to the slider rates, and the
+/// Jacobians of every moving body (rods, sliders) that dynamics needs
+/// (Wang 2016 eq. (10)–(12), Chen 2021 eq. (12)–(20)). Derivation:
+/// docs/kinematics.md §4. Fixed size, allocation-free.
+
+#include <array>
+#include <cmath>
+
+#include "pkm/core/rotation.hpp"
+#include "pkm/core/scalar.hpp"
+#include "pkm/core/status.hpp"
+#include "pkm/core/types.hpp"
+#include "pkm/prs3/configuration.hpp"
+#include "pkm/prs3/model.hpp"
+
+namespace pkm::prs3 {
+
+template <class Scalar>
+struct VelocityKinematics {
+  /// Rows [tᵢᵀ, (rᵢ × tᵢ)ᵀ]: 0 = J_c V (Wang 2016 eq. (7)), rᵢ = B_i − P.
+  Mat36<Scalar> J_c{Mat36<Scalar>::Zero()};
+  /// Rows [dᵢᵀ, (rᵢ × dᵢ)ᵀ] / d_iz: ḣ = J_a V (Wang 2016 eq. (6)), dᵢ = B_i − A_i.
+  Mat36<Scalar> J_a{Mat36<Scalar>::Zero()};
+  /// Euler-rate map ω = E Θ̇ at this configuration (Θ = α, β, γ).
+  Mat3<Scalar> E{Mat3<Scalar>::Identity()};
+  /// Pose rates ξ̇ = (ẋ, ẏ, ż, α̇, β̇, γ̇) = J_xi_q q̇.
+  Mat63<Scalar> J_xi_q{Mat63<Scalar>::Zero()};
+  /// Platform twist V = [v_P; ω]_W = J_V_q q̇ (v_P of the platform centre P).
+  Mat63<Scalar> J_V_q{Mat63<Scalar>::Zero()};
+  /// Slider rates ḣ = J_h_q q̇ — "the Jacobian" J of Huang 2025 eq. (15).
+  Mat3<Scalar> J_h_q{Mat3<Scalar>::Zero()};
+  /// Velocity of spherical joint B_i: Ḃ_i = J_B_q[i] q̇.
+  std::array<Mat3<Scalar>, 3> J_B_q{};
+  /// Rod angular velocity ω_Lᵢ = J_wrod_q[i] q̇ (world; always along ±tᵢ).
+  std::array<Mat3<Scalar>, 3> J_wrod_q{};
+  /// Rod centre-of-mass velocity v_Lᵢ = J_vrod_q[i] q̇.
+  std::array<Mat3<Scalar>, 3> J_vrod_q{};
+  /// Rod angle rates θ̇ = J_theta_q q̇ (angle as in Configuration::rod_angle_rad).
+  Mat3<Scalar> J_theta_q{Mat3<Scalar>::Zero()};
+  /// Inverse of the dependent block of the plane constraints, reused by
+  /// acceleration kinematics: columns (x, y, γ).
+  Mat3<Scalar> plane_dependent_inverse{Mat3<Scalar>::Identity()};
+};
+
+namespace detail {
+inline constexpr int kDependent[3] = {0, 1, 5};   // x, y, γ in ξ
+inline constexpr int kIndependent[3] = {2, 3, 4};  // z, α, β in ξ
+}  // namespace detail
+
+/// Fills `vel` at `config` (from compute_inverse_kinematics).
+/// Returns kActuationSingular when a rod is perpendicular to its column
+/// (|d_iz| ≤ 1e-9 l) and kConstraintSingular when the plane constraints do not
+/// fix (x, y, γ); outputs are then incomplete.
+template <class Scalar>
+KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
+                                             const Configuration<Scalar>& config,
+                                             VelocityKinematics<Scalar>& vel) {
+  using std::abs;
+  const Parameters<Scalar>& p = model.parameters();
+  const Scalar l = p.rod_length_m;
+  vel.E = angular_velocity_map(p.rotation_chart, config.q[1], config.q[2], config.gamma_rad);
+
+  // Plane constraints in pose-rate coordinates: K ξ̇ = J_c T ξ̇ = 0, T = blkdiag(I, E).
+  Mat3<Scalar> K_dependent, K_independent;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3<Scalar>& t = model.hinge_axis(i);
+    const Vec3<Scalar>& r = config.r_PB_W[i];
+    const Vec3<Scalar>& d = config.d_AB_W[i];
+    const Vec3<Scalar> r_x_t = r.cross(t);
+    vel.J_c.row(i) << t.transpose(), r_x_t.transpose();
+    if (!(std::abs(value_of(d[2])) > 1e-9 * value_of(l))) {
+      return KinematicsStatus::kActuationSingular;
+    }
+    const Vec3<Scalar> r_x_d = r.cross(d);
+    vel.J_a.row(i) << d.transpose() / d[2], r_x_d.transpose() / d[2];
+    const Vec3<Scalar> rot = vel.E.transpose() * r_x_t;  // ∂/∂(α̇, β̇, γ̇)
+    K_dependent.row(i) << t[0], t[1], rot[2];
+    K_independent.row(i) << t[2], rot[0], rot[1];
+  }
+  const Scalar det = K_dependent.determinant();
+  if (!(std::abs(value_of(det)) > 1e-12 * value_of(p.platform_radius_m) *
+                                      value_of(p.platform_radius_m))) {
+    return KinematicsStatus::kConstraintSingular;
+  }
+  vel.plane_dependent_inverse = K_dependent.inverse();
+  const Mat3<Scalar> dependent_q = -(vel.plane_dependent_inverse * K_independent);
+
+  vel.J_xi_q.setZero();
+  for (int k = 0; k < 3; ++k) {
+    vel.J_xi_q(detail::kIndependent[k], k) = Scalar(1);
+    vel.J_xi_q.row(detail::kDependent[k]) = dependent_q.row(k);
+  }
+  // V = T ξ̇: linear part is (ẋ, ẏ, ż), angular part E (α̇, β̇, γ̇).
+  vel.J_V_q.template topRows<3>() = vel.J_xi_q.template topRows<3>();
+  vel.J_V_q.template bottomRows<3>() = vel.E * vel.J_xi_q.template bottomRows<3>();
+  vel.J_h_q = vel.J_a * vel.J_V_q;
+
+  const Scalar inv_l2 = Scalar(1) / (l * l);
+  const Scalar k_com = p.rod.com_from_slider_m / l;
+  const Scalar s = model.branch_sign();
+  for (int i = 0; i < 3; ++i) {
+    const Vec3<Scalar>& r = config.r_PB_W[i];
+    const Vec3<Scalar>& d = config.d_AB_W[i];
+    // Ḃ = v_P + ω × r = v_P − [r]× ω
+    vel.J_B_q[i] = vel.J_V_q.template topRows<3>() - skew(r) * vel.J_V_q.template bottomRows<3>();
+    // ḋ = Ḃ − ḣ e_z; ω_L = d × ḋ / l² (ω_L ⊥ d, Wang 2016 eq. (11))
+    Mat3<Scalar> J_d_q = vel.J_B_q[i];
+    J_d_q.row(2) -= vel.J_h_q.row(i);
+    vel.J_wrod_q[i] = inv_l2 * (skew(d) * J_d_q);
+    // COM at A + k d: v_L = (1 − k) ḣ e_z + k Ḃ (Wang 2016 eq. (12) with k = ½)
+    vel.J_vrod_q[i] = k_com * vel.J_B_q[i];
+    vel.J_vrod_q[i].row(2) += (Scalar(1) - k_com) * vel.J_h_q.row(i);
+    vel.J_theta_q.row(i) = s * (model.hinge_axis(i).transpose() * vel.J_wrod_q[i]);
+  }
+  return KinematicsStatus::kOk;
+}
+
+}  // namespace pkm::prs3

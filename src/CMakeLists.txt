@@ -1,0 +1,19 @@
+# Compiled parts of pkmcore. Each target carries its own third-party
+# dependency so the core stays Eigen-only.
+
+# pkm::io — robot files (YAML via yaml-cpp, URDF via urdfdom).
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+add_library(pkm_io
+  io/robot_file.cpp
+  io/urdf.cpp)
+add_library(pkm::io ALIAS pkm_io)
+set_target_properties(pkm_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(pkm_io PUBLIC pkm_core PRIVATE yaml-cpp ${urdfdom_LIBRARIES})
+target_include_directories(pkm_io PRIVATE ${urdfdom_INCLUDE_DIRS})
+file(GLOB PKM_IO_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pkm/io/*.hpp)
+target_sources(pkm_io PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/include
+  FILES ${PKM_IO_HEADERS})
+pkm_set_warnings(pkm_io)
+
+set(PKM_EXPORT_TARGETS ${PKM_EXPORT_TARGETS} pkm_io PARENT_SCOPE)

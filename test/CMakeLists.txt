@@ -1,0 +1,37 @@
+# Tests: one executable per area, one test file per header (STYLE.md §8).
+# Areas register themselves in their own CMakeLists so they can grow apart.
+find_package(GTest REQUIRED)
+
+set(PKM_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(PKM_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+
+add_library(pkm_test_support STATIC support/allocation_counter.cpp support/test_data.cpp)
+target_include_directories(pkm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(pkm_test_support PUBLIC
+  PKM_TEST_DATA_DIR="${PKM_TEST_DATA_DIR}" PKM_SOURCE_DIR="${PKM_SOURCE_DIR}")
+target_link_libraries(pkm_test_support PUBLIC pkm::core GTest::gtest)
+pkm_set_warnings(pkm_test_support)
+
+include(GoogleTest)
+# pkm_add_test(NAME SOURCES ... [LIBS ...] [LABELS ...])
+function(pkm_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE pkm_test_support GTest::gtest_main ${ARG_LIBS})
+  pkm_set_warnings(${name})
+  set(labels unit ${ARG_LABELS})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+if(PKM_BUILD_TESTS)
+  add_subdirectory(prs3)
+  foreach(area delta io apps)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+      add_subdirectory(${area})
+    endif()
+  endforeach()
+endif()
+
+if(PKM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()

@@ -1,0 +1,10 @@
+# pkm_benchmarks: one binary, every hot-path call (names are tracked: keep them).
+find_package(benchmark REQUIRED)
+file(GLOB PKM_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(pkm_benchmarks ${PKM_BENCHMARK_SOURCES})
+target_link_libraries(pkm_benchmarks PRIVATE pkm::core benchmark::benchmark benchmark::benchmark_main)
+if(TARGET pkm_io)
+  target_link_libraries(pkm_benchmarks PRIVATE pkm_io)
+endif()
+target_compile_definitions(pkm_benchmarks PRIVATE PKM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pkm_set_warnings(pkm_benchmarks)

@@ -1,0 +1,13 @@
+pkm_add_test(pkm_prs3_tests SOURCES
+  rotation_test.cpp
+  parasitic_motion_test.cpp
+  inverse_kinematics_test.cpp
+  velocity_kinematics_test.cpp
+  acceleration_kinematics_test.cpp
+  forward_kinematics_test.cpp
+  workspace_test.cpp
+  parameter_check_test.cpp
+  jet_instantiation_test.cpp
+  allocation_test.cpp)
+find_package(Ceres REQUIRED)
+target_link_libraries(pkm_prs3_tests PRIVATE Ceres::ceres)
