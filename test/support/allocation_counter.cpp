@@ -1,55 +1,51 @@
-// Replaces the global allocation functions so tests can count heap use.
-// Every form of operator new funnels through count_and_allocate.
+// Counts heap allocations for tests. Two layers, because Eigen allocates with
+// std::malloc directly while the standard library uses operator new:
+//  * the malloc family is replaced (glibc exports __libc_malloc & co., so the
+//    replacements forward to it) — every allocation in the process is seen;
+//  * under AddressSanitizer, which owns malloc, only operator new/delete are
+//    replaced (Eigen's malloc path is then not counted there; the normal build
+//    still counts it).
 #include "allocation_counter.hpp"
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define PKM_COUNT_OPERATOR_NEW 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PKM_COUNT_OPERATOR_NEW 1
+#endif
+#endif
+
 namespace {
 std::atomic<std::size_t> g_allocations{0};
-
-void* count_and_allocate(std::size_t size, std::size_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (size == 0) size = 1;
-  void* p = nullptr;
-  if (alignment <= alignof(std::max_align_t)) {
-    p = std::malloc(size);
-  } else {
-    const std::size_t rounded = (size + alignment - 1) / alignment * alignment;
-    p = std::aligned_alloc(alignment, rounded);
-  }
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
+inline void count() { g_allocations.fetch_add(1, std::memory_order_relaxed); }
 }  // namespace
 
 namespace pkm::test {
 std::size_t total_allocations() { return g_allocations.load(std::memory_order_relaxed); }
 }  // namespace pkm::test
 
-void* operator new(std::size_t size) { return count_and_allocate(size, 0); }
-void* operator new[](std::size_t size) { return count_and_allocate(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return count_and_allocate(size, static_cast<std::size_t>(a));
+#if defined(PKM_COUNT_OPERATOR_NEW)
+
+namespace {
+void* allocate(std::size_t size, std::size_t alignment) {
+  count();
+  if (size == 0) size = 1;
+  void* p = alignment <= alignof(std::max_align_t)
+                ? std::malloc(size)
+                : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
 }
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return count_and_allocate(size, static_cast<std::size_t>(a));
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return count_and_allocate(size, 0);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return count_and_allocate(size, 0);
-  } catch (...) {
-    return nullptr;
-  }
-}
+}  // namespace
+
+void* operator new(std::size_t size) { return allocate(size, 0); }
+void* operator new[](std::size_t size) { return allocate(size, 0); }
+void* operator new(std::size_t size, std::align_val_t a) { return allocate(size, static_cast<std::size_t>(a)); }
+void* operator new[](std::size_t size, std::align_val_t a) { return allocate(size, static_cast<std::size_t>(a)); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
@@ -58,3 +54,44 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+#else  // replace the malloc family (glibc)
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+void free(void* p) { __libc_free(p); }
+void* memalign(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+
+#endif

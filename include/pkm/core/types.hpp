@@ -4,6 +4,8 @@
 /// its size in its type, so nothing here ever touches the heap.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
+#include <Eigen/LU>        // fixed-size inverse and determinant
 
 namespace pkm {
 

@@ -53,7 +53,7 @@ inline constexpr int kIndependent[3] = {2, 3, 4};  // z, α, β in ξ
 
 /// Fills `vel` at `config` (from compute_inverse_kinematics).
 /// Returns kActuationSingular when a rod is perpendicular to its column
-/// (|d_iz| ≤ 1e-9 l) and kConstraintSingular when the plane constraints do not
+/// (|d_iz| ≤ 1e-6 l, where ∂h/∂q exceeds 10⁶) and kConstraintSingular when the plane constraints do not
 /// fix (x, y, γ); outputs are then incomplete.
 template <class Scalar>
 KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
@@ -72,7 +72,7 @@ KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
     const Vec3<Scalar>& d = config.d_AB_W[i];
     const Vec3<Scalar> r_x_t = r.cross(t);
     vel.J_c.row(i) << t.transpose(), r_x_t.transpose();
-    if (!(std::abs(value_of(d[2])) > 1e-9 * value_of(l))) {
+    if (!(std::abs(value_of(d[2])) > 1e-6 * value_of(l))) {
       return KinematicsStatus::kActuationSingular;
     }
     const Vec3<Scalar> r_x_d = r.cross(d);

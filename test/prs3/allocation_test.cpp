@@ -1,0 +1,50 @@
+// Hot-path kinematics never touch the heap (STYLE.md habit 2). The counter is
+// proven to fire first, so a zero means something.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "allocation_counter.hpp"
+#include "pkm/prs3.hpp"
+#include "prs3_fixtures.hpp"
+
+namespace pkm::prs3 {
+namespace {
+
+TEST(Allocation, CounterSeesAKnownAllocation) {
+  test::AllocationCounter counter;
+  auto p = std::make_unique<double[]>(16);
+  p[0] = 1;
+  EXPECT_GE(counter.allocations(), 1u);
+  Eigen::MatrixXd dynamic(4, 4);  // Eigen's heap path goes through the same hooks
+  dynamic.setZero();
+  EXPECT_GE(counter.allocations(), 2u);
+}
+
+TEST(Allocation, KinematicsHotPathAllocatesNothing) {
+  std::mt19937_64 rng(1);
+  const Model<double> regular(test::huang2025_reference_parameters());
+  const Model<double> irregular(test::random_parameters(rng, true));
+  Configuration<double> c, fk;
+  VelocityKinematics<double> v, fv;
+  MotionRates<double> r;
+  test::AllocationCounter counter;
+  for (const Model<double>* model : {&regular, &irregular}) {
+    for (int k = 0; k < 1000; ++k) {
+      const double t = 1e-3 * k;
+      const Vec3<double> q(0.01 * std::sin(t), 0.1 * std::sin(2 * t), 0.1 * std::cos(t) - 0.1);
+      ASSERT_EQ(compute_inverse_kinematics(*model, q, c), KinematicsStatus::kOk);
+      ASSERT_EQ(compute_velocity_kinematics(*model, c, v), KinematicsStatus::kOk);
+      compute_motion_rates(*model, c, v, Vec3<double>(0.1, 0.2, 0.3), r);
+      const ForwardKinematicsReport rep = compute_forward_kinematics(*model, c.h_m, q, fk, fv);
+      ASSERT_EQ(rep.status, KinematicsStatus::kOk);
+      // Failure paths too: unreachable and non-finite inputs.
+      (void)compute_inverse_kinematics(*model, Vec3<double>(0, 1.5, 0), c);
+      (void)compute_inverse_kinematics(*model, Vec3<double>(NAN, 0, 0), c);
+    }
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace pkm::prs3
