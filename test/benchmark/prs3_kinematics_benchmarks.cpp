@@ -58,10 +58,10 @@ void BM_Prs3ForwardKinematics(benchmark::State& state) {
     heights[k] = c.h_m;
   }
   Configuration<double> c;
-  VelocityKinematics<double> v;
+  Mat3<double> J_h_q;
   int k = 1;
   for (auto _ : state) {
-    const ForwardKinematicsReport r = compute_forward_kinematics(model, heights[k], poses[k - 1], c, v);
+    const ForwardKinematicsReport r = compute_forward_kinematics(model, heights[k], poses[k - 1], c, J_h_q);
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(c.q.data());
     k = k + 1 == kSamples ? 1 : k + 1;
@@ -69,25 +69,45 @@ void BM_Prs3ForwardKinematics(benchmark::State& state) {
 }
 BENCHMARK(BM_Prs3ForwardKinematics);
 
+/// Configurations along a smooth trajectory, so the Jacobian benchmarks see
+/// changing inputs without pausing the timer.
+std::vector<Configuration<double>> trajectory_configurations(const Model<double>& model) {
+  std::vector<Configuration<double>> configs(1024);
+  for (std::size_t k = 0; k < configs.size(); ++k) compute_inverse_kinematics(model, pose_at(1e-3 * k), configs[k]);
+  return configs;
+}
+
 void BM_Prs3Jacobians(benchmark::State& state) {
   // The full velocity-level set: J_a, J_c, pose-rate and twist maps, ∂h/∂q, and
   // the joint, rod and rod-COM Jacobians, at a configuration from IK.
   const Model<double> model = huang2025();
-  Configuration<double> c;
+  const std::vector<Configuration<double>> configs = trajectory_configurations(model);
   VelocityKinematics<double> v;
-  double t = 0;
+  std::size_t k = 0;
   for (auto _ : state) {
-    state.PauseTiming();
-    t += 1e-3;
-    compute_inverse_kinematics(model, pose_at(t), c);
-    state.ResumeTiming();
-    const KinematicsStatus s = compute_velocity_kinematics(model, c, v);
+    const KinematicsStatus s = compute_velocity_kinematics(model, configs[k], v);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(v.J_h_q.data());
     benchmark::ClobberMemory();
+    k = (k + 1) % configs.size();
   }
 }
 BENCHMARK(BM_Prs3Jacobians);
+
+void BM_Prs3SliderJacobian(benchmark::State& state) {
+  const Model<double> model = huang2025();
+  const std::vector<Configuration<double>> configs = trajectory_configurations(model);
+  Mat3<double> J_h_q;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const KinematicsStatus s = compute_slider_jacobian(model, configs[k], J_h_q);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(J_h_q.data());
+    benchmark::ClobberMemory();
+    k = (k + 1) % configs.size();
+  }
+}
+BENCHMARK(BM_Prs3SliderJacobian);
 
 void BM_Prs3JacobiansWithIk(benchmark::State& state) {
   // IK plus the velocity set (no pause/resume overhead in the figure).

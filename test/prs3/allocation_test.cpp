@@ -26,7 +26,8 @@ TEST(Allocation, KinematicsHotPathAllocatesNothing) {
   const Model<double> regular(test::huang2025_reference_parameters());
   const Model<double> irregular(test::random_parameters(rng, true));
   Configuration<double> c, fk;
-  VelocityKinematics<double> v, fv;
+  VelocityKinematics<double> v;
+  Mat3<double> fv;
   MotionRates<double> r;
   test::AllocationCounter counter;
   for (const Model<double>* model : {&regular, &irregular}) {

@@ -20,9 +20,9 @@ TEST(ForwardKinematics, InvertsInverseKinematicsOnReferenceTable) {
   for (std::size_t n = 0; n < k1.rows.size(); ++n) {
     const Vec3<double> h(k1.at(n, "h1"), k1.at(n, "h2"), k1.at(n, "h3"));
     Configuration<double> c;
-    VelocityKinematics<double> v;
+    Mat3<double> J_h_q;
     const ForwardKinematicsReport rep =
-        compute_forward_kinematics(model, h, forward_kinematics_cold_start(model, h), c, v);
+        compute_forward_kinematics(model, h, forward_kinematics_cold_start(model, h), c, J_h_q);
     ASSERT_EQ(rep.status, KinematicsStatus::kOk) << "row " << n;
     EXPECT_TRUE(rep.platform_upright);
     worst_iterations = std::max(worst_iterations, rep.iterations);
@@ -45,9 +45,9 @@ TEST(ForwardKinematics, RoundTripOnRandomRobotsBothChartsAndBranches) {
         Configuration<double> truth;
         ASSERT_EQ(compute_inverse_kinematics(model, q, truth), KinematicsStatus::kOk);
         Configuration<double> c;
-        VelocityKinematics<double> v;
+        Mat3<double> J_h_q;
         const ForwardKinematicsReport rep = compute_forward_kinematics(
-            model, truth.h_m, forward_kinematics_cold_start(model, truth.h_m), c, v);
+            model, truth.h_m, forward_kinematics_cold_start(model, truth.h_m), c, J_h_q);
         ASSERT_EQ(rep.status, KinematicsStatus::kOk);
         EXPECT_LE(rep.residual_m, 1e-14);
         worst = std::max(worst, (c.q - q).cwiseAbs().maxCoeff());
@@ -67,8 +67,8 @@ TEST(ForwardKinematics, WarmStartConvergesInFewIterations) {
     const Vec3<double> q(0.02 * std::sin(3.1 * t), 0.2 * std::sin(2.0 * t), 0.2 * std::cos(1.7 * t) - 0.2);
     Configuration<double> truth, c;
     ASSERT_EQ(compute_inverse_kinematics(model, q, truth), KinematicsStatus::kOk);
-    VelocityKinematics<double> v;
-    const ForwardKinematicsReport rep = compute_forward_kinematics(model, truth.h_m, last, c, v);
+    Mat3<double> J_h_q;
+    const ForwardKinematicsReport rep = compute_forward_kinematics(model, truth.h_m, last, c, J_h_q);
     ASSERT_EQ(rep.status, KinematicsStatus::kOk);
     ASSERT_LE((c.q - q).cwiseAbs().maxCoeff(), 1e-12);
     worst = std::max(worst, rep.iterations);
@@ -80,14 +80,14 @@ TEST(ForwardKinematics, WarmStartConvergesInFewIterations) {
 TEST(ForwardKinematics, ReportsUnreachableSliderHeightsAndNonFiniteInput) {
   const Model<double> model(test::huang2025_reference_parameters());
   Configuration<double> c;
-  VelocityKinematics<double> v;
+  Mat3<double> J_h_q;
   // Sliders 1 m apart cannot be spanned by 0.3 m rods.
   const Vec3<double> h(0.25, 1.25, 0.25);
-  const ForwardKinematicsReport rep = compute_forward_kinematics(model, h, forward_kinematics_cold_start(model, h), c, v);
+  const ForwardKinematicsReport rep = compute_forward_kinematics(model, h, forward_kinematics_cold_start(model, h), c, J_h_q);
   EXPECT_NE(rep.status, KinematicsStatus::kOk);
   EXPECT_GT(rep.residual_m, 1e-3);
   const ForwardKinematicsReport nan_rep =
-      compute_forward_kinematics(model, Vec3<double>(NAN, 0.25, 0.25), Vec3<double>::Zero().eval(), c, v);
+      compute_forward_kinematics(model, Vec3<double>(NAN, 0.25, 0.25), Vec3<double>::Zero().eval(), c, J_h_q);
   EXPECT_EQ(nan_rep.status, KinematicsStatus::kNonFiniteInput);
 }
 

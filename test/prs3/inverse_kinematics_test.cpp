@@ -34,7 +34,7 @@ TEST(InverseKinematics, HomePoseOfReferenceRobot) {
   // Level platform: every slider at √(l² − (R − r)²) above it (Huang 2025 eq. (9)).
   const double expected = std::sqrt(0.3 * 0.3 - 0.16 * 0.16);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(c.h_m[i], expected, 1e-15);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(c.rod_angle_rad[i], std::asin(0.16 / 0.3), 1e-15);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(compute_rod_angles(model, c)[i], std::asin(0.16 / 0.3), 1e-15);
 }
 
 TEST(InverseKinematics, ClosesEveryLoopOnRandomRobots) {
@@ -53,7 +53,7 @@ TEST(InverseKinematics, ClosesEveryLoopOnRandomRobots) {
           EXPECT_NEAR((c.p_WB[i] - c.p_WP - c.R_WP * model.platform_joint(i)).norm(), 0.0, 1e-15);
           // Branch: the slider is above (below) its platform joint.
           EXPECT_GT(model.branch_sign() * (c.h_m[i] - c.p_WB[i][2]), 0.0);
-          EXPECT_NEAR(std::abs(std::sin(c.rod_angle_rad[i])) * p.rod_length_m,
+          EXPECT_NEAR(std::abs(std::sin(compute_rod_angles(model, c)[i])) * p.rod_length_m,
                       std::abs(model.column_direction(i).dot(c.d_AB_W[i])), 1e-14);
         }
       }
@@ -72,7 +72,7 @@ TEST(InverseKinematics, BranchesMirrorAboutThePlatformJoint) {
   ASSERT_EQ(compute_inverse_kinematics(mb, q, cb), KinematicsStatus::kOk);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(ca.h_m[i] + cb.h_m[i], 2 * ca.p_WB[i][2], 1e-15);
-    EXPECT_NEAR(ca.rod_angle_rad[i], cb.rod_angle_rad[i], 1e-15);
+    EXPECT_NEAR(compute_rod_angles(ma, ca)[i], compute_rod_angles(mb, cb)[i], 1e-15);
   }
 }
 

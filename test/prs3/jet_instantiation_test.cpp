@@ -51,7 +51,7 @@ TEST(JetInstantiation, VelocityAccelerationAndForwardKinematicsRunOnJets) {
   Vec3<Jet3> h = c.h_m;
   for (int i = 0; i < 3; ++i) h[i] = Jet3(c.h_m[i].a, i);
   Configuration<Jet3> fk;
-  VelocityKinematics<Jet3> fv;
+  Mat3<Jet3> fv;
   const ForwardKinematicsReport rep =
       compute_forward_kinematics(jm, h, forward_kinematics_cold_start(jm, h), fk, fv);
   ASSERT_EQ(rep.status, KinematicsStatus::kOk);

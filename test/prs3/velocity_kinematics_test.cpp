@@ -76,7 +76,7 @@ TEST(VelocityKinematics, EveryJacobianMatchesCentralFiniteDifferences) {
             // Rod rotation: ω_L from the change of the rod direction about the fixed hinge.
             const Vec3<double> ea = a.d_AB_W[i].normalized(), eb = b.d_AB_W[i].normalized();
             Jwrod[i].col(k) = c.d_AB_W[i].normalized().cross((ea - eb) / (2 * eps));
-            Jtheta(i, k) = (a.rod_angle_rad[i] - b.rod_angle_rad[i]) / (2 * eps);
+            Jtheta(i, k) = (compute_rod_angles(model, a)[i] - compute_rod_angles(model, b)[i]) / (2 * eps);
           }
         }
         worst_h = std::max(worst_h, relative_error(v.J_h_q, Jh));

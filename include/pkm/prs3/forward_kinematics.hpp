@@ -44,14 +44,15 @@ Vec3<Scalar> forward_kinematics_cold_start(const Model<Scalar>& model, const Vec
 }
 
 /// Solves h(q) = h_measured for q, starting from `q_guess`. On success `config`
-/// and `vel` hold the solution's configuration and Jacobians (so a caller
-/// needing both pays once). On failure `config` holds the last iterate.
+/// holds the solution and `J_h_q` the slider Jacobian there (so a state
+/// estimator gets q̇ = J_h_q⁻¹ ḣ without another evaluation). On failure
+/// `config` holds the last iterate.
 template <class Scalar>
 ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
                                                    const Vec3<Scalar>& h_measured,
                                                    const Vec3<Scalar>& q_guess,
                                                    Configuration<Scalar>& config,
-                                                   VelocityKinematics<Scalar>& vel,
+                                                   Mat3<Scalar>& J_h_q,
                                                    const ForwardKinematicsOptions& options = {}) {
   using std::abs;
   ForwardKinematicsReport report;
@@ -78,7 +79,7 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
     for (int i = 0; i < 3; ++i) max_residual = std::max(max_residual, std::abs(value_of(residual[i])));
     report.iterations = iteration;
     report.residual_m = max_residual;
-    const KinematicsStatus vel_status = compute_velocity_kinematics(model, config, vel);
+    const KinematicsStatus vel_status = compute_slider_jacobian(model, config, J_h_q);
     if (max_residual <= options.tolerance_m) {
       report.status = vel_status;
       report.platform_upright = value_of(config.R_WP(2, 2)) > 0.0;
@@ -89,7 +90,7 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
       return report;
     }
     if (iteration == options.max_iterations) break;
-    Vec3<Scalar> step = vel.J_h_q.inverse() * residual;
+    const Vec3<Scalar> step = J_h_q.inverse() * residual;
     // Limit the step so a far guess cannot jump to another assembly mode.
     double scale = 1.0;
     const double step_z = std::abs(value_of(step[0])) / l;

@@ -14,7 +14,8 @@
 
 namespace pkm::prs3 {
 
-/// Fills `config` for the pose q = (z, α, β).
+/// Fills `config` for the pose q = (z, α, β). Costs two sin/cos pairs, one atan2
+/// and four square roots.
 ///
 /// Huang 2025 eq. (9) / Wang 2016 eq. (5): with B_i = p + R bᵢ and the
 /// horizontal distance ρᵢ from column i to B_i,
@@ -38,7 +39,8 @@ KinematicsStatus compute_inverse_kinematics(const Model<Scalar>& model, const Ve
   config.x_m = parasitic.x_m;
   config.y_m = parasitic.y_m;
   config.gamma_rad = parasitic.gamma_rad;
-  config.R_WP = rotation_from_angles(p.rotation_chart, q[1], q[2], parasitic.gamma_rad);
+  config.trig = parasitic.trig;
+  config.R_WP = rotation_from_trig(p.rotation_chart, parasitic.trig);
   config.p_WP << parasitic.x_m, parasitic.y_m, q[0];
 
   const Scalar l2 = p.rod_length_m * p.rod_length_m;
@@ -59,11 +61,22 @@ KinematicsStatus compute_inverse_kinematics(const Model<Scalar>& model, const Ve
     config.h_m[i] = config.p_WB[i][2] + s * vertical;
     config.p_WA[i] << foot[0], foot[1], config.h_m[i];
     config.d_AB_W[i] = config.p_WB[i] - config.p_WA[i];
-    // Rod angle from the column: inward horizontal over vertical (toward the platform).
-    config.rod_angle_rad[i] =
-        atan2(-model.column_direction(i).dot(config.d_AB_W[i]), -s * config.d_AB_W[i][2]);
   }
   return status;
+}
+
+/// Rod angles from their columns (rad), positive when the rod leans inward,
+/// toward the Z axis: θᵢ = atan2(−uᵢ·dᵢ, −s d_iz). Not on the IK hot path
+/// (three atan2); limits compare cos θ instead where speed matters.
+template <class Scalar>
+Vec3<Scalar> compute_rod_angles(const Model<Scalar>& model, const Configuration<Scalar>& config) {
+  using std::atan2;
+  Vec3<Scalar> theta;
+  const Scalar s = model.branch_sign();
+  for (int i = 0; i < 3; ++i) {
+    theta[i] = atan2(-model.column_direction(i).dot(config.d_AB_W[i]), -s * config.d_AB_W[i][2]);
+  }
+  return theta;
 }
 
 }  // namespace pkm::prs3

@@ -19,6 +19,7 @@ namespace pkm::prs3 {
 template <class Scalar>
 struct ParasiticMotion {
   Scalar x_m{0}, y_m{0}, gamma_rad{0};
+  EulerTrig<Scalar> trig{};  ///< sin/cos of (α, β, γ), reused by the caller
 };
 
 /// Closed form, valid when model.equally_spaced(). docs/kinematics.md eq. (K7)–(K9).
@@ -35,11 +36,21 @@ ParasiticMotion<Scalar> compute_parasitic_motion_closed_form(const Model<Scalar>
   using std::cos;
   using std::sin;
   const Parameters<Scalar>& p = model.parameters();
-  const Scalar sa = sin(alpha), ca = cos(alpha), sb = sin(beta), cb = cos(beta);
-  const Scalar num = p.rotation_chart == RotationChart::kZyx ? sa * sb : -(sa * sb);
+  using std::sqrt;
   ParasiticMotion<Scalar> out;
-  out.gamma_rad = atan2(num, ca + cb);
-  const Mat3<Scalar> R = rotation_from_angles(p.rotation_chart, alpha, beta, out.gamma_rad);
+  EulerTrig<Scalar>& t = out.trig;
+  t.sa = sin(alpha);
+  t.ca = cos(alpha);
+  t.sb = sin(beta);
+  t.cb = cos(beta);
+  const Scalar num = p.rotation_chart == RotationChart::kZyx ? t.sa * t.sb : -(t.sa * t.sb);
+  const Scalar den = t.ca + t.cb;
+  out.gamma_rad = atan2(num, den);
+  // cos γ, sin γ without further transcendental calls (den > 0 for |α|, |β| < π/2).
+  const Scalar norm = sqrt(num * num + den * den);
+  t.cg = den / norm;
+  t.sg = num / norm;
+  const Mat3<Scalar> R = rotation_from_trig(p.rotation_chart, t);
   const Scalar r12 = R(0, 1);
   const Scalar delta = (R(1, 1) - R(0, 0)) / Scalar(2);
   const Scalar r = p.platform_radius_m;
@@ -77,14 +88,20 @@ KinematicsStatus solve_parasitic_motion_numerically(const Model<Scalar>& model,
     double max_residual = 0;
     for (int i = 0; i < 3; ++i) max_residual = std::max(max_residual, std::abs(value_of(residual[i])));
     if (max_residual <= tolerance && iteration > 0) {
-      out = {unknown[0], unknown[1], unknown[2]};
+      out.x_m = unknown[0];
+      out.y_m = unknown[1];
+      out.gamma_rad = unknown[2];
+      out.trig = euler_trig(alpha, beta, unknown[2]);
       return KinematicsStatus::kOk;
     }
     const Scalar det = jacobian.determinant();
     if (std::abs(value_of(det)) < 1e-300) return KinematicsStatus::kConstraintSingular;
     unknown -= jacobian.inverse() * residual;
   }
-  out = {unknown[0], unknown[1], unknown[2]};
+  out.x_m = unknown[0];
+  out.y_m = unknown[1];
+  out.gamma_rad = unknown[2];
+  out.trig = euler_trig(alpha, beta, unknown[2]);
   return KinematicsStatus::kNotConverged;
 }
 

@@ -39,7 +39,7 @@ struct VelocityKinematics {
   std::array<Mat3<Scalar>, 3> J_wrod_q{};
   /// Rod centre-of-mass velocity v_Lᵢ = J_vrod_q[i] q̇.
   std::array<Mat3<Scalar>, 3> J_vrod_q{};
-  /// Rod angle rates θ̇ = J_theta_q q̇ (angle as in Configuration::rod_angle_rad).
+  /// Rod angle rates θ̇ = J_theta_q q̇ (angle as in compute_rod_angles).
   Mat3<Scalar> J_theta_q{Mat3<Scalar>::Zero()};
   /// Inverse of the dependent block of the plane constraints, reused by
   /// acceleration kinematics: columns (x, y, γ).
@@ -49,74 +49,103 @@ struct VelocityKinematics {
 namespace detail {
 inline constexpr int kDependent[3] = {0, 1, 5};   // x, y, γ in ξ
 inline constexpr int kIndependent[3] = {2, 3, 4};  // z, α, β in ξ
-}  // namespace detail
 
-/// Fills `vel` at `config` (from compute_inverse_kinematics).
-/// Returns kActuationSingular when a rod is perpendicular to its column
-/// (|d_iz| ≤ 1e-6 l, where ∂h/∂q exceeds 10⁶) and kConstraintSingular when the plane constraints do not
-/// fix (x, y, γ); outputs are then incomplete.
+/// The platform-level part shared by the full velocity set and the lean slider
+/// Jacobian: J_c, J_a, E, the plane solve and the twist map. docs/kinematics.md §4.
 template <class Scalar>
-KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
-                                             const Configuration<Scalar>& config,
-                                             VelocityKinematics<Scalar>& vel) {
-  using std::abs;
+KinematicsStatus solve_platform_twist(const Model<Scalar>& model, const Configuration<Scalar>& config,
+                                      Mat36<Scalar>& J_c, Mat36<Scalar>& J_a, Mat3<Scalar>& E,
+                                      Mat3<Scalar>& plane_dependent_inverse, Mat63<Scalar>& J_xi_q,
+                                      Mat63<Scalar>& J_V_q) {
   const Parameters<Scalar>& p = model.parameters();
-  const Scalar l = p.rod_length_m;
-  vel.E = angular_velocity_map(p.rotation_chart, config.q[1], config.q[2], config.gamma_rad);
-
-  // Plane constraints in pose-rate coordinates: K ξ̇ = J_c T ξ̇ = 0, T = blkdiag(I, E).
+  const double l = value_of(p.rod_length_m);
+  E = angular_velocity_map_from_trig(p.rotation_chart, config.trig);
+  // Plane constraints in pose-rate coordinates: K ξ̇ = J_c T ξ̇ = 0, T = blkdiag(I, E)
+  // (Wang 2016 eq. (7)); actuation rows ḣᵢ = [dᵢ; rᵢ × dᵢ]ᵀ V / d_iz (eq. (6)).
   Mat3<Scalar> K_dependent, K_independent;
   for (int i = 0; i < 3; ++i) {
     const Vec3<Scalar>& t = model.hinge_axis(i);
     const Vec3<Scalar>& r = config.r_PB_W[i];
     const Vec3<Scalar>& d = config.d_AB_W[i];
     const Vec3<Scalar> r_x_t = r.cross(t);
-    vel.J_c.row(i) << t.transpose(), r_x_t.transpose();
-    if (!(std::abs(value_of(d[2])) > 1e-6 * value_of(l))) {
-      return KinematicsStatus::kActuationSingular;
-    }
+    J_c.row(i) << t.transpose(), r_x_t.transpose();
+    if (!(std::abs(value_of(d[2])) > 1e-6 * l)) return KinematicsStatus::kActuationSingular;
+    const Scalar inv_dz = Scalar(1) / d[2];
     const Vec3<Scalar> r_x_d = r.cross(d);
-    vel.J_a.row(i) << d.transpose() / d[2], r_x_d.transpose() / d[2];
-    const Vec3<Scalar> rot = vel.E.transpose() * r_x_t;  // ∂/∂(α̇, β̇, γ̇)
+    J_a.row(i) << inv_dz * d.transpose(), inv_dz * r_x_d.transpose();
+    const Vec3<Scalar> rot = E.transpose() * r_x_t;  // ∂/∂(α̇, β̇, γ̇)
     K_dependent.row(i) << t[0], t[1], rot[2];
     K_independent.row(i) << t[2], rot[0], rot[1];
   }
-  const Scalar det = K_dependent.determinant();
-  if (!(std::abs(value_of(det)) > 1e-12 * value_of(p.platform_radius_m) *
-                                      value_of(p.platform_radius_m))) {
+  const double r2 = value_of(p.platform_radius_m) * value_of(p.platform_radius_m);
+  if (!(std::abs(value_of(K_dependent.determinant())) > 1e-12 * r2)) {
     return KinematicsStatus::kConstraintSingular;
   }
-  vel.plane_dependent_inverse = K_dependent.inverse();
-  const Mat3<Scalar> dependent_q = -(vel.plane_dependent_inverse * K_independent);
-
-  vel.J_xi_q.setZero();
+  plane_dependent_inverse = K_dependent.inverse();
+  const Mat3<Scalar> dependent_q = -(plane_dependent_inverse * K_independent);
+  J_xi_q.setZero();
   for (int k = 0; k < 3; ++k) {
-    vel.J_xi_q(detail::kIndependent[k], k) = Scalar(1);
-    vel.J_xi_q.row(detail::kDependent[k]) = dependent_q.row(k);
+    J_xi_q(kIndependent[k], k) = Scalar(1);
+    J_xi_q.row(kDependent[k]) = dependent_q.row(k);
   }
-  // V = T ξ̇: linear part is (ẋ, ẏ, ż), angular part E (α̇, β̇, γ̇).
-  vel.J_V_q.template topRows<3>() = vel.J_xi_q.template topRows<3>();
-  vel.J_V_q.template bottomRows<3>() = vel.E * vel.J_xi_q.template bottomRows<3>();
+  // V = T ξ̇: linear part (ẋ, ẏ, ż), angular part E (α̇, β̇, γ̇).
+  J_V_q.template topRows<3>() = J_xi_q.template topRows<3>();
+  J_V_q.template bottomRows<3>() = E * J_xi_q.template bottomRows<3>();
+  return KinematicsStatus::kOk;
+}
+}  // namespace detail
+
+/// Fills `vel` at `config` (from compute_inverse_kinematics).
+/// Returns kActuationSingular when a rod is perpendicular to its column
+/// (|d_iz| ≤ 1e-6 l, where ∂h/∂q exceeds 10⁶) and kConstraintSingular when the
+/// plane constraints do not fix (x, y, γ); outputs are then incomplete.
+template <class Scalar>
+KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
+                                             const Configuration<Scalar>& config,
+                                             VelocityKinematics<Scalar>& vel) {
+  const KinematicsStatus status = detail::solve_platform_twist(
+      model, config, vel.J_c, vel.J_a, vel.E, vel.plane_dependent_inverse, vel.J_xi_q, vel.J_V_q);
+  if (status != KinematicsStatus::kOk) return status;
   vel.J_h_q = vel.J_a * vel.J_V_q;
 
+  const Parameters<Scalar>& p = model.parameters();
+  const Scalar l = p.rod_length_m;
   const Scalar inv_l2 = Scalar(1) / (l * l);
   const Scalar k_com = p.rod.com_from_slider_m / l;
   const Scalar s = model.branch_sign();
+  const auto J_v = vel.J_V_q.template topRows<3>();
+  const auto J_w = vel.J_V_q.template bottomRows<3>();
   for (int i = 0; i < 3; ++i) {
     const Vec3<Scalar>& r = config.r_PB_W[i];
     const Vec3<Scalar>& d = config.d_AB_W[i];
-    // Ḃ = v_P + ω × r = v_P − [r]× ω
-    vel.J_B_q[i] = vel.J_V_q.template topRows<3>() - skew(r) * vel.J_V_q.template bottomRows<3>();
-    // ḋ = Ḃ − ḣ e_z; ω_L = d × ḋ / l² (ω_L ⊥ d, Wang 2016 eq. (11))
-    Mat3<Scalar> J_d_q = vel.J_B_q[i];
-    J_d_q.row(2) -= vel.J_h_q.row(i);
-    vel.J_wrod_q[i] = inv_l2 * (skew(d) * J_d_q);
+    Mat3<Scalar> J_d_q;
+    for (int k = 0; k < 3; ++k) {
+      // Ḃ = v_P + ω × r
+      vel.J_B_q[i].col(k) = J_v.col(k) + J_w.col(k).cross(r);
+      // ḋ = Ḃ − ḣ e_z; ω_L = d × ḋ / l² (ω_L ⊥ d, Wang 2016 eq. (11))
+      J_d_q.col(k) = vel.J_B_q[i].col(k);
+      J_d_q(2, k) -= vel.J_h_q(i, k);
+      vel.J_wrod_q[i].col(k) = inv_l2 * d.cross(J_d_q.col(k));
+    }
     // COM at A + k d: v_L = (1 − k) ḣ e_z + k Ḃ (Wang 2016 eq. (12) with k = ½)
     vel.J_vrod_q[i] = k_com * vel.J_B_q[i];
     vel.J_vrod_q[i].row(2) += (Scalar(1) - k_com) * vel.J_h_q.row(i);
     vel.J_theta_q.row(i) = s * (model.hinge_axis(i).transpose() * vel.J_wrod_q[i]);
   }
   return KinematicsStatus::kOk;
+}
+
+/// Only ∂h/∂q (what forward kinematics iterates on); cheaper than the full set.
+template <class Scalar>
+KinematicsStatus compute_slider_jacobian(const Model<Scalar>& model,
+                                         const Configuration<Scalar>& config, Mat3<Scalar>& J_h_q) {
+  Mat36<Scalar> J_c, J_a;
+  Mat3<Scalar> E, dependent_inverse;
+  Mat63<Scalar> J_xi_q, J_V_q;
+  const KinematicsStatus status =
+      detail::solve_platform_twist(model, config, J_c, J_a, E, dependent_inverse, J_xi_q, J_V_q);
+  if (status == KinematicsStatus::kOk) J_h_q = J_a * J_V_q;
+  return status;
 }
 
 }  // namespace pkm::prs3

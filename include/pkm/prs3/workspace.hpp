@@ -85,6 +85,7 @@ inline WorkspaceCheck check_pose(const Model<double>& model, const Vec3<double>&
     check.reason = Reachability::kConstraintSingular;
     return check;
   }
+  const Vec3<double> rod_angle = compute_rod_angles(model, config);
   for (int i = 0; i < 3; ++i) {
     if (config.h_m[i] < lim.slider_min_m) {
       return {Reachability::kSliderBelowStroke, i, config.h_m[i], lim.slider_min_m, 0};
@@ -92,8 +93,8 @@ inline WorkspaceCheck check_pose(const Model<double>& model, const Vec3<double>&
     if (config.h_m[i] > lim.slider_max_m) {
       return {Reachability::kSliderAboveStroke, i, config.h_m[i], lim.slider_max_m, 0};
     }
-    if (std::abs(config.rod_angle_rad[i]) > lim.rod_angle_max_rad) {
-      return {Reachability::kRodAngleLimit, i, config.rod_angle_rad[i], lim.rod_angle_max_rad, 0};
+    if (std::abs(rod_angle[i]) > lim.rod_angle_max_rad) {
+      return {Reachability::kRodAngleLimit, i, rod_angle[i], lim.rod_angle_max_rad, 0};
     }
   }
   const KinematicsStatus v = compute_velocity_kinematics(model, config, vel);
