@@ -8,6 +8,10 @@ pkm_add_test(pkm_prs3_tests SOURCES
   workspace_test.cpp
   parameter_check_test.cpp
   jet_instantiation_test.cpp
+  dynamics_test.cpp
+  joint_reactions_test.cpp
+  joint_space_dynamics_test.cpp
+  friction_test.cpp
   allocation_test.cpp)
 find_package(Ceres REQUIRED)
 target_link_libraries(pkm_prs3_tests PRIVATE Ceres::ceres)

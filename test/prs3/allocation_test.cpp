@@ -47,5 +47,36 @@ TEST(Allocation, KinematicsHotPathAllocatesNothing) {
   EXPECT_EQ(counter.allocations(), 0u);
 }
 
+TEST(Allocation, DynamicsHotPathAllocatesNothing) {
+  std::mt19937_64 rng(2);
+  Parameters<double> p = test::huang2025_reference_parameters();
+  for (JointFriction<double>* f : {&p.friction.prismatic, &p.friction.revolute, &p.friction.spherical}) {
+    f->law = FrictionLaw::kCoulombViscousStatic;
+    f->mu = 0.05;
+    f->mu_static = 0.1;
+    f->viscous_Ns_per_m = 0.01;
+    f->radius_m = 0.01;
+  }
+  const Model<double> model(p);
+  DynamicsData<double> data;
+  JointReactions<double> jr;
+  Vec3<double> F, qdd_out;
+  PlatformWrench<double> wrench;
+  wrench.force_W_N << 1, 2, -3;
+  test::AllocationCounter counter;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = 1e-3 * k;
+    const Vec3<double> q(0.01 * std::sin(t), 0.1 * std::sin(2 * t), 0.1 * std::cos(t) - 0.1);
+    const Vec3<double> qd(0.01 * std::cos(t), 0.2 * std::cos(2 * t), -0.1 * std::sin(t));
+    const Vec3<double> qdd(-0.01 * std::sin(t), -0.4 * std::sin(2 * t), -0.1 * std::cos(t));
+    ASSERT_EQ(compute_inverse_dynamics(model, q, qd, qdd, wrench, data, F), KinematicsStatus::kOk);
+    ASSERT_EQ(compute_forward_dynamics(model, q, qd, F, wrench, data, qdd_out), KinematicsStatus::kOk);
+    ASSERT_EQ(compute_joint_reactions(model, q, qd, qdd, wrench, ReactionOptions{}, data, jr), KinematicsStatus::kOk);
+    const Vec3<double> ici = inertia_coupling_index(motor_side_inertia(model, data));
+    ASSERT_TRUE(ici.allFinite());
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+}
+
 }  // namespace
 }  // namespace pkm::prs3

@@ -60,5 +60,41 @@ TEST(JetInstantiation, VelocityAccelerationAndForwardKinematicsRunOnJets) {
   (void)dummy;
 }
 
+TEST(JetInstantiation, DynamicsAndReactionsDifferentiateThroughParameters) {
+  // Identification differentiates drive forces w.r.t. inertial and friction parameters.
+  Parameters<double> p = test::huang2025_reference_parameters();
+  p.friction.prismatic.law = FrictionLaw::kCoulombViscous;
+  p.friction.prismatic.mu = 0.05;
+  p.friction.prismatic.viscous_Ns_per_m = 0.01;
+  Parameters<Jet3> pj = p.cast<Jet3>();
+  pj.platform.mass_kg.v[0] = 1.0;        // ∂/∂m_p
+  pj.friction.prismatic.mu.v[1] = 1.0;   // ∂/∂μ_P
+  pj.rod.mass_kg.v[2] = 1.0;             // ∂/∂m_L
+  const Model<Jet3> jm(pj);
+  const Vec3<Jet3> q(Jet3(0.01), Jet3(0.1), Jet3(-0.05)), qd(Jet3(0.05), Jet3(0.3), Jet3(-0.2)),
+      qdd(Jet3(0.5), Jet3(-1.0), Jet3(0.7));
+  DynamicsData<Jet3> data;
+  JointReactions<Jet3> jr;
+  ASSERT_EQ(compute_joint_reactions(jm, q, qd, qdd, PlatformWrench<Jet3>{}, ReactionOptions{}, data, jr),
+            KinematicsStatus::kOk);
+  // Against central differences in the platform mass.
+  const double eps = 1e-6;
+  auto forces = [&](double dm) {
+    Parameters<double> pp = p;
+    pp.platform.mass_kg += dm;
+    DynamicsData<double> d;
+    JointReactions<double> r;
+    EXPECT_EQ(compute_joint_reactions(Model<double>(pp), Vec3<double>(0.01, 0.1, -0.05), Vec3<double>(0.05, 0.3, -0.2),
+                                      Vec3<double>(0.5, -1.0, 0.7), PlatformWrench<double>{}, ReactionOptions{}, d, r),
+              KinematicsStatus::kOk);
+    return r.F_N;
+  };
+  const Vec3<double> fd = (forces(eps) - forces(-eps)) / (2 * eps);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(jr.F_N[i].v[0], fd[i], 1e-6);
+    EXPECT_GT(std::abs(jr.F_N[i].v[1]), 0.0);  // friction coefficient reaches the forces
+  }
+}
+
 }  // namespace
 }  // namespace pkm::prs3

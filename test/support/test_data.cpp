@@ -19,10 +19,15 @@ CsvTable read_test_csv(const std::string& name) {
   if (!in) throw std::runtime_error("cannot open " + path);
   CsvTable table;
   std::string line;
+  auto strip_cr = [](std::string& s) {
+    if (!s.empty() && s.back() == '\r') s.pop_back();
+  };
   std::getline(in, line);
+  strip_cr(line);
   std::stringstream header(line);
   for (std::string cell; std::getline(header, cell, ',');) table.columns.push_back(cell);
   while (std::getline(in, line)) {
+    strip_cr(line);
     if (line.empty()) continue;
     std::stringstream ss(line);
     std::vector<double> row;

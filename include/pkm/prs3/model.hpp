@@ -14,6 +14,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "pkm/core/friction.hpp"
 #include "pkm/core/rigid_body.hpp"
 #include "pkm/core/rotation.hpp"
 #include "pkm/core/scalar.hpp"
@@ -55,6 +56,24 @@ struct Limits {
   Scalar min_jacobian_rcond{1e-6};                 ///< below: reported as near-singular
 };
 
+/// Friction per joint type (Chen 2021 §2, §3.5); the same law in all three legs.
+template <class Scalar>
+struct FrictionParameters {
+  JointFriction<Scalar> prismatic{};  ///< slider on its column, normal force |f_P|
+  JointFriction<Scalar> revolute{};   ///< slider–rod hinge, radius r_Q, normal force |f_R|
+  JointFriction<Scalar> spherical{};  ///< rod–platform ball, radius r_N, normal force |f_S|
+
+  bool any() const {
+    return prismatic.law != FrictionLaw::kNone || revolute.law != FrictionLaw::kNone ||
+           spherical.law != FrictionLaw::kNone;
+  }
+  template <class NewScalar>
+  FrictionParameters<NewScalar> cast() const {
+    return {prismatic.template cast<NewScalar>(), revolute.template cast<NewScalar>(),
+            spherical.template cast<NewScalar>()};
+  }
+};
+
 /// Everything a robot file says about a 3-PRS. Plain data; see Model for the
 /// derived constants. All lengths in m, angles in rad, masses in kg.
 template <class Scalar>
@@ -74,10 +93,12 @@ struct Parameters {
   Scalar slider_mass_kg{0};
   ActuatorParameters<Scalar> actuator{};
   Limits<Scalar> limits{};
+  FrictionParameters<Scalar> friction{};
 
   template <class NewScalar>
   Parameters<NewScalar> cast() const {
     Parameters<NewScalar> p;
+    p.friction = friction.template cast<NewScalar>();
     p.rotation_chart = rotation_chart;
     p.slider_branch = slider_branch;
     p.base_radius_m = NewScalar(base_radius_m);
@@ -146,7 +167,29 @@ class Model {
     cos_3phi0_ = cos(Scalar(3) * phi0);
     sin_3phi0_ = sin(Scalar(3) * phi0);
     branch_sign_ = p.slider_branch == SliderBranch::kAbove ? Scalar(1) : Scalar(-1);
+
+    // Platform and payload as one rigid body (parallel-axis theorem about the
+    // combined COM, platform frame).
+    const Scalar m = p.platform.mass_kg + p.payload.mass_kg;
+    const Vec3<Scalar> com =
+        value_of(m) > 0 ? Vec3<Scalar>((p.platform.mass_kg * p.platform.com_B_m + p.payload.mass_kg * p.payload.com_B_m) / m)
+                        : Vec3<Scalar>(p.platform.com_B_m);
+    auto shifted = [&](const RigidBodyInertia<Scalar>& b) {
+      const Vec3<Scalar> c = b.com_B_m - com;
+      return Mat3<Scalar>(b.inertia_com_B + b.mass_kg * (c.squaredNorm() * Mat3<Scalar>::Identity() - c * c.transpose()));
+    };
+    platform_body_.mass_kg = m;
+    platform_body_.com_B_m = com;
+    platform_body_.inertia_com_B = shifted(p.platform) + shifted(p.payload);
+    // Rotor inertia seen at the slider: θ = 2π h / P (Wang 2016 eq. (21)).
+    const Scalar ratio = Scalar(2 * std::numbers::pi) / p.actuator.screw_lead_m;
+    reflected_rotor_mass_kg_ = p.actuator.rotor_inertia_kgm2 * ratio * ratio;
   }
+
+  /// Platform plus payload as one body: mass, COM and inertia about it, frame P.
+  const RigidBodyInertia<Scalar>& platform_body() const { return platform_body_; }
+  /// J_m (2π/P)², the rotor inertia as a mass moving with each slider.
+  const Scalar& reflected_rotor_mass_kg() const { return reflected_rotor_mass_kg_; }
 
   const Parameters<Scalar>& parameters() const { return parameters_; }
 
@@ -175,6 +218,8 @@ class Model {
   std::array<Vec3<Scalar>, 3> t_W_{};
   std::array<Vec3<Scalar>, 3> p_WC_{};
   std::array<Vec3<Scalar>, 3> b_P_{};
+  RigidBodyInertia<Scalar> platform_body_{};
+  Scalar reflected_rotor_mass_kg_{0};
   Scalar branch_sign_{1};
   Scalar cos_3phi0_{1};
   Scalar sin_3phi0_{0};
