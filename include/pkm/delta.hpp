@@ -1,0 +1,12 @@
+#pragma once
+/// \file delta.hpp
+/// Everything for the linear delta (Minh & Quyen 2020) in one include.
+
+#include "pkm/delta/acceleration_kinematics.hpp"
+#include "pkm/delta/configuration.hpp"
+#include "pkm/delta/forward_kinematics.hpp"
+#include "pkm/delta/inverse_kinematics.hpp"
+#include "pkm/delta/leg_angles.hpp"
+#include "pkm/delta/model.hpp"
+#include "pkm/delta/velocity_kinematics.hpp"
+#include "pkm/delta/workspace.hpp"

@@ -1,0 +1,12 @@
+# Linear delta (Minh & Quyen 2020): one test file per header in include/pkm/delta/.
+pkm_add_test(pkm_delta_tests SOURCES
+  leg_angles_test.cpp
+  inverse_kinematics_test.cpp
+  forward_kinematics_test.cpp
+  velocity_kinematics_test.cpp
+  acceleration_kinematics_test.cpp
+  workspace_test.cpp
+  jet_instantiation_test.cpp
+  allocation_test.cpp)
+find_package(Ceres REQUIRED)
+target_link_libraries(pkm_delta_tests PRIVATE Ceres::ceres)
