@@ -15,16 +15,20 @@ namespace pkm::io {
 enum class Mechanism { kPrs3, kLinearDelta3 };
 
 /// A malformed or inconsistent robot file: names the file, the key (or URDF
-/// element) and what is wrong.
+/// element) and what is wrong. what() reads
+/// "<file>:<line>: key '<key>': <reason>" (line and key left out when unknown).
 class RobotFileError : public std::runtime_error {
  public:
-  RobotFileError(std::string file, std::string key, std::string reason);
+  /// `line` is 1-based, 0 when not known.
+  RobotFileError(std::string file, std::string key, std::string reason, int line = 0);
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }
   const std::string& reason() const { return reason_; }
+  int line() const { return line_; }
 
  private:
   std::string file_, key_, reason_;
+  int line_{0};
 };
 
 struct RobotDescription {

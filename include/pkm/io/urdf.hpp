@@ -22,4 +22,14 @@ std::string write_prs3_urdf(const prs3::Parameters<double>& parameters,
 void read_prs3_urdf(const std::string& urdf_text, const std::string& file_label,
                     prs3::Parameters<double>& parameters);
 
+/// What read_prs3_urdf found besides the parameters.
+struct UrdfReadInfo {
+  bool has_payload_link{false};  ///< a link named "payload" fixed to the platform
+};
+
+/// As above, and reports what the URDF carried in `info`. Without a payload
+/// link, `parameters.payload` is left as given.
+void read_prs3_urdf(const std::string& urdf_text, const std::string& file_label,
+                    prs3::Parameters<double>& parameters, UrdfReadInfo& info);
+
 }  // namespace pkm::io

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "pkm/prs3/model.hpp"
 
@@ -125,6 +126,33 @@ inline std::optional<ParameterProblem> check_parameters(const prs3::Parameters<d
                                 format_number(lim.rod_angle_max_rad * 180 / std::numbers::pi)};
   if (!(lim.force_max_N > 0))
     return ParameterProblem{"limits.force_max", "must be > 0 N, got " + format_number(lim.force_max_N)};
+  const std::pair<const char*, const JointFriction<double>*> joints[] = {
+      {"friction.prismatic", &p.friction.prismatic},
+      {"friction.revolute", &p.friction.revolute},
+      {"friction.spherical", &p.friction.spherical}};
+  for (const auto& [name, f] : joints) {
+    if (f->law == FrictionLaw::kNone) continue;
+    const std::string key(name);
+    if (!non_negative(f->mu)) return ParameterProblem{key + ".mu", "must be ≥ 0, got " + format_number(f->mu)};
+    if (!non_negative(f->coulomb_N))
+      return ParameterProblem{key + ".coulomb", "must be ≥ 0 N, got " + format_number(f->coulomb_N)};
+    if (!non_negative(f->viscous_Ns_per_m))
+      return ParameterProblem{key + ".viscous", "must be ≥ 0 N·s/m, got " + format_number(f->viscous_Ns_per_m)};
+    if (f->law == FrictionLaw::kCoulombViscousStatic) {
+      if (!(f->mu_static >= f->mu))
+        return ParameterProblem{key + ".mu_static", "the static coefficient " + format_number(f->mu_static) +
+                                                        " must be ≥ mu " + format_number(f->mu)};
+      if (!positive(f->stribeck_velocity_m_s))
+        return ParameterProblem{key + ".stribeck_velocity",
+                                "must be > 0 m/s, got " + format_number(f->stribeck_velocity_m_s)};
+    }
+    if (f->smooth && !positive(f->smoothing_velocity_m_s))
+      return ParameterProblem{key + ".smoothing_velocity",
+                              "must be > 0 m/s, got " + format_number(f->smoothing_velocity_m_s)};
+    if (f != &p.friction.prismatic && !positive(f->radius_m))
+      return ParameterProblem{key + ".radius", "a revolute or spherical joint's friction needs its radius > 0 m "
+                                               "(Chen 2021 eq. (51)–(52)), got " + format_number(f->radius_m)};
+  }
   return std::nullopt;
 }
 

@@ -1,0 +1,11 @@
+pkm_add_test(pkm_io_tests SOURCES
+  robot_file_test.cpp
+  urdf_test.cpp
+  delta_parameter_check_test.cpp
+  LIBS pkm_io)
+# The tests cross-check with the parsers themselves: urdfdom (zero-configuration
+# transforms) and yaml-cpp (the reference data's JSON parameter record).
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+target_link_libraries(pkm_io_tests PRIVATE yaml-cpp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY})
+target_include_directories(pkm_io_tests PRIVATE ${urdfdom_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
