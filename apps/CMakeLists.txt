@@ -5,3 +5,7 @@ add_executable(pkm ${PKM_APP_SOURCES})
 target_link_libraries(pkm PRIVATE pkm::core pkm_io CLI11::CLI11)
 pkm_set_warnings(pkm)
 install(TARGETS pkm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(pkm PRIVATE
+  PKM_VERSION="${PROJECT_VERSION}"
+  PKM_SOURCE_ROBOT_DIR="${PROJECT_SOURCE_DIR}/config/robots"
+  PKM_INSTALL_ROBOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pkmcore/robots")

@@ -1,0 +1,61 @@
+#pragma once
+/// \file commands.hpp
+/// The `pkm` subcommands: each adds its options to the CLI11 app and returns
+/// the function that runs it. Commands are thin (STYLE.md §15): parse, call
+/// pkm_io, write outputs. Exit codes: 0 every row succeeded, 1 some rows
+/// failed (reported on stderr, marked in the output), 2 usage or input error.
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "pkm/io/kinematics_table.hpp"
+#include "pkm/io/robot_file.hpp"
+
+namespace pkm::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRowsFailed = 1;
+inline constexpr int kExitUsage = 2;
+
+/// A bad argument the parser could not catch (e.g. a malformed range).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Command {
+  CLI::App* app{nullptr};
+  std::function<int()> run;
+};
+
+Command add_ik_command(CLI::App& pkm);
+Command add_fk_command(CLI::App& pkm);
+Command add_workspace_command(CLI::App& pkm);
+Command add_urdf_command(CLI::App& pkm);
+
+/// Text for --robot's help.
+inline constexpr const char* kRobotHelp =
+    "robot file (YAML), or the name of one shipped in config/robots (e.g. huang2025)";
+
+/// `robot` if it names a file; else, for a bare name, <dir>/<name>.yaml in the
+/// shipped robot directories when that exists; else `robot` unchanged (so
+/// load_robot reports it).
+std::string resolve_robot_path(const std::string& robot);
+
+/// Loads the robot named by --robot (throws RobotFileError).
+io::RobotDescription load_robot_argument(const std::string& robot);
+
+/// Writes `table` to `path`, or to stdout when `path` is empty or "-".
+void write_table(const io::CsvTable& table, const std::string& path);
+
+/// Prints "row N: reason" for each failure on stderr (the first 50, then a
+/// count) and returns the exit code: 0 when none failed, else 1.
+int report_row_failures(const std::string& command, const io::TableResult& result,
+                        const std::string& out_path);
+
+const char* mechanism_name(io::Mechanism mechanism);
+
+}  // namespace pkm::app

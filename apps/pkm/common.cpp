@@ -1,0 +1,78 @@
+/// \file common.cpp
+/// Helpers shared by the `pkm` subcommands (see commands.hpp).
+
+#include <sys/stat.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "pkm/io/csv.hpp"
+
+namespace pkm::app {
+
+namespace {
+
+bool is_file(const std::string& path) {
+  struct stat s {};
+  return ::stat(path.c_str(), &s) == 0 && S_ISREG(s.st_mode);
+}
+
+/// Where shipped robot files live: the source tree, then the install prefix.
+std::vector<std::string> robot_directories() {
+  std::vector<std::string> dirs;
+#ifdef PKM_SOURCE_ROBOT_DIR
+  dirs.emplace_back(PKM_SOURCE_ROBOT_DIR);
+#endif
+#ifdef PKM_INSTALL_ROBOT_DIR
+  dirs.emplace_back(PKM_INSTALL_ROBOT_DIR);
+#endif
+  return dirs;
+}
+
+}  // namespace
+
+std::string resolve_robot_path(const std::string& robot) {
+  if (is_file(robot) || robot.find('/') != std::string::npos) return robot;
+  const std::string file = robot.ends_with(".yaml") ? robot : robot + ".yaml";
+  for (const std::string& dir : robot_directories()) {
+    if (is_file(dir + "/" + file)) return dir + "/" + file;
+  }
+  return robot;
+}
+
+io::RobotDescription load_robot_argument(const std::string& robot) {
+  return io::load_robot(resolve_robot_path(robot));
+}
+
+void write_table(const io::CsvTable& table, const std::string& path) {
+  if (path.empty() || path == "-") {
+    io::write_csv(table, std::cout);
+    std::cout.flush();
+    if (!std::cout) throw io::CsvError("<stdout>", "write error");
+  } else {
+    io::write_csv(table, path);
+  }
+}
+
+int report_row_failures(const std::string& command, const io::TableResult& result,
+                        const std::string& out_path) {
+  constexpr std::size_t kListed = 50;
+  const std::size_t failed = result.failures.size();
+  for (std::size_t k = 0; k < failed && k < kListed; ++k) {
+    std::cerr << "row " << result.failures[k].row << ": " << result.failures[k].reason << "\n";
+  }
+  if (failed == 0) return kExitOk;
+  const std::string where = out_path.empty() || out_path == "-" ? "the output" : out_path;
+  std::cerr << command << ": " << failed << " of " << result.table.row_count() << " rows failed"
+            << (failed > kListed ? " (first " + std::to_string(kListed) + " listed)" : "")
+            << "; marked reachable = 0 with NaN results in " << where << "\n";
+  return kExitRowsFailed;
+}
+
+const char* mechanism_name(io::Mechanism mechanism) {
+  return mechanism == io::Mechanism::kLinearDelta3 ? "linear_delta3" : "prs3";
+}
+
+}  // namespace pkm::app

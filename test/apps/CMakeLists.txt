@@ -1,0 +1,44 @@
+# The `pkm` tool and the pkm_io helpers it is built from: CSV tables, gnuplot
+# pictures, kinematics over tables (library tests), and the binary itself run
+# as a user would (cli_test.cpp plus the add_test lines below).
+
+# The robot the app tests run against (a cache variable so a build can point
+# at another copy of huang2025).
+set(PKM_APP_TEST_ROBOT "${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml"
+    CACHE FILEPATH "huang2025 robot file used by the pkm app tests")
+
+pkm_add_test(pkm_app_tests SOURCES
+  csv_test.cpp
+  plot_test.cpp
+  kinematics_table_test.cpp
+  cli_test.cpp
+  LIBS pkm_io)
+add_dependencies(pkm_app_tests pkm)
+target_compile_definitions(pkm_app_tests PRIVATE
+  PKM_BINARY="$<TARGET_FILE:pkm>"
+  PKM_APP_TEST_ROBOT="${PKM_APP_TEST_ROBOT}"
+  PKM_APP_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+
+# The binary's own contract: help, version, exit codes (expect_exit.cmake
+# runs pkm through a cmake -P script that checks the exit code and a regular expression on stdout+stderr).
+function(pkm_cli_test name rc regex)
+  string(REPLACE ";" "|" args "${ARGN}")  # ';' would split the -D argument
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DPKM=$<TARGET_FILE:pkm> -DRC=${rc}
+    "-DREGEX=${regex}" "-DARGS=${args}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "unit;cli")
+endfunction()
+add_test(NAME pkm_cli.version COMMAND $<TARGET_FILE:pkm> --version)
+set_tests_properties(pkm_cli.version PROPERTIES LABELS "unit;cli"
+  PASS_REGULAR_EXPRESSION "pkm \\(pkmcore\\) ${PROJECT_VERSION}")
+foreach(sub ik fk workspace urdf)
+  add_test(NAME pkm_cli.${sub}_help COMMAND $<TARGET_FILE:pkm> ${sub} --help)
+  set_tests_properties(pkm_cli.${sub}_help PROPERTIES LABELS "unit;cli"
+    PASS_REGULAR_EXPRESSION "--robot")
+endforeach()
+pkm_cli_test(pkm_cli.no_subcommand 2 "subcommand")
+pkm_cli_test(pkm_cli.unknown_option 2 "--bogus" ik --robot x --in y --bogus)
+pkm_cli_test(pkm_cli.missing_required_option 2 "--in" ik --robot ${PKM_APP_TEST_ROBOT})
+pkm_cli_test(pkm_cli.missing_robot_file 2 "no_such_robot.yaml" ik --robot /nonexistent/no_such_robot.yaml --in y)
+pkm_cli_test(pkm_cli.missing_input_column 2 "missing column 'alpha'" ik --robot ${PKM_APP_TEST_ROBOT}
+  --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused.csv)
+pkm_cli_test(pkm_cli.bad_grid 2 "START:STOP:N" workspace --robot ${PKM_APP_TEST_ROBOT} --alpha 10)

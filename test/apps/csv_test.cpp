@@ -1,0 +1,169 @@
+/// \file csv_test.cpp
+/// pkm/io/csv.hpp: bit-exact round trips through libcsv and the errors a
+/// user sees for a bad file.
+
+#include "pkm/io/csv.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+
+namespace pkm::io {
+namespace {
+
+std::string error_of(const std::string& text, const std::string& label = "in.csv") {
+  try {
+    parse_csv(text, label);
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.file(), label);
+    return e.what();
+  }
+  ADD_FAILURE() << "no CsvError for:\n" << text;
+  return {};
+}
+
+bool same_bits(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+TEST(CsvTable, RoundTripIsBitExact) {
+  std::mt19937_64 rng(20250101);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  CsvTable table;
+  table.source = "generated";
+  table.columns = {"t", "z", "alpha", "odd"};
+  for (int k = 0; k < 500; ++k) {
+    table.rows.push_back({double(k) * 1e-3, mantissa(rng) * std::pow(10.0, exponent(rng)),
+                          mantissa(rng), std::ldexp(mantissa(rng), exponent(rng))});
+  }
+  table.rows.push_back({std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::denorm_min()});
+  table.rows.push_back({-0.0, std::numeric_limits<double>::max(),
+                        std::numeric_limits<double>::min(), 0.1});
+  std::ostringstream out;
+  write_csv(table, out);
+  const CsvTable back = parse_csv(out.str(), "round trip");
+  ASSERT_EQ(back.columns, table.columns);
+  ASSERT_EQ(back.row_count(), table.row_count());
+  for (std::size_t r = 0; r < table.row_count(); ++r) {
+    for (std::size_t c = 0; c < table.columns.size(); ++c) {
+      EXPECT_TRUE(same_bits(back.rows[r][c], table.rows[r][c]))
+          << "row " << r << " col " << c << ": " << back.rows[r][c] << " vs " << table.rows[r][c];
+    }
+  }
+  EXPECT_TRUE(std::signbit(back.rows.back()[0]));  // -0 survives
+}
+
+TEST(CsvTable, RoundTripThroughAFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_csv_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "t.csv").string();
+  CsvTable table;
+  table.columns = {"t", "needs, quotes", "say \"hi\""};
+  table.rows = {{0, 1.5, -2}, {1e-3, 3.25, 4}};
+  write_csv(table, path);
+  const CsvTable back = read_csv(path);
+  EXPECT_EQ(back.source, path);
+  EXPECT_EQ(back.columns, table.columns);
+  EXPECT_EQ(back.rows, table.rows);
+  // The first line is a plain header a plotting tool reads.
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,\"needs, quotes\",\"say \"\"hi\"\"\"");
+}
+
+TEST(CsvTable, ReadsCommonDialects) {
+  const CsvTable t = parse_csv("a, b ,c\r\n1, 2.5 ,+3\r\n\r\n\n-4e-3,nan,inf\n7,8,9", "dialects");
+  ASSERT_EQ(t.columns, (std::vector<std::string>{"a", "b", "c"}));
+  ASSERT_EQ(t.row_count(), 3u);
+  EXPECT_EQ(t.rows[0], (std::vector<double>{1, 2.5, 3}));
+  EXPECT_EQ(t.rows[1][0], -4e-3);
+  EXPECT_TRUE(std::isnan(t.rows[1][1]));
+  EXPECT_TRUE(std::isinf(t.rows[1][2]));
+  EXPECT_EQ(t.rows[2], (std::vector<double>{7, 8, 9}));  // no newline at the end
+  EXPECT_EQ(t.at(2, "b"), 8);
+}
+
+TEST(CsvTable, MissingColumnNamesFileAndColumn) {
+  const CsvTable t = parse_csv("z,beta,id\n0,0,1\n", "poses.csv");
+  try {
+    t.column("alpha");
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("poses.csv"), std::string::npos) << m;
+    EXPECT_NE(m.find("'alpha'"), std::string::npos) << m;
+    EXPECT_NE(m.find("z, beta, id"), std::string::npos) << m;  // what is there
+  }
+  try {
+    t.columns_of({"z", "alpha", "beta", "gamma"});
+    FAIL() << "no error";
+  } catch (const CsvError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("missing columns 'alpha, gamma'"), std::string::npos) << m;
+  }
+  EXPECT_EQ(t.columns_of({"id", "z"}), (std::vector<std::size_t>{2, 0}));
+  EXPECT_FALSE(t.find_column("alpha").has_value());
+}
+
+TEST(CsvTable, AddColumnKeepsAnExistingOne) {
+  CsvTable t = parse_csv("a,b\n1,2\n3,4\n", "x");
+  EXPECT_EQ(t.add_column("b", -1), 1u);
+  EXPECT_EQ(t.columns.size(), 2u);
+  EXPECT_EQ(t.add_column("c", -1), 2u);
+  EXPECT_EQ(t.rows[1], (std::vector<double>{3, 4, -1}));
+}
+
+TEST(CsvTable, BadFilesGiveClearErrors) {
+  std::string m = error_of("a,b\n1,2\n3\n");
+  EXPECT_NE(m.find("data row 2 has 1 fields, the header has 2"), std::string::npos) << m;
+  m = error_of("a,b\n1,2\n3,x7\n");
+  EXPECT_NE(m.find("data row 2, column 'b': 'x7' is not a number"), std::string::npos) << m;
+  m = error_of("a,b\n1,\n");
+  EXPECT_NE(m.find("column 'b': '' is not a number"), std::string::npos) << m;
+  m = error_of("a,b\n1,2.5.1\n");
+  EXPECT_NE(m.find("'2.5.1' is not a number"), std::string::npos) << m;
+  m = error_of("");
+  EXPECT_NE(m.find("empty file"), std::string::npos) << m;
+  m = error_of("a,a\n1,2\n");
+  EXPECT_NE(m.find("'a' appears twice"), std::string::npos) << m;
+  m = error_of("a,,c\n1,2,3\n");
+  EXPECT_NE(m.find("column 2 has no name"), std::string::npos) << m;
+  m = error_of("a,b\n1,\"2\n");
+  EXPECT_NE(m.find("malformed CSV"), std::string::npos) << m;
+  m = error_of("a,b\n1,2\"x\"\n");
+  EXPECT_NE(m.find("malformed CSV"), std::string::npos) << m;
+  EXPECT_THROW(read_csv("/nonexistent/dir/poses.csv"), CsvError);
+  try {
+    read_csv("/nonexistent/dir/poses.csv");
+  } catch (const CsvError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/poses.csv: cannot open for reading");
+  }
+}
+
+TEST(CsvTable, WriteFailsLoudly) {
+  CsvTable t;
+  t.columns = {"a"};
+  EXPECT_THROW(write_csv(t, std::string("/nonexistent/dir/out.csv")), CsvError);
+}
+
+TEST(CsvTable, NumberFormat) {
+  EXPECT_EQ(format_csv_number(0.1), "0.10000000000000001");
+  EXPECT_EQ(format_csv_number(-std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(format_csv_number(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(format_csv_number(3), "3");
+}
+
+}  // namespace
+}  // namespace pkm::io
