@@ -25,6 +25,7 @@ endfunction()
 
 if(PKM_BUILD_TESTS)
   add_subdirectory(prs3)
+  add_subdirectory(control)
   foreach(area delta io apps)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       if(area STREQUAL "delta" OR TARGET pkm_io)

@@ -1,0 +1,9 @@
+pkm_add_test(pkm_control_tests SOURCES
+  pid_test.cpp
+  computed_torque_test.cpp
+  feedback_linearization_test.cpp
+  sliding_mode_test.cpp
+  actuator_limits_test.cpp
+  state_estimator_test.cpp
+  trajectory_test.cpp
+  allocation_test.cpp)
