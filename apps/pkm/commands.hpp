@@ -35,6 +35,9 @@ Command add_ik_command(CLI::App& pkm);
 Command add_fk_command(CLI::App& pkm);
 Command add_workspace_command(CLI::App& pkm);
 Command add_urdf_command(CLI::App& pkm);
+Command add_id_command(CLI::App& pkm);
+Command add_traj_command(CLI::App& pkm);
+Command add_ici_command(CLI::App& pkm);
 
 /// Text for --robot's help.
 inline constexpr const char* kRobotHelp =

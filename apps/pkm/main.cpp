@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
 
   std::vector<pkm::app::Command> commands{
       pkm::app::add_ik_command(pkm), pkm::app::add_fk_command(pkm),
-      pkm::app::add_workspace_command(pkm), pkm::app::add_urdf_command(pkm)};
+      pkm::app::add_workspace_command(pkm), pkm::app::add_urdf_command(pkm),
+      pkm::app::add_id_command(pkm),        pkm::app::add_traj_command(pkm),
+      pkm::app::add_ici_command(pkm)};
 
   try {
     pkm.parse(argc, argv);

@@ -42,3 +42,20 @@ pkm_cli_test(pkm_cli.missing_robot_file 2 "no_such_robot.yaml" ik --robot /nonex
 pkm_cli_test(pkm_cli.missing_input_column 2 "missing column 'alpha'" ik --robot ${PKM_APP_TEST_ROBOT}
   --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused.csv)
 pkm_cli_test(pkm_cli.bad_grid 2 "START:STOP:N" workspace --robot ${PKM_APP_TEST_ROBOT} --alpha 10)
+
+# Dynamics over tables (pkm/io/dynamics_table.hpp) and `pkm id`, `pkm traj`, `pkm ici`.
+pkm_add_test(pkm_dynamics_app_tests SOURCES
+  dynamics_table_test.cpp
+  dynamics_cli_test.cpp
+  LIBS pkm_io)
+add_dependencies(pkm_dynamics_app_tests pkm)
+target_compile_definitions(pkm_dynamics_app_tests PRIVATE
+  PKM_BINARY="$<TARGET_FILE:pkm>"
+  PKM_APP_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+foreach(sub id traj ici)
+  add_test(NAME pkm_cli.${sub}_help COMMAND $<TARGET_FILE:pkm> ${sub} --help)
+  set_tests_properties(pkm_cli.${sub}_help PROPERTIES LABELS "unit;cli"
+    PASS_REGULAR_EXPRESSION "--robot|--kind")
+endforeach()
+pkm_cli_test(pkm_cli.id_missing_column 2 "missing columns 'alpha, dz" id --robot ${PROJECT_SOURCE_DIR}/config/robots/chen2021.yaml
+  --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused_id.csv)
