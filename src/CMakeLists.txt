@@ -24,4 +24,8 @@ target_sources(pkm_io PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/in
   FILES ${PKM_IO_HEADERS})
 pkm_set_warnings(pkm_io)
 
-set(PKM_EXPORT_TARGETS ${PKM_EXPORT_TARGETS} pkm_io PARENT_SCOPE)
+list(APPEND PKM_EXPORT_TARGETS pkm_io)
+
+# Publish once, after every append (set(... PARENT_SCOPE) leaves the local
+# value unchanged, so a second PARENT_SCOPE set would drop earlier targets).
+set(PKM_EXPORT_TARGETS ${PKM_EXPORT_TARGETS} PARENT_SCOPE)

@@ -43,7 +43,9 @@ TEST(FeedbackLinearization, DecouplingInputsOfHuang2025MoveOnlyTheirOwnAxis) {
     // q(T) = ½ v T² on each axis; an axis with zero input does not move.
     for (int k = 0; k < 3; ++k) {
       EXPECT_NEAR(x.q[k], 0.5 * v[k] * T * T, 1e-9) << "axis " << k;
-      if (v[k] == 0) EXPECT_LE(std::abs(x.q[k]), 1e-9) << "cross-axis motion on axis " << k;
+      if (v[k] == 0) {
+        EXPECT_LE(std::abs(x.q[k]), 1e-9) << "cross-axis motion on axis " << k;
+      }
     }
   }
 }

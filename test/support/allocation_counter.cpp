@@ -2,9 +2,8 @@
 // std::malloc directly while the standard library uses operator new:
 //  * the malloc family is replaced (glibc exports __libc_malloc & co., so the
 //    replacements forward to it) — every allocation in the process is seen;
-//  * under AddressSanitizer, which owns malloc, only operator new/delete are
-//    replaced (Eigen's malloc path is then not counted there; the normal build
-//    still counts it).
+//  * under AddressSanitizer, which owns malloc, its malloc/free hooks count
+//    every allocation instead (operator new goes through malloc there too).
 #include "allocation_counter.hpp"
 
 #include <atomic>
@@ -30,30 +29,16 @@ std::size_t total_allocations() { return g_allocations.load(std::memory_order_re
 
 #if defined(PKM_COUNT_OPERATOR_NEW)
 
-namespace {
-void* allocate(std::size_t size, std::size_t alignment) {
-  count();
-  if (size == 0) size = 1;
-  void* p = alignment <= alignof(std::max_align_t)
-                ? std::malloc(size)
-                : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
+// AddressSanitizer owns malloc; it calls these hooks on every allocation and
+// free (GCC 12's libasan exports the installer), so malloc is counted there too.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 
-void* operator new(std::size_t size) { return allocate(size, 0); }
-void* operator new[](std::size_t size) { return allocate(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) { return allocate(size, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t size, std::align_val_t a) { return allocate(size, static_cast<std::size_t>(a)); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+namespace {
+void on_malloc(const volatile void*, std::size_t) { count(); }
+void on_free(const volatile void*) {}
+[[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
 
 #else  // replace the malloc family (glibc)
 

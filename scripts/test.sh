@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Builds and runs every pkmcore test (what CI runs: .ci/run). Installs what is
+# missing first (Debian 12, apt). Stages, each timed:
+#   1. ci        Release, warnings as errors, everything; ctest runs every test
+#                (unit, timing, …; the `package` test is stage 4)
+#   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build, unit tests
+#   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
+#                header in one TU (pkm_core_firmware_check) and each header alone
+#   4. package   install into a scratch prefix, build and run test/consumer
+#                (find_package(pkmcore)) — for the full and the core-only tree
+# Exits non-zero on the first failure.
+#
+#   scripts/test.sh
+# Environment: PKM_JOBS (build parallelism, default 2 — CI has 2 cores),
+# PKM_BUILD_DIR_PREFIX (default <repo>/build-: build-ci, build-asan, build-firmware),
+# PKM_TEST_STAGES (default "ci asan firmware package"; a subset for local runs —
+# package installs the ci and firmware trees, so they must be built).
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$repo"
+jobs=${PKM_JOBS:-2}
+build_prefix=${PKM_BUILD_DIR_PREFIX:-$repo/build-}
+ci_dir=${build_prefix}ci
+asan_dir=${build_prefix}asan
+firmware_dir=${build_prefix}firmware
+stages=" ${PKM_TEST_STAGES:-ci asan firmware package} "
+wanted() { [[ $stages == *" $1 "* ]]; }
+
+stage_name=setup
+t_start=$SECONDS
+timings=()
+on_exit() {
+  local rc=$?
+  if [[ $rc -ne 0 ]]; then
+    echo "test.sh: FAILED (exit $rc) in stage \"$stage_name\" after $((SECONDS - t_start)) s" >&2
+  fi
+}
+trap on_exit EXIT
+
+# stage NAME — starts a timed stage; stage_done prints its timing line.
+stage() {
+  stage_name=$1
+  stage_t0=$SECONDS
+  echo
+  echo "=== test.sh: stage $stage_name"
+}
+stage_done() {
+  local line
+  line=$(printf 'test.sh: stage %-9s %4d s' "$stage_name" $((SECONDS - stage_t0)))
+  timings+=("$line")
+  echo "=== $line"
+}
+
+stage deps
+# shellcheck source=scripts/install-deps.sh
+source "$repo/scripts/install-deps.sh"
+pkm_install_deps
+stage_done
+
+if wanted ci; then
+  stage ci
+  cmake --preset ci -B "$ci_dir"
+  cmake --build "$ci_dir" -j"$jobs"
+  # Everything but the `package` label (stage 4 runs that check itself), one
+  # test at a time (some tests use fixed scratch paths); then the timing tests,
+  # alone.
+  ctest --test-dir "$ci_dir" --output-on-failure --no-tests=error -LE 'timing|package'
+  timing_tests=$(ctest --test-dir "$ci_dir" -N -L timing)
+  if [[ $timing_tests =~ Total\ Tests:\ [1-9] ]]; then
+    ctest --test-dir "$ci_dir" --output-on-failure -L timing
+  fi
+  stage_done
+fi
+
+if wanted asan; then
+  stage asan
+  cmake --preset asan -B "$asan_dir"
+  cmake --build "$asan_dir" -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$asan_dir" --output-on-failure --no-tests=error -L unit
+  stage_done
+fi
+
+if wanted firmware; then
+  stage firmware
+  cmake --preset firmware -B "$firmware_dir"
+  cmake --build "$firmware_dir" -j"$jobs" --target pkm_core_firmware_check all_verify_interface_header_sets
+  ctest --test-dir "$firmware_dir" --output-on-failure --no-tests=error
+  stage_done
+fi
+
+if wanted package; then
+  stage package
+  bash "$repo/scripts/check-package.sh" "$ci_dir"
+  bash "$repo/scripts/check-package.sh" "$firmware_dir"
+  stage_done
+fi
+
+echo
+printf '%s\n' "${timings[@]}"
+printf 'test.sh: passed (stages:%s) in %d s\n' "${stages% }" $((SECONDS - t_start))
