@@ -9,3 +9,5 @@ target_compile_definitions(pkm PRIVATE
   PKM_VERSION="${PROJECT_VERSION}"
   PKM_SOURCE_ROBOT_DIR="${PROJECT_SOURCE_DIR}/config/robots"
   PKM_INSTALL_ROBOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pkmcore/robots")
+# `pkm sim` (sim.cpp): forward dynamics with IDA or the minimal-coordinate ODE.
+target_link_libraries(pkm PRIVATE pkm_sim)

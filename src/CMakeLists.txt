@@ -26,6 +26,29 @@ pkm_set_warnings(pkm_io)
 
 list(APPEND PKM_EXPORT_TARGETS pkm_io)
 
+# pkm::sim — forward dynamics (SUNDIALS IDA on the GGL DAE, RK4 on the
+# minimal ODE) and the simulated plant. Ceres is used for its header-only Jet
+# (the IDA Jacobian), so only its include directories are taken.
+find_package(SUNDIALS REQUIRED)
+find_package(Ceres REQUIRED)
+add_library(pkm_sim
+  sim/ida_integrator.cpp
+  sim/ode_integrator.cpp
+  sim/plant.cpp
+  sim/open_loop.cpp)
+add_library(pkm::sim ALIAS pkm_sim)
+set_target_properties(pkm_sim PROPERTIES EXPORT_NAME sim)
+target_link_libraries(pkm_sim PUBLIC pkm_core
+  PRIVATE SUNDIALS::ida SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense SUNDIALS::nvecserial)
+target_include_directories(pkm_sim PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+file(GLOB PKM_SIM_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pkm/sim/*.hpp)
+target_sources(pkm_sim PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/include
+  FILES ${PKM_SIM_HEADERS})
+pkm_set_warnings(pkm_sim)
+
+list(APPEND PKM_EXPORT_TARGETS pkm_sim)
+set(PKM_PACKAGE_DEPENDENCIES_sim "SUNDIALS" PARENT_SCOPE)
+
 # Publish once, after every append (set(... PARENT_SCOPE) leaves the local
 # value unchanged, so a second PARENT_SCOPE set would drop earlier targets).
 set(PKM_EXPORT_TARGETS ${PKM_EXPORT_TARGETS} PARENT_SCOPE)

@@ -1,0 +1,199 @@
+/// \file sim.cpp
+/// `pkm sim`: open-loop forward dynamics of a 3-PRS (IDA on the GGL DAE or
+/// RK4 on the minimal ODE, docs/forward-dynamics.md), output every period.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "pkm/io/csv.hpp"
+#include "pkm/io/plot.hpp"
+#include "pkm/sim/open_loop.hpp"
+
+namespace pkm::app {
+
+namespace {
+
+struct SimOptions {
+  std::string robot;
+  double duration_s{0};
+  std::string out;
+  double gravity{std::nan("")};
+  std::vector<double> force;
+  std::string force_csv;
+  std::string friction{"off"};
+  double payload_kg{0};
+  std::vector<double> start{0, 0, 0};
+  std::vector<double> start_rates{0, 0, 0};
+  std::string method{"ida"};
+  double rtol{1e-10};
+  int substeps{1};
+  std::string plot;
+};
+
+/// F(t) from a t,F1,F2,F3 table: linear interpolation, held at the ends.
+struct ForceTable {
+  std::vector<double> t;
+  std::vector<Vec3<double>> F;
+};
+
+ForceTable read_force_table(const std::string& path) {
+  const io::CsvTable table = io::read_csv(path);
+  const std::vector<std::size_t> cols = table.columns_of({"t", "F1", "F2", "F3"});
+  ForceTable out;
+  for (std::size_t k = 0; k < table.row_count(); ++k) {
+    const auto& row = table.rows[k];
+    if (!out.t.empty() && !(row[cols[0]] > out.t.back())) {
+      throw io::CsvError(path, "row " + std::to_string(k + 1) + ": column 't' must increase strictly (got " +
+                                   io::format_csv_number(row[cols[0]]) + " after " +
+                                   io::format_csv_number(out.t.back()) + ")");
+    }
+    out.t.push_back(row[cols[0]]);
+    out.F.emplace_back(row[cols[1]], row[cols[2]], row[cols[3]]);
+    if (!out.F.back().allFinite()) {
+      throw io::CsvError(path, "row " + std::to_string(k + 1) + ": non-finite force");
+    }
+  }
+  if (out.t.empty()) throw io::CsvError(path, "no rows");
+  return out;
+}
+
+Vec3<double> interpolate(const ForceTable& table, double t) {
+  if (t <= table.t.front()) return table.F.front();
+  if (t >= table.t.back()) return table.F.back();
+  const auto it = std::upper_bound(table.t.begin(), table.t.end(), t);
+  const std::size_t k = static_cast<std::size_t>(it - table.t.begin());
+  const double a = (t - table.t[k - 1]) / (table.t[k] - table.t[k - 1]);
+  return (1 - a) * table.F[k - 1] + a * table.F[k];
+}
+
+Vec3<double> three(const std::vector<double>& v, const char* option) {
+  if (v.size() != 3) throw UsageError(std::string(option) + " needs three comma-separated values");
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+Command add_sim_command(CLI::App& pkm) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* sim = pkm.add_subcommand("sim", "Open-loop forward dynamics of a 3-PRS (IDA DAE or RK4 ODE)");
+  sim->add_option("--robot", o->robot, kRobotHelp)->required();
+  sim->add_option("--duration", o->duration_s, "simulated time, s")->required()->check(CLI::PositiveNumber);
+  sim->add_option("--out", o->out, "trajectory CSV, one row per ms (stdout when -)")->required();
+  sim->add_option("--gravity", o->gravity, "gravity magnitude along -Z, m/s² (overrides the robot file)");
+  auto* force = sim->add_option("--force", o->force, "constant slider forces F1,F2,F3 in N (along +Z)")
+                    ->delimiter(',')
+                    ->expected(3);
+  sim->add_option("--force-csv", o->force_csv, "slider forces t,F1,F2,F3 (linear interpolation, held at the ends)")
+      ->excludes(force);
+  sim->add_option("--friction", o->friction, "slider friction from the robot file (load-independent part)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sim->add_option("--payload", o->payload_kg, "payload at the platform centre, kg")->check(CLI::NonNegativeNumber);
+  sim->add_option("--start", o->start, "start pose z,alpha,beta (m, rad)")->delimiter(',')->expected(3);
+  sim->add_option("--start-rates", o->start_rates, "start rates dz,dalpha,dbeta")->delimiter(',')->expected(3);
+  sim->add_option("--method", o->method, "ida (GGL DAE, SUNDIALS IDA) or ode (RK4, minimal coordinates)")
+      ->check(CLI::IsMember({"ida", "ode"}));
+  sim->add_option("--rtol", o->rtol, "IDA relative tolerance")->check(CLI::PositiveNumber);
+  sim->add_option("--substeps", o->substeps, "RK4 steps per 1 ms (ode)")->check(CLI::PositiveNumber);
+  sim->add_option("--plot", o->plot, "picture of z, alpha, beta over time (.png or .svg)");
+  sim->footer(
+      "Forces are sampled at the start of each 1 ms period and held (zero-order hold, as a\n"
+      "1 kHz drive). Output: t,z,alpha,beta,x,y,gamma,h1,h2,h3,dh1,dh2,dh3,constraint_residual,\n"
+      "kinetic_energy,potential_energy,work. Exit 0 ok, 1 the simulation failed (status on\n"
+      "stderr; rows up to the failure written), 2 bad input.");
+  return {sim, [o]() {
+            const io::RobotDescription robot = load_robot_argument(o->robot);
+            if (robot.mechanism != io::Mechanism::kPrs3) {
+              throw UsageError(robot.source_path + ": pkm sim supports prs3 robots only (this one is " +
+                               mechanism_name(robot.mechanism) + ")");
+            }
+            prs3::Parameters<double> p = robot.prs3;
+            if (!std::isnan(o->gravity)) p.gravity_W = Vec3<double>(0, 0, -o->gravity);
+            sim::ForceFunction force_fn;
+            if (!o->force_csv.empty()) {
+              auto table = std::make_shared<ForceTable>(read_force_table(o->force_csv));
+              force_fn = [table](double t) { return interpolate(*table, t); };
+            } else {
+              const Vec3<double> F = o->force.empty() ? Vec3<double>::Zero() : three(o->force, "--force");
+              force_fn = [F](double) { return F; };
+            }
+            sim::OpenLoopOptions opt;
+            opt.duration_s = o->duration_s;
+            opt.start_q = three(o->start, "--start");
+            opt.start_qd = three(o->start_rates, "--start-rates");
+            opt.plant.method = o->method == "ode" ? sim::Method::kOde : sim::Method::kIda;
+            opt.plant.ida.rtol = o->rtol;
+            opt.plant.ode.substeps = o->substeps;
+            opt.plant.friction = o->friction == "on";
+            opt.plant.payload_kg = o->payload_kg;
+            opt.plant.encoder_noise = false;
+            opt.plant.clamp_force = false;  // open loop: the forces as given
+
+            io::CsvTable table;
+            table.source = o->out;
+            table.columns = {"t",   "z",   "alpha", "beta", "x",  "y",  "gamma", "h1", "h2", "h3",
+                             "dh1", "dh2", "dh3",   "constraint_residual", "kinetic_energy",
+                             "potential_energy", "work"};
+            table.rows.reserve(static_cast<std::size_t>(o->duration_s / 1e-3) + 2);
+            const sim::OpenLoopSummary sum =
+                sim::simulate_open_loop(p, opt, force_fn, [&](const sim::MechanismState& s, double work) {
+                  table.rows.push_back({s.t_s, s.q[0], s.q[1], s.q[2], s.x_m, s.y_m, s.gamma_rad, s.h_m[0],
+                                        s.h_m[1], s.h_m[2], s.hd_m_s[0], s.hd_m_s[1], s.hd_m_s[2],
+                                        s.constraint_residual_m, s.kinetic_J, s.potential_J, work});
+                });
+            write_table(table, o->out);
+            std::ostream& info = (o->out == "-" ? std::cerr : std::cout);
+            char line[512];
+            std::snprintf(line, sizeof line,
+                          "pkm sim: %s, method %s, %ld periods of 1 ms (t_end %.6g s), %ld integrator steps\n",
+                          robot.name.c_str(), o->method.c_str(), sum.periods, sum.t_end_s, sum.integrator_steps);
+            info << line;
+            if (opt.plant.method == sim::Method::kIda) {
+              std::snprintf(line, sizeof line,
+                            "  IDA: %ld residual evaluations, %ld Jacobians, %ld error-test failures\n",
+                            sum.ida.residual_evaluations, sum.ida.jacobian_evaluations,
+                            sum.ida.error_test_failures);
+              info << line;
+            }
+            std::snprintf(line, sizeof line, "  max constraint residual %.3e m, max |Phi_s v| %.3e m/s\n",
+                          sum.max_constraint_residual_m, sum.max_velocity_residual_m_s);
+            info << line;
+            if (sum.conservative) {
+              std::snprintf(line, sizeof line,
+                            "  energy T + V - W: drift %.3e J (%.3e of max kinetic energy %.3e J)\n",
+                            sum.max_energy_drift_J, sum.energy_drift_relative, sum.max_kinetic_J);
+            } else {
+              std::snprintf(line, sizeof line, "  energy: not conservative (friction on), drift not checked\n");
+            }
+            info << line;
+            std::snprintf(line, sizeof line, "  wall time %.3f s, real-time factor %.0f\n", sum.wall_time_s,
+                          sum.real_time_factor);
+            info << line;
+            if (!o->plot.empty()) {
+              io::LinePlot plot;
+              plot.title = robot.name + " open loop (" + o->method + ")";
+              plot.x_column = "t";
+              plot.x_label = "t [s]";
+              plot.y_columns = {"z", "alpha", "beta"};
+              plot.y_label = "z [m], alpha, beta [rad]";
+              const io::PlotResult r = io::plot_lines(table, plot, o->plot);
+              if (!r.rendered) std::cerr << "pkm sim: warning: no picture: " << r.message << "\n";
+            }
+            if (sum.status != sim::SimStatus::kOk && sum.status != sim::SimStatus::kSliderEndStop) {
+              std::cerr << "pkm sim: stopped at t = " << sum.t_end_s << " s: " << sim::to_string(sum.status) << "\n";
+              return kExitRowsFailed;
+            }
+            if (sum.status == sim::SimStatus::kSliderEndStop) {
+              std::cerr << "pkm sim: warning: a slider reached its end stop (reported, not modelled)\n";
+            }
+            return kExitOk;
+          }};
+}
+
+}  // namespace pkm::app

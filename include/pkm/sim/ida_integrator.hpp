@@ -1,0 +1,87 @@
+#pragma once
+/// \file ida_integrator.hpp
+/// Forward dynamics of the 3-PRS as a stabilised index-2 (GGL) DAE integrated
+/// by SUNDIALS IDA (docs/forward-dynamics.md):
+///
+///   ṡ = v + Φ_sᵀ μ,   M(s) v̇ = Q(s, v, F) − Φ_sᵀ λ,   Φ(s) = 0,   Φ_s(s) v = 0,
+///
+/// y = (s, v, λ, μ) ∈ ℝ¹⁸, λ and μ algebraic and out of the error test, an
+/// analytic Jacobian (forward-mode ceres::Jet through the residual), dense
+/// LU, consistent start from consistent_state.hpp, slider end stops as roots.
+/// The constructor allocates everything (SUNContext, vectors, matrix, solver);
+/// initialize() and advance() allocate nothing and never throw.
+
+#include <cstdint>
+#include <memory>
+
+#include "pkm/core/types.hpp"
+#include "pkm/prs3/model.hpp"
+#include "pkm/sim/loads.hpp"
+#include "pkm/sim/redundant_dynamics.hpp"
+#include "pkm/sim/state.hpp"
+#include "pkm/sim/status.hpp"
+
+namespace pkm::sim {
+
+struct IdaOptions {
+  double rtol{1e-10};
+  double atol_position_m{1e-12};    ///< z and hᵢ (scaled per component)
+  double atol_angle_rad{1e-12};     ///< α, β
+  double atol_velocity{1e-12};      ///< every velocity component (m/s, rad/s)
+  long max_steps_per_call{500000};  ///< IDASetMaxNumSteps
+  bool slider_end_stop_events{true};  ///< roots hᵢ − slider_min, slider_max − hᵢ (finite limits only)
+  FrictionSwitch friction{};
+};
+
+/// Cumulative IDA counters (IDAGet*).
+struct IdaStats {
+  long steps{0};
+  long residual_evaluations{0};
+  long jacobian_evaluations{0};
+  long nonlinear_iterations{0};
+  long error_test_failures{0};
+  long convergence_failures{0};
+  long root_events{0};  ///< slider end-stop crossings reported
+  int last_flag{0};      ///< return value of the last IDASolve (IDA_SUCCESS = 0, IDA_TSTOP_RETURN = 1, < 0 error)
+};
+
+class IdaIntegrator {
+ public:
+  /// Builds the IDA memory for `model` (copied). Throws std::runtime_error if
+  /// SUNDIALS cannot be set up. Call initialize() before advance().
+  explicit IdaIntegrator(const prs3::Model<double>& model, const IdaOptions& options = {});
+  ~IdaIntegrator();
+  IdaIntegrator(IdaIntegrator&&) noexcept;
+  IdaIntegrator& operator=(IdaIntegrator&&) noexcept;
+  IdaIntegrator(const IdaIntegrator&) = delete;
+  IdaIntegrator& operator=(const IdaIntegrator&) = delete;
+
+  /// Consistent start at q₀, q̇₀ with `loads` held (IDAReInit; no allocation).
+  SimStatus initialize(double t0_s, const Vec3<double>& q0, const Vec3<double>& qd0,
+                       const AppliedLoads<double>& loads);
+  /// Optional time-varying load added to the held one (set at setup).
+  void set_load_function(LoadFunction function);
+  /// Integrates to exactly t_stop_s (IDASetStopTime) with `held` loads.
+  /// kSliderEndStop if a stop was crossed in the step (located as an IDA root,
+  /// once per stop and run) or a slider is beyond a stop at t_stop; the
+  /// integration still reaches t_stop (the stop is reported, not modelled).
+  SimStatus advance(double t_stop_s, const AppliedLoads<double>& held);
+
+  const MechanismState& state() const;
+  Vec3<double> lambda() const;  ///< multipliers of Φ (N, generalised force per metre of Φ)
+  Vec3<double> mu() const;      ///< GGL velocity-projection multipliers (≈ 0)
+  IdaStats stats() const;
+  const IdaOptions& options() const;
+  /// The last message IDA reported (empty when none); IDA never prints.
+  const char* last_error_message() const;
+  /// Time of the last slider end-stop crossing located by IDA's root finder (NaN if none).
+  double last_event_time() const;
+
+ /// Implementation detail (SUNDIALS objects, workspaces); not for users.
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pkm::sim

@@ -1,0 +1,56 @@
+#pragma once
+/// \file ode_integrator.hpp
+/// The second forward-dynamics path: the minimal-coordinate ODE
+///   q̈ = M⁻¹ (J_hᵀ (F − f_fric(ḣ)) + J_Vᵀ w − C q̇ − G)     (Huang 2025 eq. (28)–(29))
+/// with the library's M, C q̇, G (prs3::compute_dynamics_terms), integrated by
+/// classical fixed-step RK4, `substeps` per advance() interval. The loop
+/// closures hold by construction (inverse kinematics in the right-hand side).
+/// Allocation-free after construction; never throws in advance().
+
+#include "pkm/core/types.hpp"
+#include "pkm/prs3/dynamics.hpp"
+#include "pkm/prs3/model.hpp"
+#include "pkm/sim/loads.hpp"
+#include "pkm/sim/redundant_dynamics.hpp"
+#include "pkm/sim/state.hpp"
+#include "pkm/sim/status.hpp"
+
+namespace pkm::sim {
+
+struct OdeOptions {
+  int substeps{1};  ///< RK4 steps per advance() interval (1 per 1 ms control period by default)
+  FrictionSwitch friction{};
+};
+
+class OdeIntegrator {
+ public:
+  /// Throws std::invalid_argument for substeps < 1.
+  explicit OdeIntegrator(const prs3::Model<double>& model, const OdeOptions& options = {});
+
+  SimStatus initialize(double t0_s, const Vec3<double>& q0, const Vec3<double>& qd0,
+                       const AppliedLoads<double>& loads);
+  void set_load_function(LoadFunction function) { load_function_ = std::move(function); }
+  /// RK4 from the current time to t_stop_s with `held` loads (plus the load function).
+  SimStatus advance(double t_stop_s, const AppliedLoads<double>& held);
+
+  const MechanismState& state() const { return state_; }
+  const OdeOptions& options() const { return options_; }
+  long steps() const { return steps_; }
+
+ private:
+  KinematicsStatus acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd, Vec3<double>& qdd);
+  void update_state();
+
+  prs3::Model<double> model_;
+  OdeOptions options_;
+  prs3::DynamicsData<double> data_{};
+  LoadFunction load_function_{};
+  AppliedLoads<double> held_{};
+  Vec3<double> q_{Vec3<double>::Zero()}, qd_{Vec3<double>::Zero()};
+  double t_{0};
+  bool initialized_{false};
+  long steps_{0};
+  MechanismState state_{};
+};
+
+}  // namespace pkm::sim

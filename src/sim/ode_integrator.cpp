@@ -1,0 +1,108 @@
+// Minimal-coordinate RK4 forward dynamics (docs/forward-dynamics.md §7).
+#include "pkm/sim/ode_integrator.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pkm::sim {
+
+OdeIntegrator::OdeIntegrator(const prs3::Model<double>& model, const OdeOptions& options)
+    : model_(model), options_(options) {
+  if (options.substeps < 1) {
+    throw std::invalid_argument("pkm::sim::OdeIntegrator: substeps must be >= 1, got " +
+                                std::to_string(options.substeps));
+  }
+}
+
+KinematicsStatus OdeIntegrator::acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd,
+                                             Vec3<double>& qdd) {
+  AppliedLoads<double> loads = held_;
+  if (load_function_) load_function_(t, loads);
+  Vec3<double> F = loads.slider_force_N;
+  if (options_.friction.slider) {
+    // The same load-independent slider friction as the DAE (redundant_dynamics.hpp).
+    const KinematicsStatus st = prs3::compute_dynamics_terms(model_, q, qd, data_);
+    if (st != KinematicsStatus::kOk) return st;
+    for (int i = 0; i < 3; ++i) {
+      F[i] -= friction_force(model_.parameters().friction.prismatic, data_.rates.hd[i], 0.0);
+    }
+    const Vec3<double> rhs = data_.vel.J_h_q.transpose() * F + prs3::generalized_wrench(data_, loads.wrench) -
+                             data_.C_qd - data_.G;
+    qdd = data_.M.llt().solve(rhs);
+    return KinematicsStatus::kOk;
+  }
+  return prs3::compute_forward_dynamics(model_, q, qd, F, loads.wrench, data_, qdd);
+}
+
+SimStatus OdeIntegrator::initialize(double t0_s, const Vec3<double>& q0, const Vec3<double>& qd0,
+                                    const AppliedLoads<double>& loads) {
+  initialized_ = false;
+  if (!std::isfinite(t0_s) || !q0.allFinite() || !qd0.allFinite()) return SimStatus::kInvalidArgument;
+  held_ = loads;
+  Vec3<double> qdd;
+  if (acceleration(t0_s, q0, qd0, qdd) != KinematicsStatus::kOk) return SimStatus::kInconsistentStart;
+  q_ = q0;
+  qd_ = qd0;
+  t_ = t0_s;
+  initialized_ = true;
+  update_state();
+  return SimStatus::kOk;
+}
+
+SimStatus OdeIntegrator::advance(double t_stop_s, const AppliedLoads<double>& held) {
+  if (!initialized_) return SimStatus::kNotInitialized;
+  if (!(t_stop_s > t_) || !held.slider_force_N.allFinite() || !held.wrench.force_W_N.allFinite() ||
+      !held.wrench.couple_W_Nm.allFinite()) {
+    return SimStatus::kInvalidArgument;
+  }
+  held_ = held;
+  const double t_start = t_;
+  const double h = (t_stop_s - t_start) / options_.substeps;
+  for (int n = 0; n < options_.substeps; ++n) {
+    const double t = t_start + n * h;
+    // Classical RK4 on (q, q̇).
+    Vec3<double> a1, a2, a3, a4;
+    if (acceleration(t, q_, qd_, a1) != KinematicsStatus::kOk) return SimStatus::kKinematicsFailure;
+    const Vec3<double> v1 = qd_;
+    const Vec3<double> v2 = qd_ + 0.5 * h * a1;
+    if (acceleration(t + 0.5 * h, q_ + 0.5 * h * v1, v2, a2) != KinematicsStatus::kOk) {
+      return SimStatus::kKinematicsFailure;
+    }
+    const Vec3<double> v3 = qd_ + 0.5 * h * a2;
+    if (acceleration(t + 0.5 * h, q_ + 0.5 * h * v2, v3, a3) != KinematicsStatus::kOk) {
+      return SimStatus::kKinematicsFailure;
+    }
+    const Vec3<double> v4 = qd_ + h * a3;
+    if (acceleration(t + h, q_ + h * v3, v4, a4) != KinematicsStatus::kOk) return SimStatus::kKinematicsFailure;
+    q_ += (h / 6.0) * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+    qd_ += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    ++steps_;
+    if (!q_.allFinite() || !qd_.allFinite()) return SimStatus::kNonFinite;
+  }
+  t_ = t_stop_s;
+  update_state();
+  return std::isfinite(state_.kinetic_J) ? SimStatus::kOk : SimStatus::kKinematicsFailure;
+}
+
+void OdeIntegrator::update_state() {
+  state_.t_s = t_;
+  state_.q = q_;
+  state_.qd = qd_;
+  if (prs3::compute_dynamics_terms(model_, q_, qd_, data_) != KinematicsStatus::kOk) {
+    state_.kinetic_J = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  state_.x_m = data_.config.x_m;
+  state_.y_m = data_.config.y_m;
+  state_.gamma_rad = data_.config.gamma_rad;
+  state_.h_m = data_.config.h_m;
+  state_.hd_m_s = data_.rates.hd;
+  state_.constraint_residual_m = 0.0;  // minimal coordinates: closures hold by construction
+  state_.velocity_residual_m_s = 0.0;
+  state_.kinetic_J = prs3::kinetic_energy(data_);
+  state_.potential_J = prs3::potential_energy(model_, data_);
+}
+
+}  // namespace pkm::sim

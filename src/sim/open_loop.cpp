@@ -1,0 +1,56 @@
+// Batch open-loop simulation (include/pkm/sim/open_loop.hpp).
+#include "pkm/sim/open_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace pkm::sim {
+
+OpenLoopSummary simulate_open_loop(const prs3::Parameters<double>& parameters, const OpenLoopOptions& options,
+                                   const ForceFunction& force, const SampleCallback& on_sample) {
+  if (!(options.dt_s > 0) || !(options.duration_s > 0)) {
+    throw std::invalid_argument("pkm::sim::simulate_open_loop: duration and dt must be > 0");
+  }
+  if (!force) throw std::invalid_argument("pkm::sim::simulate_open_loop: no force function");
+  Plant plant(parameters, options.plant);
+  OpenLoopSummary sum;
+  sum.conservative = !options.plant.friction;
+  const auto wall_start = std::chrono::steady_clock::now();
+  sum.status = plant.reset(options.start_q, options.start_qd, force(0.0), 0.0);
+  if (sum.status != SimStatus::kOk) return sum;
+  auto record = [&](const MechanismState& s) {
+    sum.max_constraint_residual_m = std::max(sum.max_constraint_residual_m, s.constraint_residual_m);
+    sum.max_velocity_residual_m_s = std::max(sum.max_velocity_residual_m_s, s.velocity_residual_m_s);
+    const double E = s.kinetic_J + s.potential_J - plant.work_J();
+    if (sum.periods == 0) sum.energy_start_J = E;
+    sum.max_energy_drift_J = std::max(sum.max_energy_drift_J, std::abs(E - sum.energy_start_J));
+    sum.max_kinetic_J = std::max(sum.max_kinetic_J, s.kinetic_J);
+    if (on_sample) on_sample(s, plant.work_J());
+  };
+  record(plant.state());
+  const long periods = std::lround(options.duration_s / options.dt_s);
+  SensorReadings readings;
+  for (long n = 0; n < periods; ++n) {
+    const double t = n * options.dt_s;
+    const SimStatus st = plant.step(force(t), options.dt_s, readings);
+    if (!is_usable(st) || st == SimStatus::kConstraintViolation) {
+      sum.status = st;
+      break;
+    }
+    if (st != SimStatus::kOk && sum.status == SimStatus::kOk) sum.status = st;
+    ++sum.periods;
+    record(plant.state());
+  }
+  const auto wall_end = std::chrono::steady_clock::now();
+  sum.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
+  sum.t_end_s = plant.state().t_s;
+  sum.real_time_factor = sum.wall_time_s > 0 ? sum.t_end_s / sum.wall_time_s : 0.0;
+  sum.integrator_steps = plant.integrator_steps();
+  sum.ida = plant.ida_stats();
+  sum.energy_drift_relative = sum.max_kinetic_J > 0 ? sum.max_energy_drift_J / sum.max_kinetic_J : 0.0;
+  return sum;
+}
+
+}  // namespace pkm::sim
