@@ -7,6 +7,10 @@ pkm_add_test(pkm_delta_tests SOURCES
   acceleration_kinematics_test.cpp
   workspace_test.cpp
   jet_instantiation_test.cpp
-  allocation_test.cpp)
+  allocation_test.cpp
+  motion_state_test.cpp
+  dynamics_model2_test.cpp
+  dynamics_model1_test.cpp
+  projected_dynamics_test.cpp)
 find_package(Ceres REQUIRED)
 target_link_libraries(pkm_delta_tests PRIVATE Ceres::ceres)

@@ -69,6 +69,14 @@ struct Parameters {
   }
 };
 
+/// J_m (2π/P)²: the rotor (motor + screw) inertia seen as a mass moving with
+/// each slider (Wang 2016 eq. (21)); it adds inertia, not weight.
+template <class Scalar>
+Scalar reflected_rotor_mass_kg(const Parameters<Scalar>& p) {
+  const Scalar ratio = Scalar(2 * std::numbers::pi) / p.actuator.screw_lead_m;
+  return p.actuator.rotor_inertia_kgm2 * ratio * ratio;
+}
+
 /// Immutable model with per-leg constants: uᵢ radial unit vector and the
 /// offset cᵢ = (R − r) uᵢ of the sphere centres (002 eq. (4)).
 template <class Scalar>
