@@ -11,3 +11,5 @@ target_compile_definitions(pkm PRIVATE
   PKM_INSTALL_ROBOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pkmcore/robots")
 # `pkm sim` (sim.cpp): forward dynamics with IDA or the minimal-coordinate ODE.
 target_link_libraries(pkm PRIVATE pkm_sim)
+# `pkm drive-sim` (drive_sim.cpp): simulated CiA 402 drives over socketcand.
+target_link_libraries(pkm PRIVATE pkm_can)

@@ -49,6 +49,22 @@ pkm_set_warnings(pkm_sim)
 list(APPEND PKM_EXPORT_TARGETS pkm_sim)
 set(PKM_PACKAGE_DEPENDENCIES_sim "SUNDIALS" PARENT_SCOPE)
 
+# pkm::can — the OS transports of the CANopen master (SocketCAN, socketcand
+# over TCP). The CANopen core itself is header-only in include/pkm/can/.
+add_library(pkm_can
+  can/socketcan_transport.cpp
+  can/socketcand.cpp)
+add_library(pkm::can ALIAS pkm_can)
+set_target_properties(pkm_can PROPERTIES EXPORT_NAME can)
+target_link_libraries(pkm_can PUBLIC pkm_core)
+file(GLOB PKM_CAN_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pkm/can/*.hpp)
+target_sources(pkm_can PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/include
+  FILES ${PKM_CAN_HEADERS})
+set_target_properties(pkm_can PROPERTIES VERIFY_INTERFACE_HEADER_SETS ON)
+pkm_set_warnings(pkm_can)
+
+list(APPEND PKM_EXPORT_TARGETS pkm_can)
+
 # Publish once, after every append (set(... PARENT_SCOPE) leaves the local
 # value unchanged, so a second PARENT_SCOPE set would drop earlier targets).
 set(PKM_EXPORT_TARGETS ${PKM_EXPORT_TARGETS} PARENT_SCOPE)

@@ -1,0 +1,73 @@
+#pragma once
+/// \file units.hpp
+/// Drive units ⇄ SI for one ball-screw axis: slider force ⇄ motor torque by
+/// screw lead P and efficiency η (Huang 2025 eq. (56), τ = F P / (2π η), via
+/// pkm::prs3::motor_torque_from_force) ⇄ per-mille of the rated torque
+/// (CiA 402 0x6071 target torque / 0x6077 torque actual, INT16, ‰ of 0x6076);
+/// encoder counts (0x6064, INT32) ⇄ slider position h = counts · P / counts_per_rev
+/// + offset. Built once from the robot file; the conversions are O(1), noexcept.
+
+#include <cmath>
+#include <cstdint>
+
+#include "pkm/prs3/joint_space_dynamics.hpp"
+#include "pkm/prs3/model.hpp"
+
+namespace pkm::can {
+
+class DriveUnits {
+ public:
+  DriveUnits() = default;
+  /// From the actuator block of the robot (screw_lead_m, efficiency,
+  /// rated_torque_Nm, encoder_counts_per_rev). `max_torque_permille` is the
+  /// 0x6072 limit the commands are clamped to; `h_offset_m` is the slider
+  /// position at 0 counts.
+  explicit DriveUnits(const prs3::Model<double>& model, std::uint16_t max_torque_permille = 1000,
+                      double h_offset_m = 0.0)
+      : h_offset_m_(h_offset_m), max_permille_(max_torque_permille) {
+    const auto& a = model.parameters().actuator;
+    // τ/F is constant (Huang 2025 eq. (56)), so one evaluation gives the factor.
+    torque_per_force_m_ = prs3::motor_torque_from_force(model, 1.0);
+    rated_torque_Nm_ = a.rated_torque_Nm;
+    metres_per_count_ = a.screw_lead_m / a.encoder_counts_per_rev;
+  }
+
+  double torque_from_force_Nm(double force_N) const { return force_N * torque_per_force_m_; }
+  double force_from_torque_N(double torque_Nm) const { return torque_Nm / torque_per_force_m_; }
+
+  /// Target torque 0x6071 for a slider force, rounded, clamped to ±0x6072.
+  std::int16_t permille_from_force(double force_N) const {
+    const double pm = 1000.0 * torque_from_force_Nm(force_N) / rated_torque_Nm_;
+    const double lim = max_permille_;
+    if (!(pm == pm)) return 0;  // NaN → no torque
+    const double c = pm > lim ? lim : (pm < -lim ? -lim : pm);
+    return static_cast<std::int16_t>(std::lround(c));
+  }
+  /// Slider force for a torque in ‰ of rated (0x6077 torque actual).
+  double force_from_permille(std::int16_t permille) const {
+    return force_from_torque_N(rated_torque_Nm_ * permille / 1000.0);
+  }
+
+  double position_from_counts_m(std::int32_t counts) const {
+    return h_offset_m_ + counts * metres_per_count_;
+  }
+  std::int32_t counts_from_position(double h_m) const {
+    return static_cast<std::int32_t>(std::llround((h_m - h_offset_m_) / metres_per_count_));
+  }
+  /// 0x606C velocity actual (counts/s) → slider velocity, m/s.
+  double velocity_from_counts(std::int32_t counts_per_s) const { return counts_per_s * metres_per_count_; }
+
+  double torque_per_force_m() const { return torque_per_force_m_; }
+  double rated_torque_Nm() const { return rated_torque_Nm_; }
+  double metres_per_count() const { return metres_per_count_; }
+  std::uint16_t max_torque_permille() const { return max_permille_; }
+
+ private:
+  double torque_per_force_m_{0.005 / (2 * 3.141592653589793)};
+  double rated_torque_Nm_{1};
+  double metres_per_count_{0.005 / 131072};
+  double h_offset_m_{0};
+  std::uint16_t max_permille_{1000};
+};
+
+}  // namespace pkm::can
