@@ -9,14 +9,16 @@
 # missing ones, through sudo when not root. Does nothing when all are present.
 
 # Build and test dependencies (gnuplot-nox draws the plots of `pkm ... --plot`;
-# libcsv-dev is what pkm::io reads CSV tables with, src/io/csv.cpp).
+# libcsv-dev is what pkm::io reads CSV tables with, src/io/csv.cpp; libtinyxml-dev
+# is urdfdom's XML parser, which src/io/urdf.cpp uses for <loop_joint>).
 PKM_APT_PACKAGES=(
   libeigen3-dev libceres-dev libsundials-dev liburdfdom-dev libgtest-dev
   libbenchmark-dev libyaml-cpp-dev libcli11-dev cmake ninja-build g++ gnuplot-nox
-  libcsv-dev
+  libcsv-dev libtinyxml-dev
 )
-# Packages for the CAN interop test (planned): none yet.
-PKM_APT_PACKAGES_CAN=()
+# The CANopen interop test (ctest -L interop) runs python canopen from a venv
+# that test/interop/setup.sh makes with pip (PyPI).
+PKM_APT_PACKAGES_CAN=(python3 python3-venv)
 
 # Prints the packages of "$@" that are not installed, one per line.
 pkm_missing_packages() {

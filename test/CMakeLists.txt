@@ -20,13 +20,16 @@ function(pkm_add_test name)
   target_link_libraries(${name} PRIVATE pkm_test_support GTest::gtest_main ${ARG_LIBS})
   pkm_set_warnings(${name})
   set(labels unit ${ARG_LABELS})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # A list-valued property must reach the generated ctest script as one
+  # argument: escape its separators.
+  string(REPLACE ";" "\\;" labels "${labels}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
 
 if(PKM_BUILD_TESTS)
   add_subdirectory(prs3)
   add_subdirectory(control)
-  foreach(area delta io apps sim can)
+  foreach(area delta io apps sim can rt timing ident)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
       if(area STREQUAL "delta" OR TARGET pkm_io)
         add_subdirectory(${area})

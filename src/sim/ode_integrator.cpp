@@ -47,7 +47,7 @@ SimStatus OdeIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
   qd_ = qd0;
   t_ = t0_s;
   initialized_ = true;
-  update_state();
+  if (!update_state()) return SimStatus::kInconsistentStart;
   return SimStatus::kOk;
 }
 
@@ -82,27 +82,38 @@ SimStatus OdeIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     if (!q_.allFinite() || !qd_.allFinite()) return SimStatus::kNonFinite;
   }
   t_ = t_stop_s;
-  update_state();
-  return std::isfinite(state_.kinetic_J) ? SimStatus::kOk : SimStatus::kKinematicsFailure;
+  return update_state() ? SimStatus::kOk : SimStatus::kKinematicsFailure;
 }
 
-void OdeIntegrator::update_state() {
+bool OdeIntegrator::update_state() {
   state_.t_s = t_;
   state_.q = q_;
   state_.qd = qd_;
-  if (prs3::compute_dynamics_terms(model_, q_, qd_, data_) != KinematicsStatus::kOk) {
-    state_.kinetic_J = std::numeric_limits<double>::quiet_NaN();
-    return;
-  }
-  state_.x_m = data_.config.x_m;
-  state_.y_m = data_.config.y_m;
-  state_.gamma_rad = data_.config.gamma_rad;
-  state_.h_m = data_.config.h_m;
-  state_.hd_m_s = data_.rates.hd;
   state_.constraint_residual_m = 0.0;  // minimal coordinates: closures hold by construction
   state_.velocity_residual_m_s = 0.0;
-  state_.kinetic_J = prs3::kinetic_energy(data_);
-  state_.potential_J = prs3::potential_energy(model_, data_);
+  const prs3::Configuration<double>* config = nullptr;
+  Vec3<double> hd;
+  if (options_.report_energy) {
+    if (prs3::compute_dynamics_terms(model_, q_, qd_, data_) != KinematicsStatus::kOk) return false;
+    state_.kinetic_J = prs3::kinetic_energy(data_);
+    state_.potential_J = prs3::potential_energy(model_, data_);
+    config = &data_.config;
+    hd = data_.rates.hd;
+  } else {
+    // Positions and slider rates only: IK and ∂h/∂q, no dynamics terms.
+    if (prs3::compute_inverse_kinematics(model_, q_, data_.config) != KinematicsStatus::kOk) return false;
+    if (prs3::compute_slider_jacobian(model_, data_.config, data_.vel.J_h_q) != KinematicsStatus::kOk) return false;
+    state_.kinetic_J = std::numeric_limits<double>::quiet_NaN();
+    state_.potential_J = std::numeric_limits<double>::quiet_NaN();
+    config = &data_.config;
+    hd = data_.vel.J_h_q * qd_;
+  }
+  state_.x_m = config->x_m;
+  state_.y_m = config->y_m;
+  state_.gamma_rad = config->gamma_rad;
+  state_.h_m = config->h_m;
+  state_.hd_m_s = hd;
+  return true;
 }
 
 }  // namespace pkm::sim

@@ -20,6 +20,9 @@ namespace pkm::sim {
 struct OdeOptions {
   int substeps{1};  ///< RK4 steps per advance() interval (1 per 1 ms control period by default)
   FrictionSwitch friction{};
+  /// Fill State::kinetic_J / potential_J after every advance (one more dynamics
+  /// evaluation); a plant in a control loop can switch it off (they stay NaN).
+  bool report_energy{true};
 };
 
 class OdeIntegrator {
@@ -39,7 +42,7 @@ class OdeIntegrator {
 
  private:
   KinematicsStatus acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd, Vec3<double>& qdd);
-  void update_state();
+  bool update_state();  ///< false when the kinematics fail at the new state
 
   prs3::Model<double> model_;
   OdeOptions options_;

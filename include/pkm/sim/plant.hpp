@@ -56,7 +56,7 @@ struct ImuOptions {
 struct PlantOptions {
   Method method{Method::kIda};
   IdaOptions ida{};
-  OdeOptions ode{};
+  OdeOptions ode{.report_energy = false};  ///< a control loop needs no energy bookkeeping
   InertialScaling mismatch{};  ///< applied to the plant's own parameters
   double payload_kg{0};        ///< point mass added at the platform centre P (on top of the robot's payload)
   bool friction{false};        ///< slider friction of parameters.friction.prismatic (load-independent part)
