@@ -13,3 +13,5 @@ target_compile_definitions(pkm PRIVATE
 target_link_libraries(pkm PRIVATE pkm_sim)
 # `pkm drive-sim` (drive_sim.cpp): simulated CiA 402 drives over socketcand.
 target_link_libraries(pkm PRIVATE pkm_can)
+# `pkm run` (run.cpp): the control loop and the simulated plant.
+target_link_libraries(pkm PRIVATE pkm_rt pkm_sim)

@@ -14,7 +14,8 @@ add_library(pkm_io
   io/csv.cpp
   io/plot.cpp
   io/kinematics_table.cpp
-  io/dynamics_table.cpp)
+  io/dynamics_table.cpp
+  io/run_config.cpp)
 add_library(pkm::io ALIAS pkm_io)
 set_target_properties(pkm_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(pkm_io PUBLIC pkm_core PRIVATE yaml-cpp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY} csv)
@@ -48,6 +49,28 @@ pkm_set_warnings(pkm_sim)
 
 list(APPEND PKM_EXPORT_TARGETS pkm_sim)
 set(PKM_PACKAGE_DEPENDENCIES_sim "SUNDIALS" PARENT_SCOPE)
+
+# pkm::rt — the real-time control loop (pure cycle core, timing logic,
+# telemetry ring), its Linux runner and the simulated-run session.
+find_package(Threads REQUIRED)
+add_library(pkm_rt
+  rt/control_loop.cpp
+  rt/prs3_loop.cpp
+  rt/delta_loop.cpp
+  rt/linux_runner.cpp
+  rt/session.cpp
+  rt/telemetry_csv.cpp)
+add_library(pkm::rt ALIAS pkm_rt)
+set_target_properties(pkm_rt PROPERTIES EXPORT_NAME rt)
+# sim_plant_adapter.hpp is header-only: link pkm::sim yourself when you use it.
+target_link_libraries(pkm_rt PUBLIC pkm_core Threads::Threads)
+file(GLOB PKM_RT_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pkm/rt/*.hpp)
+target_sources(pkm_rt PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/include
+  FILES ${PKM_RT_HEADERS})
+pkm_set_warnings(pkm_rt)
+
+list(APPEND PKM_EXPORT_TARGETS pkm_rt)
+set(PKM_PACKAGE_DEPENDENCIES_rt "Threads" PARENT_SCOPE)
 
 # pkm::can — the OS transports of the CANopen master (SocketCAN, socketcand
 # over TCP). The CANopen core itself is header-only in include/pkm/can/.

@@ -40,6 +40,7 @@ Command add_traj_command(CLI::App& pkm);
 Command add_ici_command(CLI::App& pkm);
 Command add_sim_command(CLI::App& pkm);
 Command add_drive_sim_command(CLI::App& pkm);
+Command add_run_command(CLI::App& pkm);
 
 /// Text for --robot's help.
 inline constexpr const char* kRobotHelp =

@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
       pkm::app::add_id_command(pkm),        pkm::app::add_traj_command(pkm),
       pkm::app::add_ici_command(pkm),
       pkm::app::add_sim_command(pkm),
-      pkm::app::add_drive_sim_command(pkm)};
+      pkm::app::add_drive_sim_command(pkm),
+      pkm::app::add_run_command(pkm)};
 
   try {
     pkm.parse(argc, argv);

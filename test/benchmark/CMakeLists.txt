@@ -12,3 +12,7 @@ if(TARGET pkm_sim)
   target_link_libraries(pkm_benchmarks PRIVATE pkm_sim)
   target_compile_definitions(pkm_benchmarks PRIVATE PKM_BENCH_HAVE_SIM=1)
 endif()
+# rt_benchmarks.cpp: the control loop (pkm::rt) and, with pkm::sim, full lock-step cycles.
+if(TARGET pkm_rt)
+  target_link_libraries(pkm_benchmarks PRIVATE pkm_rt)
+endif()

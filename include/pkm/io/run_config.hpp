@@ -1,0 +1,72 @@
+#pragma once
+/// \file run_config.hpp
+/// Run files (config/runs/*.yaml, format in docs/control.md): which robot
+/// (plant and controller model, with inertial mismatch factors), the
+/// controller and its gains, the trajectory, duration, rate, the plant
+/// (method ida|ode, encoder noise, disturbance), limits and timing. Setup
+/// only: allocates and throws RunConfigError ("<file>:<line>: key '<key>': <reason>").
+
+#include <stdexcept>
+#include <string>
+
+#include "pkm/core/types.hpp"
+#include "pkm/io/robot_file.hpp"
+#include "pkm/rt/control_loop.hpp"
+#include "pkm/rt/cycle_scheduler.hpp"
+#include "pkm/rt/linux_runner.hpp"
+
+namespace pkm::io {
+
+class RunConfigError : public std::runtime_error {
+ public:
+  RunConfigError(std::string file, std::string key, std::string reason, int line = 0);
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+/// Multipliers on the plant's inertial parameters relative to the robot file
+/// (the controller's model always uses the robot file as is).
+struct InertiaMismatch {
+  double platform_mass{1}, platform_inertia{1}, rod_mass{1}, rod_inertia{1}, slider_mass{1}, rotor_inertia{1};
+};
+
+enum class PlantMethod { kIda, kOde };
+enum class Disturbance { kNone, kMinh2020 };
+
+struct PlantSection {
+  PlantMethod method{PlantMethod::kIda};
+  double encoder_noise_counts{0};  ///< standard deviation, counts
+  bool friction{false};
+  InertiaMismatch mismatch{};
+  Disturbance disturbance{Disturbance::kNone};
+  double disturbance_scale{1};
+  int substeps{1};                 ///< delta plant: RK4 steps per period
+  std::uint64_t seed{1};
+};
+
+struct RunConfig {
+  std::string source_path;
+  std::string name;                ///< file stem
+  RobotDescription robot;
+  double duration_s{1};
+  double rate_hz{1000};
+  Vec3<double> initial_pose{Vec3<double>::Zero()};  ///< (z, α, β) or (x, y, z)
+  std::string trajectory_type;     ///< as written
+  rt::LoopConfig loop{};
+  bool delta_model2{false};        ///< linear delta: controller on Model 2 (default Model 1)
+  PlantSection plant{};
+  rt::ScheduleConfig schedule{};
+  rt::RealtimeOptions realtime{};
+};
+
+/// Reads a run file; the robot is resolved relative to the run file, then as
+/// a name in `robot_dirs` (e.g. config/robots). Throws RunConfigError / RobotFileError.
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& robot_dirs = {});
+
+/// Parses run YAML text; `file_label` names it in errors, `base_dir` resolves the robot.
+RunConfig load_run_config_from_string(const std::string& yaml_text, const std::string& file_label,
+                                      const std::string& base_dir, const std::vector<std::string>& robot_dirs = {});
+
+}  // namespace pkm::io

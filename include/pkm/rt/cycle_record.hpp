@@ -1,0 +1,51 @@
+#pragma once
+/// \file cycle_record.hpp
+/// What one control cycle leaves behind: a fixed-size POD record the loop
+/// fills, the runner completes with timing, and the telemetry ring carries to
+/// the CSV writer. "Task" coordinates are (z, α, β) for the 3-PRS and
+/// (x, y, z) for the linear delta (docs/control.md §Telemetry lists the
+/// columns).
+
+#include <cstdint>
+#include <string_view>
+
+#include "pkm/core/types.hpp"
+
+namespace pkm::rt {
+
+/// Why the loop is in safe stop (bit flags; 0 = running).
+enum StopReason : std::uint16_t {
+  kStopNone = 0,
+  kStopNonFiniteInput = 1 << 0,   ///< a sensor value was NaN/inf
+  kStopNonFiniteOutput = 1 << 1,  ///< the controller produced NaN/inf
+  kStopEstimator = 1 << 2,        ///< forward kinematics failed on the measured heights
+  kStopWatchdog = 1 << 3,         ///< the loop stalled longer than the watchdog timeout
+  kStopOverrun = 1 << 4,          ///< overrun policy kStop
+  kStopPlant = 1 << 5,            ///< the (simulated) plant reported a fault
+  kStopRequested = 1 << 6,        ///< an operator / API stop
+};
+
+/// Human-readable list of the bits in `reasons` ("watchdog, plant fault").
+std::string_view stop_reason_name(std::uint16_t single_bit);
+
+struct CycleRecord {
+  std::uint64_t cycle{0};
+  double t_s{0};                          ///< grid time of the cycle, s from the start
+  Vec3<double> q_ref{Vec3<double>::Zero()};   ///< reference, task coordinates
+  Vec3<double> q{Vec3<double>::Zero()};       ///< estimate, task coordinates
+  Vec3<double> q_true{Vec3<double>::Zero()};  ///< plant truth (simulation only; NaN otherwise)
+  Vec3<double> h_m{Vec3<double>::Zero()};     ///< measured slider heights
+  Vec3<double> h_ref_m{Vec3<double>::Zero()};
+  Vec3<double> force_N{Vec3<double>::Zero()};     ///< slider force command after limits
+  Vec3<double> torque_Nm{Vec3<double>::Zero()};   ///< motor torque F P / (2π η) (Huang 2025 eq. (56))
+  Vec3<double> error{Vec3<double>::Zero()};       ///< q − q_ref
+  Vec3<double> surface{Vec3<double>::Zero()};     ///< sliding variable s (0 for other laws)
+  double wake_latency_us{0};
+  double compute_us{0};
+  std::uint32_t skipped_before{0};  ///< grid slots skipped just before this cycle
+  std::uint16_t stop_reason{kStopNone};
+  std::uint8_t limit_flags{0};      ///< control::LimitFlags
+  std::uint8_t late{0};             ///< this cycle ended after the next slot
+};
+
+}  // namespace pkm::rt

@@ -1,0 +1,389 @@
+/// \file run_config.cpp
+/// The run-file loader (docs/control.md §Run files): schema walk with
+/// unknown-key detection; every error names file, line and key.
+
+#include "pkm/io/run_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace pkm::io {
+
+namespace {
+
+std::string compose(const std::string& file, const std::string& key, const std::string& reason, int line) {
+  std::string m = file;
+  if (line > 0) m += ":" + std::to_string(line);
+  m += ": ";
+  if (!key.empty()) m += "key '" + key + "': ";
+  return m + reason;
+}
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+int line_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.is_null() ? 0 : m.line + 1;
+}
+
+class Reader {
+ public:
+  Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& reason, const YAML::Node& at) const {
+    throw RunConfigError(file_, key, reason, line_of(at));
+  }
+
+  void check_keys(const YAML::Node& map, const std::string& prefix, const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(prefix, "must be a mapping", map);
+    for (const auto& kv : map) {
+      const auto k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(prefix.empty() ? k : prefix + "." + k, "unknown key (allowed: " + list + ")", kv.first);
+      }
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    try {
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number", n);
+    }
+  }
+  double number(const YAML::Node& map, const std::string& name, const std::string& prefix, double fallback) const {
+    const YAML::Node n = map[name];
+    return n ? number(n, prefix + name) : fallback;
+  }
+  bool boolean(const YAML::Node& map, const std::string& name, const std::string& prefix, bool fallback) const {
+    const YAML::Node n = map[name];
+    if (!n) return fallback;
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(prefix + name, "must be true or false", n);
+    }
+  }
+  std::string text(const YAML::Node& map, const std::string& name, const std::string& prefix,
+                   const std::string& fallback) const {
+    const YAML::Node n = map[name];
+    if (!n) return fallback;
+    if (!n.IsScalar()) fail(prefix + name, "must be a string", n);
+    return n.as<std::string>();
+  }
+  /// A scalar (same on all three axes) or a list of three numbers.
+  Vec3<double> vec3(const YAML::Node& map, const std::string& name, const std::string& prefix,
+                    const Vec3<double>& fallback, double scale = 1) const {
+    const YAML::Node n = map[name];
+    if (!n) return fallback;
+    if (n.IsScalar()) return Vec3<double>::Constant(number(n, prefix + name) * scale);
+    if (!n.IsSequence() || n.size() != 3) fail(prefix + name, "must be a number or a list of 3 numbers", n);
+    Vec3<double> v;
+    for (int i = 0; i < 3; ++i) v[i] = number(n[i], prefix + name + "[" + std::to_string(i) + "]") * scale;
+    return v;
+  }
+  double positive(const YAML::Node& map, const std::string& name, const std::string& prefix, double fallback) const {
+    const double v = number(map, name, prefix, fallback);
+    if (!(v > 0) || !std::isfinite(v)) fail(prefix + name, "must be a finite number > 0 (got " + std::to_string(v) + ")", map[name] ? map[name] : map);
+    return v;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// Angles: `alpha` in rad or `alpha_deg` in degrees.
+double angle(const Reader& rd, const YAML::Node& map, const std::string& name, const std::string& prefix,
+             double fallback) {
+  if (map[name] && map[name + "_deg"]) rd.fail(prefix + name, "give " + name + " or " + name + "_deg, not both", map[name]);
+  if (map[name + "_deg"]) return rd.number(map[name + "_deg"], prefix + name + "_deg") * kDeg;
+  return rd.number(map, name, prefix, fallback);
+}
+
+std::string resolve_robot(const std::string& value, const std::string& base_dir,
+                          const std::vector<std::string>& dirs) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates{fs::path(base_dir) / value, fs::path(value)};
+  for (const auto& d : dirs) {
+    candidates.push_back(fs::path(d) / value);
+    candidates.push_back(fs::path(d) / (value + ".yaml"));
+  }
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c)) return c.string();
+  }
+  return value;
+}
+
+control::Trajectory read_trajectory(const Reader& rd, const YAML::Node& t, bool is_delta, std::string& type) {
+  const std::string p = "trajectory.";
+  type = rd.text(t, "type", p, "");
+  control::Trajectory out;
+  std::set<std::string> common{"type", "offset"};
+  auto keys = [&](std::set<std::string> extra) {
+    extra.insert(common.begin(), common.end());
+    rd.check_keys(t, "trajectory", extra);
+  };
+  if (type == "hold") {
+    keys({"pose"});
+    out.kind = control::HoldPose{rd.vec3(t, "pose", p, Vec3<double>::Zero())};
+  } else if (type == "huang2025_smc") {
+    keys({"z_gain"});
+    control::Huang2025SlidingMode k;
+    k.z_gain_m_s2 = rd.number(t, "z_gain", p, k.z_gain_m_s2);
+    out.kind = k;
+  } else if (type == "huang2025_exp54") {
+    keys({});
+    out.kind = control::Huang2025Experiment54{};
+  } else if (type == "huang2025_exp55") {
+    keys({});
+    out.kind = control::Huang2025Experiment55{};
+  } else if (type == "chen2021_cone") {
+    keys({"amplitude", "amplitude_deg", "omega", "z"});
+    control::Chen2021Cone k;
+    k.amplitude_rad = angle(rd, t, "amplitude", p, k.amplitude_rad);
+    k.omega_rad_s = rd.number(t, "omega", p, k.omega_rad_s);
+    k.z_m = rd.number(t, "z", p, k.z_m);
+    out.kind = k;
+  } else if (type == "minh2020_circle") {
+    keys({"radius", "frequency", "z"});
+    control::Minh2020Circle k;
+    k.radius_m = rd.number(t, "radius", p, k.radius_m);
+    k.frequency_hz = rd.positive(t, "frequency", p, k.frequency_hz);
+    k.z_m = rd.number(t, "z", p, k.z_m);
+    out.kind = k;
+  } else if (type == "quintic") {
+    keys({"start", "goal", "t0", "duration"});
+    control::QuinticMove k;
+    k.start = rd.vec3(t, "start", p, k.start);
+    k.goal = rd.vec3(t, "goal", p, k.goal);
+    k.t0_s = rd.number(t, "t0", p, 0);
+    k.duration_s = rd.positive(t, "duration", p, 1);
+    out.kind = k;
+  } else if (type.empty()) {
+    rd.fail("trajectory.type", "missing", t);
+  } else {
+    rd.fail("trajectory.type", "unknown trajectory '" + type +
+                                   "' (hold, huang2025_smc, huang2025_exp54, huang2025_exp55, chen2021_cone, "
+                                   "minh2020_circle, quintic)",
+            t["type"]);
+  }
+  (void)is_delta;
+  out.offset = rd.vec3(t, "offset", p, Vec3<double>::Zero());
+  return out;
+}
+
+void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool is_delta) {
+  const std::string p = "controller.";
+  rt::LoopConfig& L = cfg.loop;
+  const std::string type = rd.text(c, "type", p, "");
+  const std::set<std::string> common{"type", "gravity_feedforward", "friction_feedforward", "estimator_bandwidth",
+                                     "watchdog_timeout", "model"};
+  auto keys = [&](std::set<std::string> extra) {
+    extra.insert(common.begin(), common.end());
+    rd.check_keys(c, "controller", extra);
+  };
+  if (type == "joint_pid") {
+    keys({"kp", "ki", "kd", "derivative_filter", "output_limit", "integral_limit"});
+    L.controller = rt::ControllerKind::kJointPid;
+    const Vec3<double> kp = rd.vec3(c, "kp", p, Vec3<double>::Zero());
+    const Vec3<double> ki = rd.vec3(c, "ki", p, Vec3<double>::Zero());
+    const Vec3<double> kd = rd.vec3(c, "kd", p, Vec3<double>::Zero());
+    const Vec3<double> tf = rd.vec3(c, "derivative_filter", p, Vec3<double>::Constant(0.002));
+    const Vec3<double> ol = rd.vec3(c, "output_limit", p, Vec3<double>::Constant(INFINITY));
+    const Vec3<double> il = rd.vec3(c, "integral_limit", p, Vec3<double>::Constant(INFINITY));
+    for (int i = 0; i < 3; ++i) L.pid[i] = {kp[i], ki[i], kd[i], tf[i], ol[i], il[i]};
+  } else if (type == "computed_torque") {
+    keys({"kp", "ki", "kd", "integral_limit"});
+    L.controller = rt::ControllerKind::kComputedTorque;
+    L.computed_torque.kp = rd.vec3(c, "kp", p, L.computed_torque.kp);
+    L.computed_torque.kd = rd.vec3(c, "kd", p, L.computed_torque.kd);
+    L.computed_torque.ki = rd.vec3(c, "ki", p, L.computed_torque.ki);
+    L.computed_torque.integral_limit_m_s = rd.number(c, "integral_limit", p, INFINITY);
+  } else if (type == "sliding_mode") {
+    keys({"c", "epsilon", "kappa", "c_integral", "boundary_layer"});
+    L.controller = rt::ControllerKind::kSlidingMode;
+    auto& g = L.sliding_mode;
+    g.c = rd.vec3(c, "c", p, g.c);
+    g.epsilon = rd.vec3(c, "epsilon", p, g.epsilon);
+    g.kappa = rd.vec3(c, "kappa", p, g.kappa);
+    g.c_integral = rd.vec3(c, "c_integral", p, g.c_integral);
+    g.boundary_layer = rd.vec3(c, "boundary_layer", p, g.boundary_layer);
+  } else if (type == "decoupling") {
+    keys({"virtual_input", "virtual_input_deg"});
+    L.controller = rt::ControllerKind::kDecoupling;
+    if (c["virtual_input_deg"]) {
+      // z̈ in m/s², α̈ and β̈ in deg/s².
+      const Vec3<double> v = rd.vec3(c, "virtual_input_deg", p, Vec3<double>::Zero());
+      L.virtual_input << v[0], v[1] * kDeg, v[2] * kDeg;
+    } else {
+      L.virtual_input = rd.vec3(c, "virtual_input", p, Vec3<double>::Zero());
+    }
+  } else if (type.empty()) {
+    rd.fail("controller.type", "missing", c);
+  } else {
+    rd.fail("controller.type", "unknown controller '" + type + "' (joint_pid, computed_torque, sliding_mode, decoupling)",
+            c["type"]);
+  }
+  if (is_delta && (type == "sliding_mode" || type == "decoupling")) {
+    rd.fail("controller.type", "'" + type + "' is implemented for the 3-PRS only", c["type"]);
+  }
+  L.gravity_feedforward = rd.boolean(c, "gravity_feedforward", p, false);
+  L.friction_feedforward = rd.boolean(c, "friction_feedforward", p, false);
+  L.estimator.bandwidth_rad_s = rd.positive(c, "estimator_bandwidth", p, L.estimator.bandwidth_rad_s);
+  L.stall_timeout_ns = static_cast<rt::Nanoseconds>(rd.positive(c, "watchdog_timeout", p, 0.01) * 1e9);
+  const std::string model = rd.text(c, "model", p, "model1");
+  if (model != "model1" && model != "model2") rd.fail("controller.model", "must be model1 or model2", c["model"]);
+  cfg.delta_model2 = model == "model2";
+}
+
+}  // namespace
+
+RunConfigError::RunConfigError(std::string file, std::string key, std::string reason, int line)
+    : std::runtime_error(compose(file, key, reason, line)), key_(std::move(key)) {}
+
+RunConfig load_run_config_from_string(const std::string& yaml_text, const std::string& file_label,
+                                      const std::string& base_dir, const std::vector<std::string>& robot_dirs) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw RunConfigError(file_label, "", "YAML syntax error: " + e.msg, e.mark.is_null() ? 0 : e.mark.line + 1);
+  }
+  const Reader rd(file_label);
+  if (!root || !root.IsMap()) throw RunConfigError(file_label, "", "a run file must be a YAML mapping");
+  rd.check_keys(root, "", {"robot", "duration", "rate", "initial_pose", "trajectory", "controller", "plant",
+                           "limits", "timing", "description"});
+  RunConfig cfg;
+  cfg.source_path = file_label;
+  cfg.name = std::filesystem::path(file_label).stem().string();
+  if (!root["robot"]) rd.fail("robot", "missing (a robot file path or a name in config/robots)", root);
+  const std::string robot = rd.text(root, "robot", "", "");
+  cfg.robot = load_robot(resolve_robot(robot, base_dir, robot_dirs));
+  const bool is_delta = cfg.robot.mechanism == Mechanism::kLinearDelta3;
+
+  cfg.duration_s = rd.positive(root, "duration", "", 1.0);
+  cfg.rate_hz = rd.positive(root, "rate", "", 1000.0);
+  cfg.loop.period_ns = rt::period_from_rate(cfg.rate_hz);
+  cfg.schedule.period_ns = cfg.loop.period_ns;
+
+  if (const YAML::Node ip = root["initial_pose"]) {
+    if (is_delta) {
+      rd.check_keys(ip, "initial_pose", {"x", "y", "z"});
+      cfg.initial_pose << rd.number(ip, "x", "initial_pose.", 0), rd.number(ip, "y", "initial_pose.", 0),
+          rd.number(ip, "z", "initial_pose.", 0);
+    } else {
+      rd.check_keys(ip, "initial_pose", {"z", "alpha", "alpha_deg", "beta", "beta_deg"});
+      cfg.initial_pose << rd.number(ip, "z", "initial_pose.", 0), angle(rd, ip, "alpha", "initial_pose.", 0),
+          angle(rd, ip, "beta", "initial_pose.", 0);
+    }
+  }
+  if (!root["trajectory"]) rd.fail("trajectory", "missing", root);
+  cfg.loop.trajectory = read_trajectory(rd, root["trajectory"], is_delta, cfg.trajectory_type);
+  if (!root["controller"]) rd.fail("controller", "missing", root);
+  read_controller(rd, root["controller"], cfg, is_delta);
+
+  // Limits: default to the robot file's.
+  const double robot_force = is_delta ? cfg.robot.delta.limits.force_max_N : cfg.robot.prs3.limits.force_max_N;
+  cfg.loop.limits.force_max_N = robot_force;
+  cfg.loop.limits.slider_min_m = is_delta ? cfg.robot.delta.limits.slider_min_m : cfg.robot.prs3.limits.slider_min_m;
+  cfg.loop.limits.slider_max_m = is_delta ? cfg.robot.delta.limits.slider_max_m : cfg.robot.prs3.limits.slider_max_m;
+  if (const YAML::Node l = root["limits"]) {
+    rd.check_keys(l, "limits", {"force_max", "slew_rate", "slider_min", "slider_max"});
+    cfg.loop.limits.force_max_N = rd.number(l, "force_max", "limits.", robot_force);
+    if (!(cfg.loop.limits.force_max_N > 0)) rd.fail("limits.force_max", "must be > 0 (N)", l["force_max"]);
+    cfg.loop.limits.slew_rate_max_N_per_s = rd.number(l, "slew_rate", "limits.", INFINITY);
+    if (!(cfg.loop.limits.slew_rate_max_N_per_s > 0)) rd.fail("limits.slew_rate", "must be > 0 (N/s)", l["slew_rate"]);
+    cfg.loop.limits.slider_min_m = rd.number(l, "slider_min", "limits.", cfg.loop.limits.slider_min_m);
+    cfg.loop.limits.slider_max_m = rd.number(l, "slider_max", "limits.", cfg.loop.limits.slider_max_m);
+    if (!(cfg.loop.limits.slider_min_m < cfg.loop.limits.slider_max_m)) {
+      rd.fail("limits.slider_min", "must be < limits.slider_max", l);
+    }
+  }
+
+  if (const YAML::Node pl = root["plant"]) {
+    const std::string p = "plant.";
+    rd.check_keys(pl, "plant", {"method", "encoder_noise", "friction", "mismatch", "disturbance", "substeps", "seed"});
+    const std::string method = rd.text(pl, "method", p, "ida");
+    if (method == "ida") {
+      cfg.plant.method = PlantMethod::kIda;
+    } else if (method == "ode") {
+      cfg.plant.method = PlantMethod::kOde;
+    } else {
+      rd.fail("plant.method", "must be ida or ode (got '" + method + "')", pl["method"]);
+    }
+    cfg.plant.encoder_noise_counts = rd.number(pl, "encoder_noise", p, 0);
+    if (cfg.plant.encoder_noise_counts < 0) rd.fail("plant.encoder_noise", "must be >= 0", pl["encoder_noise"]);
+    cfg.plant.friction = rd.boolean(pl, "friction", p, false);
+    cfg.plant.substeps = static_cast<int>(rd.positive(pl, "substeps", p, 1));
+    cfg.plant.seed = static_cast<std::uint64_t>(rd.number(pl, "seed", p, 1));
+    if (const YAML::Node m = pl["mismatch"]) {
+      const std::string mp = "plant.mismatch.";
+      rd.check_keys(m, "plant.mismatch", {"inertia", "platform_mass", "platform_inertia", "rod_mass", "rod_inertia",
+                                          "slider_mass", "rotor_inertia"});
+      const double all = rd.positive(m, "inertia", mp, 1.0);
+      auto& mm = cfg.plant.mismatch;
+      mm.platform_mass = rd.positive(m, "platform_mass", mp, all);
+      mm.platform_inertia = rd.positive(m, "platform_inertia", mp, all);
+      mm.rod_mass = rd.positive(m, "rod_mass", mp, all);
+      mm.rod_inertia = rd.positive(m, "rod_inertia", mp, all);
+      mm.slider_mass = rd.positive(m, "slider_mass", mp, all);
+      mm.rotor_inertia = rd.positive(m, "rotor_inertia", mp, all);
+    }
+    if (const YAML::Node d = pl["disturbance"]) {
+      rd.check_keys(d, "plant.disturbance", {"type", "scale"});
+      const std::string type = rd.text(d, "type", "plant.disturbance.", "none");
+      if (type == "none") {
+        cfg.plant.disturbance = Disturbance::kNone;
+      } else if (type == "minh2020") {
+        if (!is_delta) rd.fail("plant.disturbance.type", "minh2020 is defined for the linear delta only", d["type"]);
+        cfg.plant.disturbance = Disturbance::kMinh2020;
+      } else {
+        rd.fail("plant.disturbance.type", "must be none or minh2020 (got '" + type + "')", d["type"]);
+      }
+      cfg.plant.disturbance_scale = rd.number(d, "scale", "plant.disturbance.", 1.0);
+    }
+  }
+
+  if (const YAML::Node t = root["timing"]) {
+    const std::string p = "timing.";
+    rd.check_keys(t, "timing", {"overrun", "max_catch_up", "fifo_priority", "lock_memory", "prefault_stack_kib", "cpu"});
+    const std::string policy = rd.text(t, "overrun", p, "skip");
+    if (policy == "skip") {
+      cfg.schedule.policy = rt::OverrunPolicy::kSkip;
+    } else if (policy == "catch_up") {
+      cfg.schedule.policy = rt::OverrunPolicy::kCatchUp;
+    } else if (policy == "stop") {
+      cfg.schedule.policy = rt::OverrunPolicy::kStop;
+    } else {
+      rd.fail("timing.overrun", "must be skip, catch_up or stop (got '" + policy + "')", t["overrun"]);
+    }
+    cfg.schedule.max_catch_up = static_cast<int>(rd.number(t, "max_catch_up", p, 10));
+    cfg.realtime.fifo_priority = static_cast<int>(rd.number(t, "fifo_priority", p, 0));
+    if (cfg.realtime.fifo_priority < 0 || cfg.realtime.fifo_priority > 99) {
+      rd.fail("timing.fifo_priority", "must be in 0..99 (0: no SCHED_FIFO)", t["fifo_priority"]);
+    }
+    cfg.realtime.lock_memory = rd.boolean(t, "lock_memory", p, false);
+    cfg.realtime.prefault_stack_bytes = static_cast<std::size_t>(rd.number(t, "prefault_stack_kib", p, 0) * 1024);
+    cfg.realtime.cpu = static_cast<int>(rd.number(t, "cpu", p, -1));
+  }
+  return cfg;
+}
+
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& robot_dirs) {
+  std::ifstream in(path);
+  if (!in) throw RunConfigError(path, "", "cannot open the run file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_run_config_from_string(ss.str(), path, std::filesystem::path(path).parent_path().string(), robot_dirs);
+}
+
+}  // namespace pkm::io

@@ -1,0 +1,100 @@
+// pkm::rt hot paths: the FL + sliding-mode cycle including FK from encoder
+// counts, and a full lock-step cycle against the simulated plant.
+#include <benchmark/benchmark.h>
+
+#include "pkm/io/robot_file.hpp"
+#include "pkm/prs3/dynamics.hpp"
+#include "pkm/rt/prs3_loop.hpp"
+#if __has_include("pkm/sim/plant.hpp") && defined(PKM_BENCH_HAVE_SIM)
+#include "pkm/rt/sim_plant_adapter.hpp"
+#include "pkm/sim/plant.hpp"
+#endif
+
+namespace {
+
+using namespace pkm;
+
+prs3::Parameters<double> huang() { return io::load_robot(PKM_SOURCE_DIR "/config/robots/huang2025.yaml").prs3; }
+
+rt::LoopConfig smc_config() {
+  rt::LoopConfig c;
+  c.controller = rt::ControllerKind::kSlidingMode;
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  return c;
+}
+
+/// Encoder counts of the pose q (what the loop reads).
+rt::SensorFrame counts_at(const prs3::Model<double>& m, const Vec3<double>& q) {
+  prs3::Configuration<double> cfg;
+  prs3::compute_inverse_kinematics(m, q, cfg);
+  rt::SensorFrame s;
+  const auto& a = m.parameters().actuator;
+  for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(cfg.h_m[i] / a.screw_lead_m * a.encoder_counts_per_rev);
+  return s;
+}
+
+// One Prs3ControlLoop::step with kSlidingMode: counts → h → warm FK → α–β →
+// M, C q̇, G at the estimate and the reference → SMC → FL forces → limits.
+void BM_FlIsmcUpdate(benchmark::State& state) {
+  const prs3::Model<double> model(huang());
+  rt::Prs3ControlLoop loop(model, smc_config());
+  // Alternate between two nearby poses so the FK really iterates.
+  const rt::SensorFrame a = counts_at(model, Vec3<double>(0.01, 0.05, 0.3));
+  const rt::SensorFrame b = counts_at(model, Vec3<double>(0.0101, 0.0501, 0.3002));
+  loop.start(a, 0);
+  rt::Nanoseconds t = 0;
+  bool flip = false;
+  for (auto _ : state) {
+    t += 1'000'000;
+    flip = !flip;
+    benchmark::DoNotOptimize(loop.step(flip ? b : a, t));
+  }
+}
+BENCHMARK(BM_FlIsmcUpdate);
+
+#if __has_include("pkm/sim/plant.hpp") && defined(PKM_BENCH_HAVE_SIM)
+void lockstep_cycle(benchmark::State& state, sim::Method method) {
+  const prs3::Parameters<double> p = huang();
+  rt::Prs3ControlLoop loop(prs3::Model<double>(p), smc_config());
+  sim::PlantOptions po;
+  po.method = method;
+  po.encoder_noise = false;
+  sim::Plant plant(p, po);
+  prs3::DynamicsData<double> data;
+  Vec3<double> F0;
+  const Vec3<double> q0(0.001, 0, 0);
+  const Vec3<double> zero = Vec3<double>::Zero();
+  prs3::compute_inverse_dynamics(plant.model(), q0, zero, zero, prs3::PlatformWrench<double>{}, data, F0);
+  plant.reset(q0, Vec3<double>::Zero(), F0);
+  rt::SimPlantAdapter adapter(plant);
+  adapter.prime();
+  rt::SensorFrame s;
+  adapter.read(s);
+  loop.start(s, 0);
+  rt::Nanoseconds t = 0;
+  long k = 0;
+  for (auto _ : state) {
+    // read → step → write → advance one period (what run_session does per cycle).
+    adapter.read(s);
+    adapter.write(loop.step(s, t));
+    benchmark::DoNotOptimize(adapter.advance(1e-3));
+    t += 1'000'000;
+    if (++k == 2500) {  // stay inside the 3 s reachable span of the trajectory
+      state.PauseTiming();
+      plant.reset(q0, Vec3<double>::Zero(), F0);
+      adapter.prime();
+      adapter.read(s);
+      loop.start(s, 0);
+      t = 0;
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+}
+void BM_LockstepCycleIda(benchmark::State& state) { lockstep_cycle(state, sim::Method::kIda); }
+void BM_LockstepCycleOde(benchmark::State& state) { lockstep_cycle(state, sim::Method::kOde); }
+BENCHMARK(BM_LockstepCycleIda);
+BENCHMARK(BM_LockstepCycleOde);
+#endif
+
+}  // namespace

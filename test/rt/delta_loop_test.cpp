@@ -1,0 +1,111 @@
+// Linear-delta computed torque on the projected model, against the RK4 delta plant.
+#include "pkm/rt/delta_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "allocation_counter.hpp"
+#include "pkm/io/robot_file.hpp"
+#include "pkm/rt/delta_plant.hpp"
+#include "test_data.hpp"
+
+namespace pkm::rt {
+namespace {
+
+delta::Parameters<double> minh() { return io::load_robot(test::source_path("config/robots/minh2020.yaml")).delta; }
+
+double max_error(ControlLoop& loop, DeltaOdePlant& plant, const control::Trajectory& traj, int n, int skip) {
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  double worst = 0;
+  for (int k = 0; k < n; ++k) {
+    plant.read(s);
+    plant.write(loop.step(s, k * 1'000'000LL));
+    EXPECT_EQ(plant.advance(1e-3), PlantStatus::kOk);
+    if (k >= skip) worst = std::max(worst, (plant.true_pose() - traj.sample((k + 1) * 1e-3).q).norm());
+  }
+  return worst;
+}
+
+TEST(DeltaLoop, ProjectedModelMatchesTheRedundantDaeMultipliers) {
+  // Independent check of M̄ ḧ + C̄ḣ + ḡ against Model 2's multiplier solve (002 eq. (3)).
+  const delta::Model<double> model(minh());
+  DeltaJointModelData data;
+  DeltaJointModel jm;
+  delta::MotionState<double> st;
+  const Vec3<double> p(0.01, -0.02, -0.2), pd(0.1, 0.05, -0.02);
+  ASSERT_EQ(delta::compute_motion_state_at_position(model, p, pd, st), KinematicsStatus::kOk);
+  const Vec3<double> h = st.config.h_m, hd = st.rates.hd, hdd(0.3, -0.7, 1.1);
+  ASSERT_EQ(compute_delta_joint_model(model, DeltaDynamicsModel::kModel2, h, hd, data, jm), KinematicsStatus::kOk);
+  Vec6<double> sdd;
+  Vec3<double> lambda, F_dae;
+  delta::compute_model2_multipliers(data.m2, hdd, sdd, lambda, F_dae);
+  const Vec3<double> F_proj = jm.B.transpose().inverse() * (jm.M_bar * hdd + jm.Cbar_hd + jm.g_bar);
+  EXPECT_LT((F_proj - F_dae).norm(), 1e-10 * (1 + F_dae.norm()));
+}
+
+TEST(DeltaLoop, ComputedTorqueTracksTheCircleWithTheExactModel) {
+  const delta::Parameters<double> par = minh();
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.trajectory.kind = control::Minh2020Circle{0.05, 1.0, -0.2};
+  DeltaControlLoop loop(delta::Model<double>(par), c);
+  DeltaOdePlant plant(par, {DeltaDynamicsModel::kModel1, 1.0, 0.0, 1, true});
+  ASSERT_TRUE(plant.reset(c.trajectory.sample(0).q));
+  // The plant starts at rest while the circle starts at 0.31 m/s: skip that
+  // transient (1 s); then with the exact model and exact sensors only the
+  // zero-order hold is left.
+  EXPECT_LT(max_error(loop, plant, c.trajectory, 3000, 1000), 2e-5);
+}
+
+/// Max |p − p_d| over t ∈ (2 s, 10 s] against the plant with inertias × 1.2 and
+/// the Minh 2020 disturbance; counts allocations in the loop.
+double mismatch_error(double kp, double kd, double ki, double bandwidth, std::size_t& allocations) {
+  const delta::Parameters<double> par = minh();
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.computed_torque.kp = Vec3<double>::Constant(kp);
+  c.computed_torque.kd = Vec3<double>::Constant(kd);
+  c.computed_torque.ki = Vec3<double>::Constant(ki);
+  c.estimator.bandwidth_rad_s = bandwidth;
+  c.trajectory.kind = control::Minh2020Circle{0.05, 1.0, -0.2};
+  DeltaControlLoop loop(delta::Model<double>(par), c);
+  DeltaOdePlant plant(par, {DeltaDynamicsModel::kModel1, 1.2, 1.0, 1, false});
+  EXPECT_TRUE(plant.reset(c.trajectory.sample(0).q));
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  test::AllocationCounter counter;
+  double worst = 0;
+  for (int k = 0; k < 10000; ++k) {
+    plant.read(s);
+    plant.write(loop.step(s, k * 1'000'000LL));
+    plant.advance(1e-3);
+    if (k > 2000) worst = std::max(worst, (plant.true_pose() - c.trajectory.sample((k + 1) * 1e-3).q).norm());
+  }
+  allocations = counter.allocations();
+  EXPECT_FALSE(loop.stopped());
+  return worst;
+}
+
+TEST(DeltaLoop, MismatchAndDisturbancePaperGainsAndTunedGains) {
+  std::size_t a_pd = 1, a_pid = 1, a_tuned = 1;
+  const double pd = mismatch_error(2500, 150, 0, 300, a_pd);        // Minh 2020 §5 PD
+  const double pid = mismatch_error(2500, 150, 250, 300, a_pid);    // Minh 2020 §5 PID
+  const double tuned = mismatch_error(40000, 400, 1e6, 2000, a_tuned);  // config/runs/minh2020-pid-tuned.yaml
+  EXPECT_EQ(a_pd + a_pid + a_tuned, 0u);
+  EXPECT_LT(pid, pd);        // the integral removes part of the gravity-mismatch offset
+  EXPECT_GT(pd, 1e-4);       // the mismatch and the disturbance are really there
+  EXPECT_LT(tuned, 1e-4);    // ten times better than the paper's ≈ 1e-3 m
+}
+
+TEST(DeltaLoop, SlidingModeIsRejectedForTheDelta) {
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  EXPECT_THROW(DeltaControlLoop(delta::Model<double>(minh()), c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pkm::rt

@@ -1,0 +1,201 @@
+// The 3-PRS control cycle against the tests' own RK4 plant (rk4_plant.hpp).
+#include "pkm/rt/prs3_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "allocation_counter.hpp"
+#include "pkm/io/robot_file.hpp"
+#include "pkm/prs3/workspace.hpp"
+#include "rk4_plant.hpp"
+#include "test_data.hpp"
+
+namespace pkm::rt {
+namespace {
+
+prs3::Parameters<double> huang() { return io::load_robot(test::source_path("config/robots/huang2025.yaml")).prs3; }
+
+/// Closed loop for n cycles on the RK4 plant; returns the plant's final pose.
+Vec3<double> run(ControlLoop& loop, test::Rk4Plant& plant, int n, Nanoseconds T = 1'000'000) {
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  for (int k = 0; k < n; ++k) {
+    plant.read(s);
+    plant.write(loop.step(s, k * T));
+    EXPECT_EQ(plant.advance(to_seconds(T)), PlantStatus::kOk);
+  }
+  return plant.true_pose();
+}
+
+/// Decoupling run: plant pose after `duration` with the virtual input on one axis.
+Vec3<double> decoupled(const Vec3<double>& v, double duration, Nanoseconds T) {
+  const prs3::Parameters<double> p = huang();
+  LoopConfig c;
+  c.period_ns = T;
+  c.controller = ControllerKind::kDecoupling;
+  c.virtual_input = v;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, /*exact_sensors=*/true);
+  plant.reset(Vec3<double>::Zero());
+  return run(loop, plant, static_cast<int>(std::llround(duration / to_seconds(T))), T);
+}
+
+const std::array<Vec3<double>, 3> kSteps{Vec3<double>(1, 0, 0), Vec3<double>(0, std::numbers::pi / 180, 0),
+                                         Vec3<double>(0, 0, std::numbers::pi / 180)};
+
+// Huang 2025 Fig. 6–8: a virtual input on one axis moves only that axis. The
+// sampled loop holds F over the period while gravity changes with the pose
+// (zero-order hold), which couples at O(T); at 10 kHz that is below 1e-9.
+TEST(Prs3Loop, DecouplingStepMovesOnlyItsOwnAxis) {
+  const double duration = 0.5;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Vec3<double> q = decoupled(kSteps[axis], duration, 100'000);
+    const double expected = 0.5 * kSteps[axis][axis] * duration * duration;  // double integrator
+    EXPECT_NEAR(q[axis], expected, 1e-3 * std::abs(expected)) << "axis " << axis;
+    for (int other = 0; other < 3; ++other) {
+      if (other != axis) {
+        EXPECT_LE(std::abs(q[other]), 1e-9) << "input on axis " << axis << " moved axis " << other;
+      }
+    }
+  }
+}
+
+// What cross-axis motion remains is the zero-order hold's: it shrinks
+// linearly with the period (1 kHz vs 10 kHz), so the law itself decouples.
+TEST(Prs3Loop, DecouplingResidualIsFirstOrderInThePeriod) {
+  // An α input is the case that couples at all (a β or z input keeps α = 0 by
+  // the mirror symmetry y → −y of the machine): look at β.
+  const Vec3<double> slow = decoupled(kSteps[1], 0.5, 1'000'000);
+  const Vec3<double> fast = decoupled(kSteps[1], 0.5, 100'000);
+  ASSERT_GT(std::abs(slow[2]), 0.0);
+  const double ratio = std::abs(slow[2]) / std::max(std::abs(fast[2]), 1e-300);
+  EXPECT_GT(ratio, 5.0);
+  EXPECT_LT(ratio, 20.0);
+  EXPECT_LE(std::abs(slow[2]), 1e-8);
+}
+
+TEST(Prs3Loop, SlidingModeConvergesFromTheDisturbedStart) {
+  const prs3::Parameters<double> p = huang();
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, /*exact_sensors=*/false);  // quantised 17-bit encoders, α–β rates
+  plant.reset(Vec3<double>(0.001, 0, 0));             // Huang 2025 eq. (53)
+  const Vec3<double> q = run(loop, plant, 3000);
+  const Vec3<double> ref = c.trajectory.sample(3.0).q;
+  EXPECT_LT(std::abs(q[0] - ref[0]), 1e-4);
+  EXPECT_LT(std::abs(q[1] - ref[1]), 1e-3);
+  EXPECT_LT(std::abs(q[2] - ref[2]), 1e-3);  // from 45° off at t = 0
+  EXPECT_FALSE(loop.stopped());
+}
+
+TEST(Prs3Loop, ZeroAllocationsOverTenThousandCycles) {
+  const prs3::Parameters<double> p = huang();
+  for (ControllerKind kind : {ControllerKind::kJointPid, ControllerKind::kComputedTorque,
+                              ControllerKind::kSlidingMode, ControllerKind::kDecoupling}) {
+    LoopConfig c;
+    c.controller = kind;
+    for (auto& g : c.pid) g = {20000, 1000, 400, 0.002, 300, 100};
+    c.gravity_feedforward = true;
+    c.trajectory.kind = control::Chen2021Cone{0.05, 1.0, 0.0};
+    c.virtual_input = Vec3<double>(0, 1e-4, 0);
+    Prs3ControlLoop loop(prs3::Model<double>(p), c);
+    test::Rk4Plant plant(p, false);
+    plant.reset(Vec3<double>(0, 0, 0.05));
+    SensorFrame s;
+    plant.read(s);
+    loop.start(s, 0);
+    test::AllocationCounter counter;
+    for (int k = 0; k < 10000; ++k) {
+      plant.read(s);
+      plant.write(loop.step(s, k * 1'000'000LL));
+      plant.advance(1e-3);
+    }
+    EXPECT_EQ(counter.allocations(), 0u) << to_string(kind);
+    EXPECT_FALSE(loop.stopped()) << to_string(kind);
+  }
+}
+
+TEST(Prs3Loop, NonFiniteSensorTripsSafeStopAndZeroForce) {
+  const prs3::Parameters<double> p = huang();
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, true);
+  plant.reset(Vec3<double>::Zero());
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  const Vec3<double> F0 = loop.step(s, 0);
+  EXPECT_GT(F0.norm(), 1.0);  // holding the platform against gravity
+  s.h_m[1] = std::nan("");
+  EXPECT_TRUE(loop.step(s, 1'000'000).isZero());
+  EXPECT_TRUE(loop.stopped());
+  EXPECT_EQ(loop.stop_reason() & kStopNonFiniteInput, kStopNonFiniteInput);
+  plant.read(s);  // healthy again: the stop stays latched
+  EXPECT_TRUE(loop.step(s, 2'000'000).isZero());
+}
+
+TEST(Prs3Loop, StallLongerThanTheWatchdogTimeoutTripsSafeStop) {
+  const prs3::Parameters<double> p = huang();
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.stall_timeout_ns = 5'000'000;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, true);
+  plant.reset(Vec3<double>::Zero());
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  loop.step(s, 0);
+  loop.step(s, 5'000'000);  // exactly the timeout: still alive
+  EXPECT_FALSE(loop.stopped());
+  EXPECT_TRUE(loop.step(s, 10'000'001).isZero());
+  EXPECT_EQ(loop.stop_reason(), kStopWatchdog);
+}
+
+TEST(Prs3Loop, NonHurwitzGainsAreAClearConfigurationError) {
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.computed_torque.kp = Vec3<double>::Constant(100);
+  c.computed_torque.kd = Vec3<double>::Constant(1);
+  c.computed_torque.ki = Vec3<double>::Constant(1000);  // kd·kp = 100 < ki
+  try {
+    Prs3ControlLoop loop(prs3::Model<double>(huang()), c);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("controller.gains"), std::string::npos) << what;
+    EXPECT_NE(what.find("Hurwitz"), std::string::npos) << what;
+  }
+}
+
+TEST(Prs3Loop, WorkspaceCheckNamesTheFirstUnreachableTime) {
+  prs3::Parameters<double> p = huang();
+  p.limits.rod_angle_max_rad = 40 * std::numbers::pi / 180;  // the SMC trajectory needs ≈ 49°
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  const prs3::Model<double> model(p);
+  Prs3ControlLoop loop(model, c);
+  const auto v = loop.find_workspace_violation(3.0, Vec3<double>(0.001, 0, 0));
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NE(v->reason.find("rod angle limit"), std::string::npos) << v->reason;
+  // Independent check: the pose just before the reported time is reachable, the one at it is not.
+  prs3::Configuration<double> cfg;
+  prs3::VelocityKinematics<double> vel;
+  EXPECT_FALSE(prs3::check_pose(model, c.trajectory.sample(v->t_s).q, cfg, vel).reachable());
+  if (v->t_s > 0) {
+    EXPECT_TRUE(prs3::check_pose(model, c.trajectory.sample(v->t_s - 1e-3).q, cfg, vel).reachable());
+  }
+  // With the shipped 60° limit the whole run is reachable.
+  Prs3ControlLoop ok(prs3::Model<double>(huang()), c);
+  EXPECT_FALSE(ok.find_workspace_violation(3.0, Vec3<double>(0.001, 0, 0)).has_value());
+}
+
+}  // namespace
+}  // namespace pkm::rt

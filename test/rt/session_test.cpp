@@ -1,0 +1,65 @@
+// Lock-step and real-time sessions give the same trajectory; skipped slots.
+#include "pkm/rt/session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "pkm/io/robot_file.hpp"
+#include "pkm/rt/prs3_loop.hpp"
+#include "rk4_plant.hpp"
+#include "test_data.hpp"
+
+namespace pkm::rt {
+namespace {
+
+struct SessionRun {
+  std::vector<CycleRecord> records;
+  SessionResult result;
+};
+
+SessionRun run(ClockMode mode, OverrunPolicy policy, double duration) {
+  const prs3::Parameters<double> p = io::load_robot(test::source_path("config/robots/huang2025.yaml")).prs3;
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, false);
+  plant.reset(Vec3<double>(0.001, 0, 0));
+  SessionOptions o;
+  o.mode = mode;
+  o.schedule.policy = policy;
+  o.schedule.max_catch_up = 1 << 30;  // catch up however late: every slot runs
+  o.duration_s = duration;
+  SessionRun out;
+  out.result = run_session(loop, plant, o, [&](const CycleRecord& r) { out.records.push_back(r); });
+  return out;
+}
+
+TEST(Session, RealtimeAndLockstepGiveTheSameTrajectory) {
+  // Catch-up runs every grid slot even when late, so the two must agree exactly.
+  const SessionRun a = run(ClockMode::kLockstep, OverrunPolicy::kCatchUp, 0.5);
+  const SessionRun b = run(ClockMode::kRealtime, OverrunPolicy::kCatchUp, 0.5);
+  ASSERT_EQ(a.records.size(), 501u);
+  ASSERT_EQ(b.records.size() + b.result.ring_drops, 501u);
+  ASSERT_EQ(b.result.ring_drops, 0u);
+  ASSERT_EQ(b.result.schedule.skipped_slots, 0u);
+  for (std::size_t k = 0; k < a.records.size(); ++k) {
+    ASSERT_EQ(a.records[k].t_s, b.records[k].t_s) << k;
+    ASSERT_EQ(a.records[k].q_true, b.records[k].q_true) << k;  // bit for bit
+    ASSERT_EQ(a.records[k].force_N, b.records[k].force_N) << k;
+  }
+  EXPECT_EQ(a.result.wake_latency.count(), 0u);  // lock-step never sleeps
+  EXPECT_EQ(b.result.wake_latency.count(), 501u);
+}
+
+TEST(Session, LockstepWithSkipPolicyHasNoMissesAndAllRecords) {
+  const SessionRun a = run(ClockMode::kLockstep, OverrunPolicy::kSkip, 1.0);
+  EXPECT_EQ(a.records.size(), 1001u);
+  EXPECT_EQ(a.result.schedule.late_cycles, 0u);
+  EXPECT_EQ(a.records.back().t_s, 1.0);
+  for (std::size_t k = 1; k < a.records.size(); ++k) ASSERT_GT(a.records[k].t_s, a.records[k - 1].t_s);
+}
+
+}  // namespace
+}  // namespace pkm::rt
