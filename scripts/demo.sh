@@ -10,10 +10,11 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 
-# The main job, run as build/apps/pkm "${main_job[@]}" from the repository root.
-# Today: the workspace map of huang2025 (reachability and Jacobian conditioning
-# over the α–β grid). This is the one line to change when the control loop lands.
-main_job=(workspace --robot config/robots/huang2025.yaml --out out/huang2025-workspace.csv --plot out/huang2025-workspace.png)
+# The main job, run as build/apps/pkm "${main_job[@]}" from the repository root:
+# the sliding-mode run of huang2025 (Huang 2025 §4, feedback linearisation +
+# sliding mode on the IDA-simulated plant) in real time at 1 kHz, with its
+# summary (tracking error, settling, forces, loop timing) and tracking plot.
+main_job=(run --config config/runs/huang2025-smc.yaml --realtime --out out/huang2025-smc.csv --plot out/huang2025-smc.png)
 
 # shellcheck source=scripts/install-deps.sh
 source "$repo/scripts/install-deps.sh"
@@ -25,7 +26,13 @@ cmake --build "$build_dir" --target pkm
 
 mkdir -p out
 echo "demo: $build_dir/apps/pkm ${main_job[*]}"
-"$build_dir/apps/pkm" "${main_job[@]}"
+status=0
+"$build_dir/apps/pkm" "${main_job[@]}" || status=$?
+if [[ $status -ne 0 ]]; then
+  # 1: the run ended in a safe stop (e.g. the watchdog saw the loop stall on a
+  # busy machine); the summary above says why, and the outputs are still written.
+  echo "demo: the run reported a problem (exit $status); see the summary above" >&2
+fi
 
 # Every file named by an output option of the job.
 echo
@@ -45,4 +52,5 @@ for ((i = 0; i < ${#main_job[@]} - 1; ++i)); do
       ;;
   esac
 done
-exit "$missing"
+[[ $missing -eq 0 ]] || exit 1
+exit "$status"
