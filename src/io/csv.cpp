@@ -172,9 +172,11 @@ CsvTable read_csv(const std::string& path) {
 std::string format_csv_number(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  // Shortest representation that reads back to the same double (round-trips
+  // exactly, like %.17g, but shorter and several times faster to produce).
   char buffer[32];
-  const int n = std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return std::string(buffer, static_cast<std::size_t>(n));
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, r.ptr);
 }
 
 void write_csv(const CsvTable& table, std::ostream& out) {

@@ -296,7 +296,7 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     return SimStatus::kInvalidArgument;
   }
   m.held = held;
-  if (IDASetStopTime(m.ida, t_stop_s) < 0) return SimStatus::kIntegratorError;
+  if (m.options.stop_at_samples && IDASetStopTime(m.ida, t_stop_s) < 0) return SimStatus::kIntegratorError;
   bool event = false;
   for (;;) {
     sunrealtype t_ret = m.t;

@@ -14,27 +14,41 @@ OpenLoopSummary simulate_open_loop(const prs3::Parameters<double>& parameters, c
     throw std::invalid_argument("pkm::sim::simulate_open_loop: duration and dt must be > 0");
   }
   if (!force) throw std::invalid_argument("pkm::sim::simulate_open_loop: no force function");
-  Plant plant(parameters, options.plant);
+  // The forces act as a continuous function of time inside the integrator (not
+  // held over each period), so a time-varying or tabulated force is integrated
+  // as given; with no held input left, IDA may step freely and interpolate.
+  PlantOptions plant_options = options.plant;
+  plant_options.ida.stop_at_samples = false;
+  plant_options.ode.report_energy = true;  // the summary reports the energy balance
+  Plant plant(parameters, plant_options);
+  plant.set_disturbance_function([force](double t, AppliedLoads<double>& loads) { loads.slider_force_N += force(t); });
   OpenLoopSummary sum;
   sum.conservative = !options.plant.friction;
   const auto wall_start = std::chrono::steady_clock::now();
-  sum.status = plant.reset(options.start_q, options.start_qd, force(0.0), 0.0);
+  sum.status = plant.reset(options.start_q, options.start_qd, Vec3<double>::Zero(), 0.0);
   if (sum.status != SimStatus::kOk) return sum;
+  // Work of the slider forces, W = ∫ Fᵀḣ dt, by the trapezoidal rule on the
+  // samples (exact for constant forces: Fᵀ(h − h₀)).
+  double work_J = 0;
+  Vec3<double> last_F = force(0.0), last_h = plant.state().h_m;
   auto record = [&](const MechanismState& s) {
     sum.max_constraint_residual_m = std::max(sum.max_constraint_residual_m, s.constraint_residual_m);
     sum.max_velocity_residual_m_s = std::max(sum.max_velocity_residual_m_s, s.velocity_residual_m_s);
-    const double E = s.kinetic_J + s.potential_J - plant.work_J();
+    const double E = s.kinetic_J + s.potential_J - work_J;
     if (sum.periods == 0) sum.energy_start_J = E;
     sum.max_energy_drift_J = std::max(sum.max_energy_drift_J, std::abs(E - sum.energy_start_J));
     sum.max_kinetic_J = std::max(sum.max_kinetic_J, s.kinetic_J);
-    if (on_sample) on_sample(s, plant.work_J());
+    if (on_sample) on_sample(s, work_J);
   };
   record(plant.state());
   const long periods = std::lround(options.duration_s / options.dt_s);
   SensorReadings readings;
   for (long n = 0; n < periods; ++n) {
-    const double t = n * options.dt_s;
-    const SimStatus st = plant.step(force(t), options.dt_s, readings);
+    const SimStatus st = plant.step(Vec3<double>::Zero(), options.dt_s, readings);
+    const Vec3<double> F = force(plant.state().t_s);
+    work_J += 0.5 * (F + last_F).dot(plant.state().h_m - last_h);
+    last_F = F;
+    last_h = plant.state().h_m;
     if (!is_usable(st) || st == SimStatus::kConstraintViolation) {
       sum.status = st;
       break;

@@ -159,7 +159,10 @@ TEST(CsvTable, WriteFailsLoudly) {
 }
 
 TEST(CsvTable, NumberFormat) {
-  EXPECT_EQ(format_csv_number(0.1), "0.10000000000000001");
+  // Shortest decimal that reads back to the same double.
+  EXPECT_EQ(format_csv_number(0.1), "0.1");
+  EXPECT_EQ(std::stod(format_csv_number(0.1 + 0.2)), 0.1 + 0.2);
+  EXPECT_EQ(format_csv_number(0.1 + 0.2), "0.30000000000000004");
   EXPECT_EQ(format_csv_number(-std::numeric_limits<double>::quiet_NaN()), "nan");
   EXPECT_EQ(format_csv_number(-std::numeric_limits<double>::infinity()), "-inf");
   EXPECT_EQ(format_csv_number(3), "3");

@@ -6,7 +6,7 @@
 ///
 /// Parsing uses libcsv (RFC 4180 quoting, CR/LF line ends, blank lines
 /// ignored, spaces around fields trimmed). Every cell must be a number in the
-/// C locale (`nan`, `inf` accepted). Writing prints `%.17g`, so a double
+/// C locale (`nan`, `inf` accepted). Writing prints the shortest decimal that reads back to the same double (std::to_chars), so a double
 /// survives a write/read round trip bit for bit; NaN is written `nan`.
 /// Setup-time only: allocates and throws CsvError.
 
@@ -59,13 +59,13 @@ CsvTable parse_csv(std::string_view text, const std::string& file_label);
 /// Reads and parses the file at `path`.
 CsvTable read_csv(const std::string& path);
 
-/// Writes `table` as CSV (header, then `%.17g` numbers).
+/// Writes `table` as CSV (header, then shortest round-trip numbers).
 void write_csv(const CsvTable& table, std::ostream& out);
 
 /// Writes `table` to `path`; throws CsvError when the file cannot be written.
 void write_csv(const CsvTable& table, const std::string& path);
 
-/// `value` as `write_csv` prints it (`%.17g`, `nan`, `inf`, `-inf`).
+/// `value` as `write_csv` prints it (shortest round-trip decimal, `nan`, `inf`, `-inf`).
 std::string format_csv_number(double value);
 
 }  // namespace pkm::io

@@ -30,6 +30,11 @@ struct IdaOptions {
   double atol_velocity{1e-12};      ///< every velocity component (m/s, rad/s)
   long max_steps_per_call{500000};  ///< IDASetMaxNumSteps
   bool slider_end_stop_events{true};  ///< roots hᵢ − slider_min, slider_max − hᵢ (finite limits only)
+  /// true: land exactly on every advance() time (IDASetStopTime) — needed when the
+  /// held loads change there (a zero-order-hold command). false: step freely and
+  /// return the interpolated solution (IDA_NORMAL); right, and much faster, when
+  /// every load is a continuous function of time (open-loop batch runs).
+  bool stop_at_samples{true};
   FrictionSwitch friction{};
 };
 
