@@ -71,6 +71,7 @@ struct IdaIntegrator::Impl {
   SUNLinearSolver LS{nullptr};
   int root_count{0};
   long root_events{0};
+  long restarts{0};  // consistent re-initialisations after a failed step (input jumps)
   int last_flag{0};
   int roots_found[6]{};
   bool root_fired[6]{};  // disarmed after its crossing until initialize() (see ida_roots)
@@ -288,6 +289,32 @@ SimStatus IdaIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
 
 void IdaIntegrator::set_load_function(LoadFunction function) { impl_->load_function = std::move(function); }
 
+namespace {
+/// IDAReInit at time t from the (s, v) in m.y: v̇, λ from the KKT system for the
+/// loads at t, μ = 0 (the same construction as initialize()). Allocation-free.
+bool restart_consistently(IdaIntegrator::Impl& m, double t) {
+  const double* Y = N_VGetArrayPointer(m.y);
+  const Vec3<double> q(Y[0], Y[1], Y[2]);
+  const Vec3<double> qd(Y[6], Y[7], Y[8]);
+  ConsistentState cs;
+  if (compute_consistent_state(m.model, q, qd, m.loads_at(t), m.options.friction, m.data, cs) !=
+      KinematicsStatus::kOk) {
+    return false;
+  }
+  double* Yw = N_VGetArrayPointer(m.y);
+  double* YP = N_VGetArrayPointer(m.yp);
+  Eigen::Map<Vec6<double>>{Yw} = cs.s;
+  Eigen::Map<Vec6<double>>(Yw + 6) = cs.v;
+  Eigen::Map<Vec3<double>>(Yw + 12) = cs.lambda;
+  Eigen::Map<Vec3<double>>(Yw + 15).setZero();
+  Eigen::Map<Vec6<double>>{YP} = cs.v;
+  Eigen::Map<Vec6<double>>(YP + 6) = cs.vd;
+  Eigen::Map<Vec6<double>>(YP + 12).setZero();
+  m.t = t;
+  return IDAReInit(m.ida, t, m.y, m.yp) >= 0;
+}
+}  // namespace
+
 SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& held) {
   Impl& m = *impl_;
   if (!m.initialized) return SimStatus::kNotInitialized;
@@ -295,9 +322,20 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
       !held.wrench.couple_W_Nm.allFinite()) {
     return SimStatus::kInvalidArgument;
   }
+  const bool loads_jump = (held.slider_force_N - m.held.slider_force_N).cwiseAbs().maxCoeff() > 0 ||
+                          (held.wrench.force_W_N - m.held.wrench.force_W_N).cwiseAbs().maxCoeff() > 0 ||
+                          (held.wrench.couple_W_Nm - m.held.wrench.couple_W_Nm).cwiseAbs().maxCoeff() > 0;
   m.held = held;
+  // A held input that changes is a discontinuity in v̇ and λ (s and v stay
+  // continuous): restart IDA there with consistent values ("mode switch by
+  // IDAReInit") instead of letting the BDF history fail on it.
+  if (loads_jump && m.options.restart_on_load_change) {
+    if (!restart_consistently(m, m.t)) return SimStatus::kIntegratorError;
+    ++m.restarts;
+  }
   if (m.options.stop_at_samples && IDASetStopTime(m.ida, t_stop_s) < 0) return SimStatus::kIntegratorError;
   bool event = false;
+  bool restarted = false;
   for (;;) {
     sunrealtype t_ret = m.t;
     const int flag = IDASolve(m.ida, t_stop_s, &t_ret, m.y, m.yp, IDA_NORMAL);
@@ -316,6 +354,14 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
       break;
     }
     if (flag < 0) {
+      // A held input that jumps (a zero-order-hold command) is a discontinuity:
+      // the BDF history no longer fits. Restart once from the state reached,
+      // with consistent accelerations and multipliers for the new loads.
+      if (!restarted && restart_consistently(m, t_ret)) {
+        restarted = true;
+        ++m.restarts;
+        continue;
+      }
       m.update_state();
       return SimStatus::kIntegratorError;
     }
@@ -352,6 +398,7 @@ IdaStats IdaIntegrator::stats() const {
   IDAGetNumErrTestFails(ida, &s.error_test_failures);
   IDAGetNumNonlinSolvConvFails(ida, &s.convergence_failures);
   s.root_events = impl_->root_events;
+  s.restarts = impl_->restarts;
   s.last_flag = impl_->last_flag;
   return s;
 }

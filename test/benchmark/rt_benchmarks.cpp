@@ -73,11 +73,14 @@ void lockstep_cycle(benchmark::State& state, sim::Method method) {
   loop.start(s, 0);
   rt::Nanoseconds t = 0;
   long k = 0;
+  long failures = 0;
   for (auto _ : state) {
     // read → step → write → advance one period (what run_session does per cycle).
     adapter.read(s);
     adapter.write(loop.step(s, t));
-    benchmark::DoNotOptimize(adapter.advance(1e-3));
+    const auto advanced = adapter.advance(1e-3);
+    benchmark::DoNotOptimize(advanced);
+    if (advanced != rt::PlantStatus::kOk) ++failures;
     t += 1'000'000;
     if (++k == 2500) {  // stay inside the 3 s reachable span of the trajectory
       state.PauseTiming();
@@ -90,6 +93,9 @@ void lockstep_cycle(benchmark::State& state, sim::Method method) {
       state.ResumeTiming();
     }
   }
+  // A failed plant step returns at once: a benchmark that counted those would lie.
+  state.counters["plant_failures"] = static_cast<double>(failures);
+  if (failures > 0) state.SkipWithError("the plant failed during the benchmark");
 }
 void BM_LockstepCycleIda(benchmark::State& state) { lockstep_cycle(state, sim::Method::kIda); }
 void BM_LockstepCycleOde(benchmark::State& state) { lockstep_cycle(state, sim::Method::kOde); }

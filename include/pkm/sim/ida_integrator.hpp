@@ -35,6 +35,9 @@ struct IdaOptions {
   /// return the interpolated solution (IDA_NORMAL); right, and much faster, when
   /// every load is a continuous function of time (open-loop batch runs).
   bool stop_at_samples{true};
+  /// Re-initialise (IDAReInit with consistent v̇, λ) when the held loads change
+  /// between advance() calls; false leaves the jump to IDA's error control.
+  bool restart_on_load_change{false};
   FrictionSwitch friction{};
 };
 
@@ -47,6 +50,7 @@ struct IdaStats {
   long error_test_failures{0};
   long convergence_failures{0};
   long root_events{0};  ///< slider end-stop crossings reported
+  long restarts{0};     ///< consistent IDAReInit after a failed step at an input jump (counters restart too)
   int last_flag{0};      ///< return value of the last IDASolve (IDA_SUCCESS = 0, IDA_TSTOP_RETURN = 1, < 0 error)
 };
 
