@@ -2,6 +2,7 @@ pkm_add_test(pkm_io_tests SOURCES
   robot_file_test.cpp
   urdf_test.cpp
   delta_parameter_check_test.cpp
+  shipped_robots_kinematics_test.cpp
   LIBS pkm_io)
 # The tests cross-check with the parsers themselves: urdfdom (zero-configuration
 # transforms) and yaml-cpp (the reference data's JSON parameter record).
