@@ -32,7 +32,9 @@ Trajectory run_ida(const prs3::Parameters<double>& p, const Vec3<double>& F, std
   Trajectory out;
   out.columns.assign(kColumns.size(), {});
   for (std::size_t k = 0; k < samples; ++k) {
-    if (k > 0) EXPECT_EQ(ida.advance(1e-3 * static_cast<double>(k), loads), SimStatus::kOk) << "k = " << k;
+    if (k > 0) {
+      EXPECT_EQ(ida.advance(1e-3 * static_cast<double>(k), loads), SimStatus::kOk) << "k = " << k;
+    }
     const MechanismState& s = ida.state();
     const double row[9] = {s.q[0], s.q[1], s.q[2], s.x_m, s.y_m, s.gamma_rad, s.h_m[0], s.h_m[1], s.h_m[2]};
     for (std::size_t c = 0; c < kColumns.size(); ++c) out.columns[c].push_back(row[c]);
