@@ -88,6 +88,32 @@ pkm_set_warnings(pkm_can)
 
 list(APPEND PKM_EXPORT_TARGETS pkm_can)
 
+# pkm::ident — identification of inertial, friction and drive-gain parameters
+# from logged motion (Ceres: autodiff, Levenberg–Marquardt, covariance).
+# Work in progress (docs/identification.md): off by default, -DPKM_BUILD_IDENT=ON.
+if(PKM_BUILD_IDENT)
+add_library(pkm_ident
+  io/robot_writer.cpp
+  ident/inertial_parameters.cpp
+  ident/regressor.cpp
+  ident/base_parameters.cpp
+  ident/motion_data.cpp
+  ident/identify.cpp
+  ident/excitation.cpp)
+add_library(pkm::ident ALIAS pkm_ident)
+set_target_properties(pkm_ident PROPERTIES EXPORT_NAME ident)
+target_link_libraries(pkm_ident PUBLIC pkm_core pkm_io PRIVATE Ceres::ceres)
+file(GLOB PKM_IDENT_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pkm/ident/*.hpp)
+target_sources(pkm_ident PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}/include
+  FILES ${PKM_IDENT_HEADERS})
+pkm_set_warnings(pkm_ident)
+
+list(APPEND PKM_EXPORT_TARGETS pkm_ident)
+set(PKM_PACKAGE_DEPENDENCIES_ident "Ceres" PARENT_SCOPE)
+endif()
+
+
 # Publish once, after every append (set(... PARENT_SCOPE) leaves the local
 # value unchanged, so a second PARENT_SCOPE set would drop earlier targets).
 set(PKM_EXPORT_TARGETS ${PKM_EXPORT_TARGETS} PARENT_SCOPE)
+

@@ -1,0 +1,123 @@
+#pragma once
+/// \file identify.hpp
+/// Two-stage identification of the 3-PRS inertial, friction and drive-gain
+/// parameters from logged motion (docs/identification.md):
+///   1. linear IDIM-WLS on the base parameters with constant Coulomb, viscous
+///      and (nominal-load) load-dependent slider friction columns; per-axis
+///      noise σ_j² = ‖ρ_j‖²/(N − p/3) (Gautier & Poignet 2001);
+///   2. Ceres Levenberg–Marquardt (DENSE_QR) on the full model with
+///      load-dependent friction at P, R, S, each body's pseudo-inertia by
+///      log-Cholesky (Rucker & Wensing 2022), coefficients as exp(η),
+///      residuals divided by σ_j, σ of every parameter from
+///      ceres::Covariance (DENSE_SVD).
+/// Setup-time code: allocates and throws.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pkm/ident/base_parameters.hpp"
+#include "pkm/ident/motion_data.hpp"
+#include "pkm/ident/regressor.hpp"
+#include "pkm/prs3/model.hpp"
+
+namespace pkm::ident {
+
+/// Which friction coefficients are identified (the law's other fields — joint
+/// radii, smoothing velocity v_ε of tanh(v/v_ε), Stribeck velocity — are
+/// taken from the robot file, not identified).
+enum class FrictionModel {
+  kNone,          ///< frictionless
+  kViscous,       ///< slider: constant Coulomb + viscous (law coulomb_viscous)
+  kLoad,          ///< + μ|f_P| at the slider, μ|f_R| r at R, μ|f_S| r at S (Chen 2021 eq. (31), (51)–(52))
+  kStatic,        ///< + slider static level μ_s|f_P| with the file's Stribeck velocity (eq. (35))
+};
+
+/// Parses "none", "viscous", "load", "static"; throws std::invalid_argument.
+FrictionModel parse_friction_model(const std::string& name);
+const char* to_string(FrictionModel model);
+
+/// Order of the friction coefficients (kFrictionCount).
+inline constexpr int kFrictionCount = 6;
+inline constexpr const char* kFrictionNames[kFrictionCount] = {
+    "prismatic.coulomb", "prismatic.viscous", "prismatic.mu", "prismatic.mu_static", "revolute.mu",
+    "spherical.mu"};
+
+struct IdentificationOptions {
+  FrictionModel friction{FrictionModel::kLoad};
+  /// Identify the screw efficiency (drive gain F = 2π η τ / lead) from τ logs.
+  /// Needs a known payload (payload.mass > 0) or it is not identifiable.
+  bool identify_drive_gain{true};
+  bool nonlinear{true};         ///< run stage 2 (false: stage 1 only)
+  bool huber{false};            ///< HuberLoss on the normalised residuals (real data)
+  double huber_scale{2.5};
+  int max_iterations{60};
+  int num_threads{2};
+  int samples_per_block{40};    ///< residual block size (amortises the Jet work)
+  /// Weight of the pull of the unseen directions of π toward the initial
+  /// guess (relative units; they still move when friction sees them).
+  double null_space_weight{1.0};
+  BaseParameterOptions base{};
+  bool covariance{true};
+  bool verbose{false};           ///< print Ceres' per-iteration progress
+};
+
+struct ParameterEstimate {
+  std::string name;
+  double initial{0};     ///< the robot file's (nominal) value
+  double stage1{0};      ///< linear WLS (NaN when not in stage 1)
+  double value{0};       ///< final
+  double sigma{0};       ///< standard deviation (NaN when not available)
+  bool identifiable{true};
+  double relative_sigma() const;
+};
+
+struct IdentificationResult {
+  prs3::Parameters<double> parameters;   ///< the robot with the identified values
+  BaseParameters base;
+  std::vector<ParameterEstimate> base_estimates;      ///< one per β
+  std::vector<ParameterEstimate> friction_estimates;  ///< the identified coefficients
+  std::optional<ParameterEstimate> efficiency;        ///< when identified
+  std::vector<std::string> not_identifiable;          ///< with the reason
+  double condition_number{0};      ///< of the column-scaled stage-1 regressor
+  Vec3<double> noise_sigma_N{Vec3<double>::Zero()};  ///< per-axis σ_j (final fit)
+  Vec3<double> rms_residual_N{Vec3<double>::Zero()};
+  int samples{0};
+  int ceres_iterations{0};
+  std::string ceres_report;
+  bool converged{false};
+  /// Every body of `parameters` came from log-Cholesky (pseudo-inertia ≻ 0).
+  bool physically_consistent{false};
+  /// max |K π − β̂|/σ_β of the consistent bodies (0 when β̂ is realisable).
+  double consistency_miss_sigma{0};
+  double stage1_seconds{0}, stage2_seconds{0}, covariance_seconds{0}, total_seconds{0};
+  /// Covariance of β (rank × rank), from stage 2 (or stage 1 when !nonlinear).
+  Eigen::MatrixXd base_covariance;
+};
+
+/// Identifies from (q, q̇, q̈) and measured F (or τ when `tau` is non-empty).
+/// `robot` gives the geometry, payload, friction laws and the initial guess.
+IdentificationResult identify(const prs3::Parameters<double>& robot, const std::vector<TaskSample>& motion,
+                              const std::vector<Vec3<double>>& force_N, const std::vector<Vec3<double>>& tau_Nm,
+                              const IdentificationOptions& options = {});
+
+/// The robot's friction laws set up for `model` (laws chosen, coefficients
+/// kept from `robot`; coefficients that must be > 0 start at a small value).
+prs3::FrictionParameters<double> friction_structure(const prs3::FrictionParameters<double>& robot,
+                                                    FrictionModel model);
+
+/// Per-axis RMS of F_measured − F_predicted, predicted by
+/// pkm::prs3::compute_joint_reactions with friction (the model `pkm id
+/// --friction on` uses).
+Vec3<double> prediction_rms(const prs3::Parameters<double>& robot, const std::vector<TaskSample>& motion,
+                            const std::vector<Vec3<double>>& force_N,
+                            std::vector<Vec3<double>>* predicted = nullptr);
+
+/// True when M(q) ≻ 0 at `states` random reachable poses and every body's
+/// pseudo-inertia is ≻ 0.
+bool physically_consistent(const prs3::Parameters<double>& robot, int states = 1000);
+
+/// What physically_consistent found wrong (empty when nothing).
+std::string physical_consistency_problem(const prs3::Parameters<double>& robot, int states = 1000);
+
+}  // namespace pkm::ident

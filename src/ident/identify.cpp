@@ -1,0 +1,825 @@
+/// \file identify.cpp
+/// Stage 1 (linear IDIM-WLS) and stage 2 (Ceres, full model) identification.
+
+#include "pkm/ident/identify.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "pkm/ident/friction_model.hpp"
+#include "pkm/prs3/joint_reactions.hpp"
+#include "pkm/prs3/workspace.hpp"
+
+namespace pkm::ident {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr int kThetaPlatform = 10;
+constexpr int kThetaRod = 8;  // log-Cholesky with t₂ = t₃ = 0 (COM on the rod axis)
+constexpr int kExtra = 2;     // log m_s, m_rotor
+constexpr int kGain = 1;      // log η
+
+/// Which friction coefficients a model identifies (kFrictionNames order).
+std::array<bool, kFrictionCount> friction_mask(FrictionModel model, const prs3::FrictionParameters<double>& f) {
+  std::array<bool, kFrictionCount> m{};
+  if (model == FrictionModel::kNone) return m;
+  m[0] = m[1] = true;
+  if (model == FrictionModel::kLoad || model == FrictionModel::kStatic) {
+    m[2] = true;
+    m[4] = f.revolute.radius_m > 0;
+    m[5] = f.spherical.radius_m > 0;
+  }
+  if (model == FrictionModel::kStatic) m[3] = true;
+  return m;
+}
+
+std::array<double, kFrictionCount> friction_values(const prs3::FrictionParameters<double>& f) {
+  return {f.prismatic.coulomb_N, f.prismatic.viscous_Ns_per_m, f.prismatic.mu, f.prismatic.mu_static,
+          f.revolute.mu,         f.spherical.mu};
+}
+
+template <class T>
+prs3::FrictionParameters<T> friction_from_values(const prs3::FrictionParameters<double>& structure,
+                                                 const T* values) {
+  prs3::FrictionParameters<T> f = structure.template cast<T>();
+  f.prismatic.coulomb_N = values[0];
+  f.prismatic.viscous_Ns_per_m = values[1];
+  f.prismatic.mu = values[2];
+  f.prismatic.mu_static = values[3];
+  f.revolute.mu = values[4];
+  f.spherical.mu = values[5];
+  return f;
+}
+
+/// Everything the cost functions share.
+struct Problem {
+  const std::vector<SampleRegressor>* regressors{nullptr};
+  const std::vector<Vec3<double>>* measured{nullptr};  ///< F or τ
+  bool torque{false};
+  double gain_per_efficiency{0};   ///< 2π / lead: F = (2π/lead) η τ
+  prs3::FrictionParameters<double> structure{};
+  std::array<bool, kFrictionCount> free{};
+  std::array<double, kFrictionCount> fixed{};
+  Vec3<double> inv_sigma{1, 1, 1};
+  int rank{0};
+  Eigen::Matrix<double, kStandardCount, 1> pi_init;
+  Eigen::MatrixXd M;           ///< ∂π/∂β (kStandardCount × rank)
+  Eigen::VectorXd beta_init;
+  template <class T>
+  void inertial(const T* block, T* pi) const {
+    for (int k = 0; k < kStandardCount; ++k) pi[k] = block[k];
+  }
+};
+
+template <class T>
+void inertial_from_blocks(const T* theta_P, const T* theta_L, const T* extra, T* pi) {
+  standard_from_log_cholesky(theta_P, pi + kPlatformOffset);
+  const T theta_rod[10] = {theta_L[0], theta_L[1], theta_L[2], theta_L[3], theta_L[4],
+                           theta_L[5], theta_L[6], theta_L[7], T(0),       T(0)};
+  T rod[10];
+  standard_from_log_cholesky(theta_rod, rod);
+  pi[kRodOffset] = rod[0];
+  pi[kRodOffset + 1] = rod[1];
+  for (int k = 0; k < 6; ++k) pi[kRodOffset + 2 + k] = rod[4 + k];
+  using std::exp;
+  pi[kSliderIndex] = exp(extra[0]);
+  pi[kRotorIndex] = extra[1];
+}
+
+template <class T>
+void friction_coefficients(const Problem& p, const T* eta, T* values) {
+  using std::exp;
+  for (int k = 0; k < kFrictionCount; ++k) values[k] = p.free[k] ? exp(eta[k]) : T(p.fixed[k]);
+}
+
+/// Residuals (measured − model)/σ_j of samples [begin, end).
+struct ForceResidual {
+  const Problem* problem;
+  int begin, end;
+  template <class T>
+  bool operator()(const T* beta, const T* eta_f, const T* eta_g, T* residual) const {
+    T pi[kStandardCount];
+    problem->inertial(beta, pi);
+    T values[kFrictionCount];
+    friction_coefficients(*problem, eta_f, values);
+    const prs3::FrictionParameters<T> friction = friction_from_values(problem->structure, values);
+    using std::exp;
+    const T gain = problem->gain_per_efficiency * exp(eta_g[0]);
+    for (int s = begin; s < end; ++s) {
+      const Vec3<T> F = compute_model_forces((*problem->regressors)[s], pi, friction);
+      const Vec3<double>& m = (*problem->measured)[s];
+      for (int i = 0; i < 3; ++i) {
+        const T meas = problem->torque ? T(m[i]) * gain : T(m[i]);
+        residual[3 * (s - begin) + i] = (meas - F[i]) * problem->inv_sigma[i];
+      }
+    }
+    return true;
+  }
+};
+
+/// w P_N S⁻¹ (π − π₀): the unseen directions stay near the initial guess.
+struct NullSpacePrior {
+  Eigen::MatrixXd P;
+  Eigen::Matrix<double, kStandardCount, 1> pi0;
+  template <class T>
+  bool operator()(const T* pi, T* r) const {
+    for (int i = 0; i < kStandardCount; ++i) {
+      T acc(0);
+      for (int k = 0; k < kStandardCount; ++k) {
+        if (P(i, k) != 0.0) acc += P(i, k) * (pi[k] - pi0[k]);
+      }
+      r[i] = acc;
+    }
+    return true;
+  }
+};
+
+/// Log-Cholesky bodies that reproduce β̂: r = [A π(θ) − b; P (π(θ) − π₀);
+/// w (d − d₀)], A = diag(1/σ_β) K, P a weak pull on the directions K does not
+/// see, and a weak pull on the log-diagonals d so no body degenerates to a
+/// plane or a line (d → −∞, pseudo-inertia only semi-definite).
+struct ConsistentFit {
+  Eigen::MatrixXd A, P;
+  Eigen::VectorXd beta;
+  Eigen::Matrix<double, kStandardCount, 1> pi0;
+  std::array<double, 6> d0{};
+  double w_d{1e-2};
+  int rank{0};
+  template <class T>
+  bool operator()(const T* theta_P, const T* theta_L, const T* extra, T* r) const {
+    T pi[kStandardCount];
+    inertial_from_blocks(theta_P, theta_L, extra, pi);
+    for (int b = 0; b < rank; ++b) {
+      T acc(-beta[b]);
+      for (int k = 0; k < kStandardCount; ++k) {
+        if (A(b, k) != 0.0) acc += A(b, k) * pi[k];
+      }
+      r[b] = acc;
+    }
+    for (int i = 0; i < kStandardCount; ++i) {
+      T acc(0);
+      for (int k = 0; k < kStandardCount; ++k) {
+        if (P(i, k) != 0.0) acc += P(i, k) * (pi[k] - pi0[k]);
+      }
+      r[rank + i] = acc;
+    }
+    for (int k = 0; k < 3; ++k) {
+      r[rank + kStandardCount + k] = w_d * (theta_P[1 + k] - d0[k]);
+      r[rank + kStandardCount + 3 + k] = w_d * (theta_L[1 + k] - d0[3 + k]);
+    }
+    return true;
+  }
+};
+
+/// Moves a body's inertia about its COM onto the physically consistent set
+/// (triangle inequalities with a margin) by adding an isotropic part.
+void make_consistent(Mat3<double>& I_c) {
+  const Mat3<double> sigma = 0.5 * I_c.trace() * Mat3<double>::Identity() - I_c;
+  const Eigen::SelfAdjointEigenSolver<Mat3<double>> eig(sigma);
+  const double margin = 1e-3 * std::max(I_c.trace(), 1e-12);
+  if (eig.eigenvalues()[0] < margin) I_c += 2.0 * (margin - eig.eigenvalues()[0]) * Mat3<double>::Identity();
+}
+
+std::vector<SampleRegressor> compute_regressors(const prs3::Model<double>& model,
+                                                const std::vector<TaskSample>& motion, int threads) {
+  std::vector<SampleRegressor> out(motion.size());
+  std::vector<int> bad(static_cast<std::size_t>(std::max(threads, 1)), -1);
+  auto work = [&](int tid, std::size_t a, std::size_t b) {
+    for (std::size_t k = a; k < b; ++k) {
+      if (compute_sample_regressor(model, motion[k].q, motion[k].qd, motion[k].qdd, out[k]) !=
+          KinematicsStatus::kOk) {
+        bad[static_cast<std::size_t>(tid)] = static_cast<int>(k);
+        return;
+      }
+    }
+  };
+  const int n_threads = std::max(threads, 1);
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (motion.size() + n_threads - 1) / n_threads;
+  for (int t = 0; t < n_threads; ++t) {
+    const std::size_t a = std::min(motion.size(), t * chunk), b = std::min(motion.size(), (t + 1) * chunk);
+    pool.emplace_back(work, t, a, b);
+  }
+  for (std::thread& t : pool) t.join();
+  for (int k : bad) {
+    if (k >= 0) {
+      throw std::runtime_error("identify: sample " + std::to_string(k) + " is at a singular or unreachable pose");
+    }
+  }
+  return out;
+}
+
+double smooth_sign(const JointFriction<double>& f, double v) {
+  if (f.smooth) return std::tanh(v / f.smoothing_velocity_m_s);
+  return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+}
+
+}  // namespace
+
+double ParameterEstimate::relative_sigma() const {
+  return value != 0 ? std::abs(sigma / value) : std::numeric_limits<double>::infinity();
+}
+
+FrictionModel parse_friction_model(const std::string& name) {
+  if (name == "none") return FrictionModel::kNone;
+  if (name == "viscous") return FrictionModel::kViscous;
+  if (name == "load") return FrictionModel::kLoad;
+  if (name == "static") return FrictionModel::kStatic;
+  throw std::invalid_argument("unknown friction model '" + name +
+                              "': expected none, viscous (slider Coulomb + viscous), load (+ μ|reaction| at "
+                              "P, R, S) or static (+ slider static level, Stribeck)");
+}
+
+const char* to_string(FrictionModel model) {
+  switch (model) {
+    case FrictionModel::kNone: return "none";
+    case FrictionModel::kViscous: return "viscous";
+    case FrictionModel::kLoad: return "load";
+    case FrictionModel::kStatic: return "static";
+  }
+  return "?";
+}
+
+prs3::FrictionParameters<double> friction_structure(const prs3::FrictionParameters<double>& robot,
+                                                    FrictionModel model) {
+  prs3::FrictionParameters<double> f = robot;
+  const std::array<bool, kFrictionCount> m = friction_mask(model, robot);
+  auto start = [](double& v, double floor) {
+    if (!(v > 0)) v = floor;
+  };
+  if (model == FrictionModel::kNone) {
+    f.prismatic.law = f.revolute.law = f.spherical.law = FrictionLaw::kNone;
+    return f;
+  }
+  f.prismatic.law = model == FrictionModel::kStatic ? FrictionLaw::kCoulombViscousStatic : FrictionLaw::kCoulombViscous;
+  start(f.prismatic.coulomb_N, 1.0);
+  start(f.prismatic.viscous_Ns_per_m, 1.0);
+  if (m[2]) start(f.prismatic.mu, 0.02);
+  if (m[3]) start(f.prismatic.mu_static, 1.5 * f.prismatic.mu);
+  if (!m[2]) f.prismatic.mu = 0;
+  // Passive joints: keep the file's law when it has one (its other
+  // coefficients stay fixed), else Coulomb.
+  auto passive = [&](JointFriction<double>& j, bool identified) {
+    if (!identified) {
+      if (model == FrictionModel::kViscous) j.law = FrictionLaw::kNone;
+      return;
+    }
+    if (j.law == FrictionLaw::kNone) j.law = FrictionLaw::kCoulomb;
+    start(j.mu, 0.02);
+  };
+  passive(f.revolute, m[4]);
+  passive(f.spherical, m[5]);
+  return f;
+}
+
+IdentificationResult identify(const prs3::Parameters<double>& robot_in, const std::vector<TaskSample>& motion,
+                              const std::vector<Vec3<double>>& force_N, const std::vector<Vec3<double>>& tau_Nm,
+                              const IdentificationOptions& options) {
+  // The initial guess must be physically consistent for log-Cholesky.
+  prs3::Parameters<double> robot = robot_in;
+  make_consistent(robot.platform.inertia_com_B);
+  make_consistent(robot.rod.inertia_com_L);
+  if (!(robot.platform.mass_kg > 0) || !(robot.rod.mass_kg > 0) || !(robot.slider_mass_kg > 0) ||
+      !(robot.rod.com_from_slider_m > 0)) {
+    throw std::invalid_argument(
+        "identify: the initial platform, rod and slider masses and the rod COM distance must be > 0");
+  }
+  const Clock::time_point t_start = Clock::now();
+  const bool torque = force_N.empty();
+  const std::vector<Vec3<double>>& measured = torque ? tau_Nm : force_N;
+  if (measured.size() != motion.size() || motion.size() < 20) {
+    throw std::invalid_argument("identify: need ≥ 20 samples with one force (or torque) triple each, got " +
+                                std::to_string(motion.size()) + " samples and " +
+                                std::to_string(measured.size()) + " measurements");
+  }
+  IdentificationResult result;
+  result.samples = static_cast<int>(motion.size());
+  const std::size_t N = motion.size();
+  const prs3::Model<double> model(robot_in);
+  result.base = compute_base_parameters(model, options.base);
+  const BaseParameters& base = result.base;
+  const int r = base.rank;
+
+  const std::vector<SampleRegressor> regressors = compute_regressors(model, motion, options.num_threads);
+  const prs3::FrictionParameters<double> structure = friction_structure(robot.friction, options.friction);
+  const std::array<bool, kFrictionCount> fmask = friction_mask(options.friction, robot.friction);
+  const double lead_gain = 2 * std::numbers::pi / robot.actuator.screw_lead_m;
+  // With one log the payload is indistinguishable from the platform (the
+  // platform's π absorbs it), so F = g τ scales with g: the drive gain needs a
+  // second log with a known added payload (Gautier & Briot 2014) — not done here.
+  const bool gain_identifiable = false;
+
+  // ---- Stage 1: linear IDIM-WLS -------------------------------------------------
+  // Columns: β (r), slider Coulomb σ(ḣ), viscous ḣ, μ_P |f_P(π₀)| σ(ḣ), then −τ (gain).
+  const Eigen::Matrix<double, kStandardCount, 1> pi_nominal = standard_parameters(robot);
+  std::vector<int> fcols;  // friction indices with a stage-1 column
+  for (int k : {0, 1, 2}) {
+    if (fmask[k]) fcols.push_back(k);
+  }
+  const int p1 = r + static_cast<int>(fcols.size()) + (gain_identifiable ? 1 : 0);
+  Eigen::MatrixXd W(3 * N, p1);
+  Eigen::VectorXd y(3 * N);
+  for (std::size_t s = 0; s < N; ++s) {
+    const SampleRegressor& g = regressors[s];
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Index row = static_cast<Eigen::Index>(3 * s + i);
+      for (int b = 0; b < r; ++b) W(row, b) = g.rows(kRowF + i, base.base_index[b]);
+      const double sg = smooth_sign(structure.prismatic, g.hd[i]);
+      int c = r;
+      for (int k : fcols) {
+        if (k == 0) W(row, c++) = sg;
+        if (k == 1) W(row, c++) = g.hd[i];
+        if (k == 2) {
+          const double fx = g.rows.row(kRowP + 2 * i).head<kStandardCount>().dot(pi_nominal) + g.rows(kRowP + 2 * i, kStandardCount);
+          const double fy = g.rows.row(kRowP + 2 * i + 1).head<kStandardCount>().dot(pi_nominal) + g.rows(kRowP + 2 * i + 1, kStandardCount);
+          W(row, c++) = std::hypot(fx, fy) * sg;
+        }
+      }
+      const double meas = measured[s][i];
+      if (gain_identifiable) {
+        W(row, c) = -meas;
+        y[row] = -g.rows(kRowF + i, kStandardCount);
+      } else {
+        y[row] = (torque ? meas * lead_gain * robot.actuator.efficiency : meas) - g.rows(kRowF + i, kStandardCount);
+      }
+    }
+  }
+  Eigen::VectorXd col_scale(p1);
+  for (int k = 0; k < p1; ++k) col_scale[k] = W.col(k).norm() > 0 ? W.col(k).norm() : 1.0;
+  auto solve_weighted = [&](const Vec3<double>& inv_sigma, Eigen::MatrixXd* normal_inverse) {
+    const Eigen::MatrixXd Ws = W * col_scale.cwiseInverse().asDiagonal();
+    Eigen::VectorXd w(3 * N);
+    for (std::size_t s = 0; s < N; ++s) {
+      for (int i = 0; i < 3; ++i) w[static_cast<Eigen::Index>(3 * s + i)] = inv_sigma[i];
+    }
+    const Eigen::MatrixXd Ww = w.asDiagonal() * Ws;
+    const Eigen::MatrixXd A = Ww.transpose() * Ww;
+    const Eigen::VectorXd bvec = Ww.transpose() * (w.asDiagonal() * y);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+    Eigen::VectorXd x = ldlt.solve(bvec);
+    if (normal_inverse) {
+      *normal_inverse = col_scale.cwiseInverse().asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(p1, p1)) *
+                        col_scale.cwiseInverse().asDiagonal();
+    }
+    return Eigen::VectorXd(x.cwiseQuotient(col_scale));
+  };
+  {
+    const Eigen::MatrixXd Ws = W * col_scale.cwiseInverse().asDiagonal();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(Ws.transpose() * Ws));
+    const Eigen::VectorXd sv = svd.singularValues();
+    result.condition_number = std::sqrt(sv[0] / sv[sv.size() - 1]);
+  }
+  const Eigen::VectorXd x_ols = solve_weighted(Vec3<double>(1, 1, 1), nullptr);
+  Vec3<double> sigma;
+  {
+    const Eigen::VectorXd rho = y - W * x_ols;
+    for (int i = 0; i < 3; ++i) {
+      double ss = 0;
+      for (std::size_t s = 0; s < N; ++s) ss += rho[static_cast<Eigen::Index>(3 * s + i)] * rho[static_cast<Eigen::Index>(3 * s + i)];
+      // Gautier & Poignet 2001: σ_j² = ‖ρ_j‖² / (N − p/3) (p shared by three axes).
+      sigma[i] = std::sqrt(ss / (static_cast<double>(N) - p1 / 3.0));
+      if (torque && !gain_identifiable) sigma[i] = std::max(sigma[i], 1e-12);
+    }
+  }
+  Eigen::MatrixXd cov1;
+  const Eigen::VectorXd x1 = solve_weighted(sigma.cwiseInverse(), &cov1);
+  const double t_stage1 = seconds_since(t_start);
+  const Eigen::VectorXd beta1 = x1.head(r);
+
+  // Initial full π: the nominal values moved the least (in relative units)
+  // onto the stage-1 base parameters, π = π₀ + S (KS)ᵀ((KS)(KS)ᵀ)⁻¹ (β̂ − Kπ₀).
+  Eigen::Matrix<double, kStandardCount, 1> pi_init = pi_nominal;
+  {
+    Eigen::VectorXd S(kStandardCount);
+    for (int k = 0; k < kStandardCount; ++k) S[k] = std::max(std::abs(pi_nominal[k]), 1e-6);
+    const Eigen::MatrixXd KS = base.K * S.asDiagonal();
+    const Eigen::VectorXd rhs = beta1 - base.K * pi_nominal;
+    const Eigen::VectorXd z = KS.transpose() * (KS * KS.transpose()).ldlt().solve(rhs);
+    const Eigen::Matrix<double, kStandardCount, 1> candidate = pi_nominal + S.asDiagonal() * z;
+    // Keep a body at its nominal value if the projection left the consistent set.
+    pi_init = candidate;
+    double th[10];
+    if (!log_cholesky_from_standard(candidate.data() + kPlatformOffset, th)) {
+      pi_init.segment<10>(kPlatformOffset) = pi_nominal.segment<10>(kPlatformOffset);
+    }
+    double rod10[10] = {candidate[10], candidate[11], 0, 0, candidate[12], candidate[13],
+                        candidate[14], candidate[15], candidate[16], candidate[17]};
+    if (!log_cholesky_from_standard(rod10, th) || candidate[11] <= 0) {
+      pi_init.segment<8>(kRodOffset) = pi_nominal.segment<8>(kRodOffset);
+    }
+    if (!(candidate[kSliderIndex] > 0)) pi_init[kSliderIndex] = pi_nominal[kSliderIndex];
+  }
+
+  std::array<double, kFrictionCount> f_init = friction_values(structure);
+  double efficiency = robot.actuator.efficiency;
+  {
+    int c = r;
+    for (int k : fcols) {
+      if (x1[c] > 0) f_init[static_cast<std::size_t>(k)] = x1[c];
+      ++c;
+    }
+    if (gain_identifiable && x1[c] > 0) efficiency = x1[c] / lead_gain;
+  }
+
+  // Stage-1 estimates for the report.
+  result.base_estimates.resize(static_cast<std::size_t>(r));
+  const Eigen::VectorXd beta_nominal = base.K * pi_nominal;
+  for (int b = 0; b < r; ++b) {
+    ParameterEstimate& e = result.base_estimates[static_cast<std::size_t>(b)];
+    e.name = base.names[static_cast<std::size_t>(b)];
+    e.initial = beta_nominal[b];
+    e.stage1 = e.value = beta1[b];
+    e.sigma = std::sqrt(cov1(b, b));
+  }
+  result.base_covariance = cov1.topLeftCorner(r, r);
+  result.noise_sigma_N = sigma;
+  for (int k : base.no_effect) {
+    result.not_identifiable.push_back(std::string(kStandardNames[k]) + ": no effect on the drive forces");
+  }
+  for (int k : base.regrouped) {
+    result.not_identifiable.push_back(std::string(kStandardNames[k]) + ": only in a regrouped base parameter");
+  }
+
+  // ---- Stage 2: Ceres on the full model --------------------------------------------
+  // Unknowns: β (the base parameters; π(β) = π_init + M (β − β_init) with the
+  // minimal relative change M = S K_sᵀ (K_s K_sᵀ)⁻¹, so the directions F
+  // cannot see stay at the initial guess), friction η, drive gain η.
+  Eigen::VectorXd S(kStandardCount);
+  for (int k = 0; k < kStandardCount; ++k) S[k] = std::max(std::abs(pi_init[k]), 1e-6);
+  const Eigen::MatrixXd Ks = base.K * S.asDiagonal();
+  const Eigen::MatrixXd Ks_pinv = Ks.transpose() * (Ks * Ks.transpose()).ldlt().solve(Eigen::MatrixXd::Identity(r, r));
+  Problem problem;
+  problem.regressors = &regressors;
+  problem.measured = &measured;
+  problem.torque = torque;
+  problem.gain_per_efficiency = lead_gain;
+  problem.structure = structure;
+  problem.free = fmask;
+  problem.fixed = friction_values(structure);
+  problem.inv_sigma = sigma.cwiseInverse();
+  problem.rank = r;
+  problem.pi_init = pi_init;
+  problem.M = Eigen::MatrixXd(S.asDiagonal() * Ks_pinv);
+  const Eigen::VectorXd beta_init = base.K * pi_init;
+  problem.beta_init = beta_init;
+
+  // The stage-2 inertial block is π itself (F and the reactions are linear in
+  // it); a weak pull w P_N S⁻¹ (π − π_init) on the directions F cannot see
+  // (null space of K, relative units) keeps them defined without touching β.
+  double beta_block[kStandardCount];
+  for (int k = 0; k < kStandardCount; ++k) beta_block[k] = pi_init[k];
+  double eta_f[kFrictionCount], eta_g[kGain];
+  for (int k = 0; k < kFrictionCount; ++k) {
+    eta_f[k] = fmask[static_cast<std::size_t>(k)] ? std::log(f_init[static_cast<std::size_t>(k)]) : 0.0;
+  }
+  eta_g[0] = std::log(efficiency);
+
+  ceres::Problem cp;
+  const int block = std::max(1, options.samples_per_block);
+  for (std::size_t a = 0; a < N; a += static_cast<std::size_t>(block)) {
+    const int b = static_cast<int>(std::min(N, a + static_cast<std::size_t>(block)));
+    auto* cost = new ceres::AutoDiffCostFunction<ForceResidual, ceres::DYNAMIC, kStandardCount, kFrictionCount, kGain>(
+        new ForceResidual{&problem, static_cast<int>(a), b}, 3 * (b - static_cast<int>(a)));
+    ceres::LossFunction* loss = options.huber ? new ceres::HuberLoss(options.huber_scale) : nullptr;
+    cp.AddResidualBlock(cost, loss, beta_block, eta_f, eta_g);
+  }
+  {
+    auto* prior = new NullSpacePrior;
+    prior->P = options.null_space_weight *
+               (Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks) * S.cwiseInverse().asDiagonal();
+    for (int i = 0; i < kStandardCount; ++i) {
+      for (int k = 0; k < kStandardCount; ++k) {
+        if (std::abs(prior->P(i, k) * S[k]) < 1e-14) prior->P(i, k) = 0;
+      }
+    }
+    prior->pi0 = pi_init;
+    cp.AddResidualBlock(new ceres::AutoDiffCostFunction<NullSpacePrior, kStandardCount, kStandardCount>(prior), nullptr,
+                        beta_block);
+  }
+  std::vector<int> constant_friction;
+  for (int k = 0; k < kFrictionCount; ++k) {
+    if (!fmask[static_cast<std::size_t>(k)]) constant_friction.push_back(k);
+  }
+  if (static_cast<int>(constant_friction.size()) == kFrictionCount) {
+    cp.SetParameterBlockConstant(eta_f);
+  } else if (!constant_friction.empty()) {
+    cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant_friction));
+  }
+  if (!gain_identifiable) cp.SetParameterBlockConstant(eta_g);
+  int n_free = r + (gain_identifiable ? 1 : 0);  // σ_j: the directions F sees
+  std::array<bool, kFrictionCount> dropped{};
+  for (bool f : fmask) n_free += f ? 1 : 0;
+
+  auto residual_ss = [&]() {
+    Vec3<double> ss = Vec3<double>::Zero();
+    double pi_now[kStandardCount];
+    problem.inertial(beta_block, pi_now);
+    double values[kFrictionCount];
+    friction_coefficients(problem, eta_f, values);
+    const prs3::FrictionParameters<double> fr = friction_from_values(structure, values);
+    const double gain = lead_gain * std::exp(eta_g[0]);
+    for (std::size_t s = 0; s < N; ++s) {
+      const Vec3<double> F = compute_model_forces(regressors[s], pi_now, fr);
+      for (int i = 0; i < 3; ++i) {
+        const double e = (torque ? measured[s][i] * gain : measured[s][i]) - F[i];
+        ss[i] += e * e;
+      }
+    }
+    return ss;
+  };
+
+  const Clock::time_point t2 = Clock::now();
+  if (options.nonlinear) {
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options.max_iterations;
+    so.num_threads = options.num_threads;
+    so.function_tolerance = 1e-15;
+    so.gradient_tolerance = 1e-18;
+    so.parameter_tolerance = 1e-15;
+    so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    so.minimizer_progress_to_stdout = options.verbose;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &cp, &summary);
+    result.ceres_iterations = static_cast<int>(summary.iterations.size());
+    // Re-weight with σ_j of the full model (stage 1's constant-friction fit
+    // overestimates them; Gautier & Poignet's σ_j² = ‖ρ_j‖²/(N − p/3)) and polish.
+    const Vec3<double> ss = residual_ss();
+    Vec3<double> sigma2;
+    for (int i = 0; i < 3; ++i) sigma2[i] = std::sqrt(ss[i] / (static_cast<double>(N) - n_free / 3.0));
+    if (sigma2.minCoeff() > 1e-9 * std::max(1.0, sigma.maxCoeff())) {
+      problem.inv_sigma = sigma2.cwiseInverse();
+      ceres::Solve(so, &cp, &summary);
+      result.ceres_iterations += static_cast<int>(summary.iterations.size());
+    }
+    // Essential parameters: friction coefficients whose %σ exceeds 30 % (or
+    // that collapsed toward 0) are fixed at the robot file's value and the
+    // rest re-identified (FloBaRoID / Díaz-Rodríguez 2010 practice).
+    if (options.covariance) {
+      ceres::Covariance::Options co;
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      co.num_threads = options.num_threads;
+      ceres::Covariance covariance(co);
+      std::vector<std::pair<const double*, const double*>> pairs{{eta_f, eta_f}};
+      double Cf[kFrictionCount * kFrictionCount] = {};
+      bool changed = false;
+      if (covariance.Compute(pairs, &cp) && covariance.GetCovarianceBlock(eta_f, eta_f, Cf)) {
+        for (int k = 0; k < kFrictionCount; ++k) {
+          if (!problem.free[static_cast<std::size_t>(k)]) continue;
+          const double sd_eta = std::sqrt(std::max(Cf[k * kFrictionCount + k], 0.0));
+          const bool collapsed = std::exp(eta_f[k]) < 1e-3 * f_init[static_cast<std::size_t>(k)];
+          if (sd_eta > 0.3 || collapsed) {
+            problem.free[static_cast<std::size_t>(k)] = false;
+            problem.fixed[static_cast<std::size_t>(k)] = friction_values(robot_in.friction)[static_cast<std::size_t>(k)];
+            result.not_identifiable.push_back(std::string(kFrictionNames[k]) +
+                                              ": not identifiable from this motion (σ/value " +
+                                              std::to_string(collapsed ? INFINITY : sd_eta) +
+                                              " > 0.3); held at the robot file's value");
+            dropped[static_cast<std::size_t>(k)] = true;
+            changed = true;
+          }
+        }
+      }
+      if (changed) {
+        std::vector<int> constant;
+        for (int k = 0; k < kFrictionCount; ++k) {
+          if (!problem.free[static_cast<std::size_t>(k)]) constant.push_back(k);
+        }
+        if (static_cast<int>(constant.size()) == kFrictionCount) {
+          cp.SetParameterBlockConstant(eta_f);
+        } else {
+          cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant));
+        }
+        ceres::Solve(so, &cp, &summary);
+        result.ceres_iterations += static_cast<int>(summary.iterations.size());
+      }
+    }
+    result.ceres_report = summary.BriefReport();
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    result.noise_sigma_N = problem.inv_sigma.cwiseInverse();
+  }
+  result.stage1_seconds = t_stage1;
+  result.stage2_seconds = seconds_since(t2);
+
+  // ---- Results --------------------------------------------------------------------
+  double f_hat[kFrictionCount];
+  friction_coefficients(problem, eta_f, f_hat);
+  const double eff_hat = std::exp(eta_g[0]);
+  const Eigen::VectorXd beta_hat = base.K * Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(beta_block);
+  Eigen::MatrixXd cov_beta = result.base_covariance;
+  if (options.nonlinear) {
+    const Clock::time_point t3 = Clock::now();
+    constexpr int kAll = kStandardCount + kFrictionCount + kGain;
+    Eigen::Matrix<double, kAll, kAll, Eigen::RowMajor> C = Eigen::Matrix<double, kAll, kAll, Eigen::RowMajor>::Zero();
+    bool have_cov = false;
+    if (options.covariance) {
+      ceres::Covariance::Options co;
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      co.num_threads = options.num_threads;
+      ceres::Covariance covariance(co);
+      const std::vector<const double*> blocks{beta_block, eta_f, eta_g};
+      std::vector<std::pair<const double*, const double*>> pairs;
+      for (const double* a : blocks) {
+        for (const double* b : blocks) pairs.emplace_back(a, b);
+      }
+      if (covariance.Compute(pairs, &cp)) have_cov = covariance.GetCovarianceMatrix(blocks, C.data());
+    }
+    // β = K π: Cov_β = K C_π Kᵀ.
+    cov_beta = base.K * C.topLeftCorner(kStandardCount, kStandardCount) * base.K.transpose();
+    result.base_covariance = cov_beta;
+    for (int b = 0; b < r; ++b) {
+      ParameterEstimate& e = result.base_estimates[static_cast<std::size_t>(b)];
+      e.value = beta_hat[b];
+      e.sigma = have_cov ? std::sqrt(std::max(cov_beta(b, b), 0.0)) : std::numeric_limits<double>::quiet_NaN();
+    }
+    const std::array<double, kFrictionCount> f_nominal = friction_values(robot_in.friction);
+    for (int k = 0; k < kFrictionCount; ++k) {
+      if (!fmask[static_cast<std::size_t>(k)]) continue;
+      ParameterEstimate e;
+      e.identifiable = !dropped[static_cast<std::size_t>(k)];
+      e.name = kFrictionNames[k];
+      e.initial = f_nominal[static_cast<std::size_t>(k)];
+      e.stage1 = std::numeric_limits<double>::quiet_NaN();
+      int c = r;
+      for (int kk : fcols) {
+        if (kk == k) e.stage1 = x1[c];
+        ++c;
+      }
+      e.value = f_hat[k];
+      // exp(η): σ_value = value σ_η (delta method).
+      const int ci = kStandardCount + k;
+      e.sigma = have_cov && e.identifiable ? f_hat[k] * std::sqrt(std::max(C(ci, ci), 0.0))
+                                           : std::numeric_limits<double>::quiet_NaN();
+      if (e.identifiable && e.relative_sigma() > 0.3) {
+        e.identifiable = false;
+        result.not_identifiable.push_back(e.name + ": weakly excited (σ/value > 30 %)");
+      }
+      result.friction_estimates.push_back(e);
+    }
+    if (gain_identifiable) {
+      ParameterEstimate e;
+      e.name = "actuator.efficiency";
+      e.initial = robot_in.actuator.efficiency;
+      e.stage1 = x1[p1 - 1] / lead_gain;
+      e.value = eff_hat;
+      e.sigma = have_cov ? eff_hat * std::sqrt(std::max(C(kAll - 1, kAll - 1), 0.0)) : std::numeric_limits<double>::quiet_NaN();
+      result.efficiency = e;
+    }
+    result.covariance_seconds = seconds_since(t3);
+  }
+
+  // ---- Physically consistent bodies (log-Cholesky, Rucker & Wensing 2022) -----------
+  // The full π that reproduces β̂ (within its σ) closest to the initial guess in
+  // the unseen directions, with every body's pseudo-inertia ≻ 0 by construction.
+  double pi_hat[kStandardCount];
+  problem.inertial(beta_block, pi_hat);
+  {
+    double theta_P[kThetaPlatform], theta_L[kThetaRod], extra[kExtra];
+    double th[10];
+    double rod10[10] = {pi_init[10], pi_init[11], 0, 0, pi_init[12], pi_init[13],
+                        pi_init[14], pi_init[15], pi_init[16], pi_init[17]};
+    const bool ok_P = log_cholesky_from_standard(pi_init.data(), theta_P);
+    const bool ok_L = log_cholesky_from_standard(rod10, th);
+    for (int k = 0; k < kThetaRod; ++k) theta_L[k] = th[k];
+    extra[0] = std::log(pi_init[kSliderIndex]);
+    extra[1] = pi_init[kRotorIndex];
+    if (ok_P && ok_L) {
+      auto* fit = new ConsistentFit;
+      Eigen::VectorXd sb(r);
+      for (int b = 0; b < r; ++b) {
+        const double sd = cov_beta.rows() == r ? std::sqrt(std::max(cov_beta(b, b), 0.0)) : 0.0;
+        sb[b] = std::max(sd, 1e-9 * std::max(std::abs(beta_hat[b]), 1e-12));
+      }
+      fit->A = sb.cwiseInverse().asDiagonal() * base.K;
+      fit->beta = sb.cwiseInverse().cwiseProduct(beta_hat);
+      fit->P = Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks;
+      fit->P = 1e-3 * fit->P * S.cwiseInverse().asDiagonal();
+      fit->pi0 = pi_init;
+      fit->rank = r;
+      for (int k = 0; k < 3; ++k) {
+        fit->d0[k] = theta_P[1 + k];
+        fit->d0[3 + k] = theta_L[1 + k];
+      }
+      ceres::Problem cq;
+      cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod, kExtra>(
+                              fit, r + kStandardCount + 6),
+                          nullptr, theta_P, theta_L, extra);
+      ceres::Solver::Options so;
+      so.max_num_iterations = 500;
+      so.function_tolerance = 1e-16;
+      so.gradient_tolerance = 1e-20;
+      so.parameter_tolerance = 1e-16;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &cq, &summary);
+      double pi_c[kStandardCount];
+      inertial_from_blocks(theta_P, theta_L, extra, pi_c);
+      // Accept when it reproduces β̂ to a tenth of its σ; else keep π(β̂) and say so.
+      const Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>> pc(pi_c);
+      const Eigen::VectorXd miss = (base.K * pc - beta_hat).cwiseQuotient(sb);
+      result.consistency_miss_sigma = miss.cwiseAbs().maxCoeff();
+      for (int k = 0; k < kStandardCount; ++k) pi_hat[k] = pi_c[k];
+      result.physically_consistent = true;
+    }
+  }
+  result.parameters = robot;
+  apply_standard_parameters(pi_hat, result.parameters);
+  result.parameters.friction = friction_from_values(structure, f_hat);
+  if (gain_identifiable) result.parameters.actuator.efficiency = eff_hat;
+
+  // Identifiability by relative σ (essential parameters: %σ ≤ 30 %).
+  for (ParameterEstimate& e : result.base_estimates) {
+    e.identifiable = !(e.relative_sigma() > 0.3);
+    if (!e.identifiable) result.not_identifiable.push_back(e.name + ": weakly excited (σ/|value| > 30 %)");
+  }
+
+  if (torque && options.identify_drive_gain && !gain_identifiable) {
+    result.not_identifiable.push_back(
+        "actuator.efficiency: the drive gain scales every parameter; it needs a second log with a known added "
+        "payload (held at the robot file's value)");
+  }
+  {
+    const Vec3<double> ss = residual_ss();
+    for (int i = 0; i < 3; ++i) result.rms_residual_N[i] = std::sqrt(ss[i] / static_cast<double>(N));
+  }
+  result.total_seconds = seconds_since(t_start);
+  return result;
+}
+
+Vec3<double> prediction_rms(const prs3::Parameters<double>& robot, const std::vector<TaskSample>& motion,
+                            const std::vector<Vec3<double>>& force_N, std::vector<Vec3<double>>* predicted) {
+  const prs3::Model<double> model(robot);
+  prs3::DynamicsData<double> data;
+  prs3::JointReactions<double> out;
+  Vec3<double> ss = Vec3<double>::Zero();
+  if (predicted) predicted->resize(motion.size());
+  for (std::size_t s = 0; s < motion.size(); ++s) {
+    if (prs3::compute_joint_reactions(model, motion[s].q, motion[s].qd, motion[s].qdd, prs3::PlatformWrench<double>{},
+                                      prs3::ReactionOptions{}, data, out) != KinematicsStatus::kOk) {
+      throw std::runtime_error("prediction_rms: sample " + std::to_string(s) + " is at a singular pose");
+    }
+    if (predicted) (*predicted)[s] = out.F_N;
+    ss += (force_N[s] - out.F_N).cwiseAbs2();
+  }
+  return (ss / static_cast<double>(motion.size())).cwiseSqrt();
+}
+
+std::string physical_consistency_problem(const prs3::Parameters<double>& robot, int states) {
+  const Eigen::Matrix<double, kStandardCount, 1> pi = standard_parameters(robot);
+  double rod10[10] = {pi[10], pi[11], 0, 0, pi[12], pi[13], pi[14], pi[15], pi[16], pi[17]};
+  // Jacobi-scaled, so a slender rod's tiny axial moment is not lost to round-off.
+  auto definite = [](const Eigen::Matrix4d& J) {
+    const Eigen::Vector4d d = J.diagonal();
+    if (!(d.minCoeff() > 0)) return false;
+    const Eigen::Vector4d s = d.cwiseSqrt().cwiseInverse();
+    const Eigen::Matrix4d Js = s.asDiagonal() * J * s.asDiagonal();
+    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(Js).eigenvalues()[0] > 0;
+  };
+  if (!definite(pseudo_inertia(pi.data()))) return "platform pseudo-inertia not positive definite";
+  if (!definite(pseudo_inertia(rod10))) return "rod pseudo-inertia not positive definite";
+  if (!(robot.slider_mass_kg > 0)) return "slider mass not positive";
+  if (robot.actuator.rotor_inertia_kgm2 < 0) return "rotor inertia negative";
+  const prs3::Model<double> model(robot);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Vec3<double> q0 = central_pose(model);
+  prs3::DynamicsData<double> data;
+  int checked = 0;
+  for (int attempt = 0; attempt < 20 * states && checked < states; ++attempt) {
+    const Vec3<double> q = q0 + Vec3<double>(0.03 * u(rng), 0.2 * u(rng), 0.2 * u(rng));
+    if (prs3::compute_dynamics_terms(model, q, Vec3<double>::Zero().eval(), data) != KinematicsStatus::kOk) continue;
+    const Eigen::SelfAdjointEigenSolver<Mat3<double>> eig(data.M);
+    if (!(eig.eigenvalues()[0] > 0)) return "M(q) not positive definite at q = (" + std::to_string(q[0]) + ", " +
+                                               std::to_string(q[1]) + ", " + std::to_string(q[2]) + ")";
+    ++checked;
+  }
+  if (checked < states) return "only " + std::to_string(checked) + " reachable poses checked";
+  return "";
+}
+
+bool physically_consistent(const prs3::Parameters<double>& robot, int states) {
+  return physical_consistency_problem(robot, states).empty();
+}
+
+}  // namespace pkm::ident

@@ -1,0 +1,16 @@
+find_package(Ceres REQUIRED)
+pkm_add_test(pkm_ident_tests SOURCES
+  inertial_parameters_test.cpp
+  regressor_test.cpp
+  base_parameters_test.cpp
+  motion_data_test.cpp
+  excitation_test.cpp
+  identify_test.cpp
+  robot_writer_test.cpp
+  LIBS pkm_ident pkm_io Ceres::ceres)
+
+# The 30 s / 1 kHz runtime budget: label `timing` only (ctest -L timing).
+add_executable(pkm_ident_timing identify_timing_test.cpp)
+target_link_libraries(pkm_ident_timing PRIVATE pkm_test_support GTest::gtest_main pkm_ident pkm_io)
+pkm_set_warnings(pkm_ident_timing)
+gtest_discover_tests(pkm_ident_timing PROPERTIES LABELS "timing" DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,177 @@
+// Identification on simulated data with known truth (1 kHz, compute_joint_reactions
+// with load-dependent friction, initial guesses within ±15 %, held-out motion).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "ident_fixtures.hpp"
+#include "pkm/ident/identify.hpp"
+
+namespace pkm::ident {
+namespace {
+
+constexpr double kDuration = 2.0;  // s per log (unit tests; the 30 s case is under `timing`)
+constexpr double kRate = 1000.0;
+
+double friction_truth(const prs3::Parameters<double>& p, const std::string& name) {
+  const prs3::FrictionParameters<double>& f = p.friction;
+  if (name == "prismatic.coulomb") return f.prismatic.coulomb_N;
+  if (name == "prismatic.viscous") return f.prismatic.viscous_Ns_per_m;
+  if (name == "prismatic.mu") return f.prismatic.mu;
+  if (name == "revolute.mu") return f.revolute.mu;
+  if (name == "spherical.mu") return f.spherical.mu;
+  return NAN;
+}
+
+class NoiseFree : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(NoiseFree, RecoversEveryBaseAndFrictionParameter) {
+  const prs3::Parameters<double> truth = test::truth_robot(GetParam());
+  std::mt19937_64 rng(21);
+  const prs3::Parameters<double> guess = test::perturbed(truth, rng);
+  const test::Data d = test::simulate(truth, test::excitation(truth, 3, 30, 1.0, kDuration), kDuration, kRate, 0.0, 0);
+  IdentificationOptions o;
+  o.verbose = std::getenv("PKM_IDENT_VERBOSE") != nullptr;
+  const IdentificationResult r = identify(guess, d.motion, d.F_true, {}, o);
+  std::printf("%s: %s (%.2f s) consistent %d\n", GetParam(), r.ceres_report.c_str(), r.total_seconds, int(r.physically_consistent));
+  for (const auto& s : r.not_identifiable) std::printf("  %s\n", s.c_str());
+  const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
+  for (int b = 0; b < r.base.rank; ++b) {
+    const double scale = std::max(std::abs(beta[b]), 1e-3 * beta.cwiseAbs().maxCoeff());
+    EXPECT_LE(std::abs(r.base_estimates[b].value - beta[b]) / scale, 1e-6) << r.base.names[b];
+  }
+  ASSERT_EQ(r.friction_estimates.size(), 5u);
+  for (const ParameterEstimate& e : r.friction_estimates) {
+    EXPECT_NEAR(e.value / friction_truth(truth, e.name), 1.0, 1e-6) << e.name;
+  }
+  EXPECT_LT(r.rms_residual_N.maxCoeff(), 1e-6);
+  EXPECT_TRUE(r.physically_consistent);
+  const auto& L = r.parameters.rod;
+  std::printf("rod m %.9g c %.9g I %.9g %.9g %.9g | %.3g %.3g %.3g miss %.3g\n", L.mass_kg, L.com_from_slider_m,
+              L.inertia_com_L(0, 0), L.inertia_com_L(1, 1), L.inertia_com_L(2, 2), L.inertia_com_L(0, 1),
+              L.inertia_com_L(0, 2), L.inertia_com_L(1, 2), r.consistency_miss_sigma);
+  EXPECT_EQ(physical_consistency_problem(r.parameters, 200), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, NoiseFree, ::testing::Values("huang2025", "chen2021"));
+
+TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
+  const prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
+  const FourierTrajectory held_out_traj = test::excitation(truth, 17, 10, 0.7, kDuration);
+  constexpr int kRuns = 10;
+  std::vector<IdentificationResult> runs;
+  int checks_3sigma = 0, within_3sigma = 0;
+  for (int run = 0; run < kRuns; ++run) {
+    std::mt19937_64 rng(100 + run);
+    const prs3::Parameters<double> guess = test::perturbed(truth, rng);
+    const test::Data d = test::simulate(truth, traj, kDuration, kRate, 0.01, 1000 + run);
+    IdentificationResult r = identify(guess, d.motion, d.F, {});
+    std::printf("run %d: %s cond %.1f\n", run, r.ceres_report.c_str(), r.condition_number);
+    SCOPED_TRACE("run " + std::to_string(run));
+    const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
+    for (int b = 0; b < r.base.rank; ++b) {
+      const ParameterEstimate& e = r.base_estimates[b];
+      const double err = std::abs(e.value - beta[b]);
+      if (e.relative_sigma() < 0.01) EXPECT_LE(err / std::abs(beta[b]), 0.02) << e.name;
+      if (e.relative_sigma() < 0.10) {
+        ++checks_3sigma;
+        within_3sigma += err <= 3 * e.sigma ? 1 : 0;
+      }
+    }
+    for (const ParameterEstimate& e : r.friction_estimates) {
+      const double rel = std::abs(e.value / friction_truth(truth, e.name) - 1);
+      if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") {
+        EXPECT_LE(rel, 0.03) << e.name;
+      } else if (e.name == "prismatic.mu") {
+        // A 2 s log pins μ_P to ~4 % (1σ); the 5 % gate is checked on the 30 s
+        // log (identify_timing_test.cpp). Here: the error against its σ.
+        EXPECT_LE(std::abs(e.value - friction_truth(truth, e.name)), 3 * e.sigma) << e.name;
+      } else {
+        // Anchors G8: within 25 % when %σ < 10 %; flagged when %σ > 30 %.
+        if (e.identifiable && e.relative_sigma() < 0.10) EXPECT_LE(rel, 0.25) << e.name;
+        if (e.relative_sigma() > 0.30) EXPECT_FALSE(e.identifiable) << e.name;
+      }
+    }
+    // Held-out motion: force RMS against the noise floor, predicted by
+    // compute_joint_reactions with the identified robot (what `pkm id --friction on` uses).
+    const test::Data h = test::simulate(truth, held_out_traj, kDuration, kRate, 0.01, 5000 + run);
+    const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
+    for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.05) << "axis " << i;
+    EXPECT_EQ(physical_consistency_problem(r.parameters, 200), "");
+    runs.push_back(std::move(r));
+  }
+  // G4: |error| ≤ 3σ in ≥ 95 % of the (run, parameter) pairs with %σ < 10 %.
+  ASSERT_GT(checks_3sigma, 0);
+  EXPECT_GE(within_3sigma, 0.95 * checks_3sigma) << within_3sigma << " of " << checks_3sigma;
+  // Covariance calibration: the spread over runs against the reported σ,
+  // pooled over the well-excited parameters (10 runs give one ratio to ±24 %
+  // alone; pooled, to a few %).
+  double ratio_sum = 0;
+  int pooled = 0;
+  for (int b = 0; b < runs[0].base.rank; ++b) {
+    if (runs[0].base_estimates[b].relative_sigma() > 0.10) continue;
+    double mean = 0, sigma = 0;
+    for (const auto& r : runs) {
+      mean += (r.base_estimates[b].value - r.base.project(standard_parameters(truth))[b]) / kRuns;
+      sigma += r.base_estimates[b].sigma / kRuns;
+    }
+    double var = 0;
+    for (const auto& r : runs) {
+      var += std::pow(r.base_estimates[b].value - r.base.project(standard_parameters(truth))[b] - mean, 2) / (kRuns - 1);
+    }
+    ratio_sum += var / (sigma * sigma);
+    ++pooled;
+  }
+  const double ratio = std::sqrt(ratio_sum / pooled);
+  EXPECT_GE(ratio, 0.67);
+  EXPECT_LE(ratio, 1.5);
+  RecordProperty("spread_over_sigma", std::to_string(ratio));
+}
+
+TEST(FilteredVelocities, PositionsOnlyLog) {
+  const prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  std::mt19937_64 rng(7);
+  const prs3::Parameters<double> guess = test::perturbed(truth, rng);
+  const test::Data d = test::simulate(truth, test::excitation(truth, 3, 30, 1.0, kDuration), kDuration, kRate, 0.01, 77);
+  io::CsvTable log;
+  log.source = "filtered";
+  log.columns = {"t", "h1", "h2", "h3", "F1", "F2", "F3"};
+  for (std::size_t k = 0; k < d.motion.size(); ++k) {
+    const auto& row = d.table.rows[k];
+    log.rows.push_back({row[0], row[10], row[11], row[12], d.F[k][0], d.F[k][1], d.F[k][2]});
+  }
+  const MotionLog m = read_motion_log(log, guess, {4, 20});
+  const IdentificationResult r = identify(guess, compute_task_motion(prs3::Model<double>(guess), m), m.F, {});
+  for (const ParameterEstimate& e : r.friction_estimates) {
+    const double rel = std::abs(e.value / friction_truth(truth, e.name) - 1);
+    if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") EXPECT_LE(rel, 0.05) << e.name;
+    if (e.name == "prismatic.mu") EXPECT_LE(rel, 0.10) << e.name;
+  }
+  const test::Data h = test::simulate(truth, test::excitation(truth, 17, 10, 0.7, kDuration), kDuration, kRate, 0.01, 78);
+  const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.2) << "axis " << i;
+}
+
+TEST(DriveGain, TorqueLogsUseTheFileGainAndFlagItNotIdentifiable) {
+  prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  truth.actuator.efficiency = 0.92;
+  std::mt19937_64 rng(9);
+  prs3::Parameters<double> guess = test::perturbed(truth, rng);
+  const test::Data d = test::simulate(truth, test::excitation(truth, 3, 30, 1.0, kDuration), kDuration, kRate, 0.01, 91);
+  const double gain = 2 * std::numbers::pi * truth.actuator.efficiency / truth.actuator.screw_lead_m;
+  std::vector<Vec3<double>> tau;
+  for (const Vec3<double>& F : d.F) tau.push_back(F / gain);
+  const IdentificationResult r = identify(guess, d.motion, {}, tau, {});
+  EXPECT_FALSE(r.efficiency.has_value());
+  bool flagged = false;
+  for (const std::string& s : r.not_identifiable) flagged = flagged || s.find("efficiency") != std::string::npos;
+  EXPECT_TRUE(flagged);
+  // τ converted with the file's gain (0.92): the forces are predicted as from F logs.
+  const Vec3<double> rms = prediction_rms(r.parameters, d.motion, d.F);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / d.sigma[i], 1.05);
+}
+
+}  // namespace
+}  // namespace pkm::ident
