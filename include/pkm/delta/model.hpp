@@ -54,17 +54,8 @@ struct Parameters {
     p.slider_mass_kg = NewScalar(slider_mass_kg);
     p.leg_mass_kg = NewScalar(leg_mass_kg);
     p.leg_inertia_com_L = leg_inertia_com_L.template cast<NewScalar>();
-    p.actuator.screw_lead_m = NewScalar(actuator.screw_lead_m);
-    p.actuator.efficiency = NewScalar(actuator.efficiency);
-    p.actuator.rotor_inertia_kgm2 = NewScalar(actuator.rotor_inertia_kgm2);
-    p.actuator.rated_torque_Nm = NewScalar(actuator.rated_torque_Nm);
-    p.actuator.encoder_counts_per_rev = NewScalar(actuator.encoder_counts_per_rev);
-    p.actuator.encoder_noise_counts = NewScalar(actuator.encoder_noise_counts);
-    p.limits.slider_min_m = NewScalar(limits.slider_min_m);
-    p.limits.slider_max_m = NewScalar(limits.slider_max_m);
-    p.limits.rod_angle_max_rad = NewScalar(limits.rod_angle_max_rad);
-    p.limits.force_max_N = NewScalar(limits.force_max_N);
-    p.limits.min_jacobian_rcond = NewScalar(limits.min_jacobian_rcond);
+    p.actuator = actuator.template cast<NewScalar>();
+    p.limits = limits.template cast<NewScalar>();
     return p;
   }
 };

@@ -45,6 +45,13 @@ struct ActuatorParameters {
   Scalar rated_torque_Nm{1};             ///< for per-mille torque units (CiA 402 0x6071)
   Scalar encoder_counts_per_rev{131072};  ///< motor encoder resolution
   Scalar encoder_noise_counts{0};        ///< standard deviation of the encoder noise, counts
+
+  template <class NewScalar>
+  ActuatorParameters<NewScalar> cast() const {
+    return {NewScalar(screw_lead_m),       NewScalar(efficiency),
+            NewScalar(rotor_inertia_kgm2), NewScalar(rated_torque_Nm),
+            NewScalar(encoder_counts_per_rev), NewScalar(encoder_noise_counts)};
+  }
 };
 
 template <class Scalar>
@@ -54,6 +61,12 @@ struct Limits {
   Scalar rod_angle_max_rad{std::numbers::pi / 2};  ///< |rod angle from the column|
   Scalar force_max_N{INFINITY};                    ///< |Fᵢ| saturation
   Scalar min_jacobian_rcond{1e-6};                 ///< below: reported as near-singular
+
+  template <class NewScalar>
+  Limits<NewScalar> cast() const {
+    return {NewScalar(slider_min_m), NewScalar(slider_max_m), NewScalar(rod_angle_max_rad), NewScalar(force_max_N),
+            NewScalar(min_jacobian_rcond)};
+  }
 };
 
 /// Friction per joint type (Chen 2021 §2, §3.5); the same law in all three legs.
@@ -115,17 +128,8 @@ struct Parameters {
     p.rod.com_from_slider_m = NewScalar(rod.com_from_slider_m);
     p.rod.inertia_com_L = rod.inertia_com_L.template cast<NewScalar>();
     p.slider_mass_kg = NewScalar(slider_mass_kg);
-    p.actuator.screw_lead_m = NewScalar(actuator.screw_lead_m);
-    p.actuator.efficiency = NewScalar(actuator.efficiency);
-    p.actuator.rotor_inertia_kgm2 = NewScalar(actuator.rotor_inertia_kgm2);
-    p.actuator.rated_torque_Nm = NewScalar(actuator.rated_torque_Nm);
-    p.actuator.encoder_counts_per_rev = NewScalar(actuator.encoder_counts_per_rev);
-    p.actuator.encoder_noise_counts = NewScalar(actuator.encoder_noise_counts);
-    p.limits.slider_min_m = NewScalar(limits.slider_min_m);
-    p.limits.slider_max_m = NewScalar(limits.slider_max_m);
-    p.limits.rod_angle_max_rad = NewScalar(limits.rod_angle_max_rad);
-    p.limits.force_max_N = NewScalar(limits.force_max_N);
-    p.limits.min_jacobian_rcond = NewScalar(limits.min_jacobian_rcond);
+    p.actuator = actuator.template cast<NewScalar>();
+    p.limits = limits.template cast<NewScalar>();
     return p;
   }
 };

@@ -50,6 +50,42 @@ inline std::optional<std::string> check_inertia(const Mat3<double>& inertia, boo
 }
 }  // namespace detail
 
+/// The actuator and limits sections, shared by every mechanism's check.
+inline std::optional<ParameterProblem> check_actuator_and_limits(const prs3::ActuatorParameters<double>& actuator,
+                                                                 const prs3::Limits<double>& limits) {
+  using detail::format_number;
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+  const auto& a = actuator;
+  if (!positive(a.screw_lead_m))
+    return ParameterProblem{"actuator.screw_lead", "must be > 0 m, got " + format_number(a.screw_lead_m)};
+  if (!(a.efficiency > 0 && a.efficiency <= 1))
+    return ParameterProblem{"actuator.efficiency", "must be in (0, 1], got " + format_number(a.efficiency)};
+  if (!non_negative(a.rotor_inertia_kgm2))
+    return ParameterProblem{"actuator.rotor_inertia",
+                            "must be ≥ 0 kg·m², got " + format_number(a.rotor_inertia_kgm2)};
+  if (!positive(a.rated_torque_Nm))
+    return ParameterProblem{"actuator.rated_torque", "must be > 0 N·m, got " + format_number(a.rated_torque_Nm)};
+  if (!positive(a.encoder_counts_per_rev))
+    return ParameterProblem{"actuator.encoder_counts_per_rev",
+                            "must be > 0, got " + format_number(a.encoder_counts_per_rev)};
+  if (!non_negative(a.encoder_noise_counts))
+    return ParameterProblem{"actuator.encoder_noise_counts",
+                            "must be ≥ 0, got " + format_number(a.encoder_noise_counts)};
+  const auto& lim = limits;
+  if (!(lim.slider_min_m < lim.slider_max_m))
+    return ParameterProblem{"limits.slider_min", "slider_min " + format_number(lim.slider_min_m) +
+                                                     " m must be below slider_max " +
+                                                     format_number(lim.slider_max_m) + " m"};
+  if (!(lim.rod_angle_max_rad > 0 && lim.rod_angle_max_rad <= std::numbers::pi / 2 + 1e-12))
+    return ParameterProblem{"limits.rod_angle_max_deg",
+                            "must be in (0, 90] degrees, got " +
+                                format_number(lim.rod_angle_max_rad * 180 / std::numbers::pi)};
+  if (!(lim.force_max_N > 0))
+    return ParameterProblem{"limits.force_max", "must be > 0 N, got " + format_number(lim.force_max_N)};
+  return std::nullopt;
+}
+
 /// The first inconsistency in `p`, or nothing when the parameters describe a
 /// buildable machine.
 inline std::optional<ParameterProblem> check_parameters(const prs3::Parameters<double>& p) {
@@ -99,33 +135,7 @@ inline std::optional<ParameterProblem> check_parameters(const prs3::Parameters<d
     return ParameterProblem{"rod.inertia", *why};
   if (!non_negative(p.slider_mass_kg))
     return ParameterProblem{"slider.mass", "must be ≥ 0 kg, got " + format_number(p.slider_mass_kg)};
-  const auto& a = p.actuator;
-  if (!positive(a.screw_lead_m))
-    return ParameterProblem{"actuator.screw_lead", "must be > 0 m, got " + format_number(a.screw_lead_m)};
-  if (!(a.efficiency > 0 && a.efficiency <= 1))
-    return ParameterProblem{"actuator.efficiency", "must be in (0, 1], got " + format_number(a.efficiency)};
-  if (!non_negative(a.rotor_inertia_kgm2))
-    return ParameterProblem{"actuator.rotor_inertia",
-                            "must be ≥ 0 kg·m², got " + format_number(a.rotor_inertia_kgm2)};
-  if (!positive(a.rated_torque_Nm))
-    return ParameterProblem{"actuator.rated_torque", "must be > 0 N·m, got " + format_number(a.rated_torque_Nm)};
-  if (!positive(a.encoder_counts_per_rev))
-    return ParameterProblem{"actuator.encoder_counts_per_rev",
-                            "must be > 0, got " + format_number(a.encoder_counts_per_rev)};
-  if (!non_negative(a.encoder_noise_counts))
-    return ParameterProblem{"actuator.encoder_noise_counts",
-                            "must be ≥ 0, got " + format_number(a.encoder_noise_counts)};
-  const auto& lim = p.limits;
-  if (!(lim.slider_min_m < lim.slider_max_m))
-    return ParameterProblem{"limits.slider_min", "slider_min " + format_number(lim.slider_min_m) +
-                                                     " m must be below slider_max " +
-                                                     format_number(lim.slider_max_m) + " m"};
-  if (!(lim.rod_angle_max_rad > 0 && lim.rod_angle_max_rad <= std::numbers::pi / 2 + 1e-12))
-    return ParameterProblem{"limits.rod_angle_max_deg",
-                            "must be in (0, 90] degrees, got " +
-                                format_number(lim.rod_angle_max_rad * 180 / std::numbers::pi)};
-  if (!(lim.force_max_N > 0))
-    return ParameterProblem{"limits.force_max", "must be > 0 N, got " + format_number(lim.force_max_N)};
+  if (auto problem = check_actuator_and_limits(p.actuator, p.limits)) return problem;
   const std::pair<const char*, const JointFriction<double>*> joints[] = {
       {"friction.prismatic", &p.friction.prismatic},
       {"friction.revolute", &p.friction.revolute},
