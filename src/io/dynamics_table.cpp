@@ -47,26 +47,6 @@ void check_axis(const GridAxis& axis, const char* name) {
 
 }  // namespace
 
-std::string describe_pose_check(const prs3::WorkspaceCheck& check) {
-  std::string text(prs3::to_string(check.reason));
-  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
-  switch (check.reason) {
-    case prs3::Reachability::kSliderBelowStroke:
-      return text + " (" + leg + format("h = %.6g m < %.6g m", check.value, check.limit) + ")";
-    case prs3::Reachability::kSliderAboveStroke:
-      return text + " (" + leg + format("h = %.6g m > %.6g m", check.value, check.limit) + ")";
-    case prs3::Reachability::kRodAngleLimit:
-      return text + " (" + leg +
-             format("|theta| = %.6g deg > %.6g deg", std::abs(check.value) * 180 / kPi,
-                    check.limit * 180 / kPi) +
-             ")";
-    case prs3::Reachability::kIllConditioned:
-      return text + " (" + format("rcond %.3g < %.3g", check.value, check.limit) + ")";
-    default:
-      return text;
-  }
-}
-
 std::vector<std::string> inverse_dynamics_input_columns() {
   return {"z", "alpha", "beta", "dz", "dalpha", "dbeta", "ddz", "ddalpha", "ddbeta"};
 }

@@ -27,27 +27,6 @@ std::string format(const char* pattern, double a, double b) {
   return buffer;
 }
 
-/// "slider above stroke (leg 2: h = 1.02 m > 1 m)" and the like.
-std::string describe(const prs3::WorkspaceCheck& check) {
-  std::string text(prs3::to_string(check.reason));
-  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
-  switch (check.reason) {
-    case prs3::Reachability::kSliderBelowStroke:
-      return text + " (" + leg + format("h = %.6g m < %.6g m", check.value, check.limit) + ")";
-    case prs3::Reachability::kSliderAboveStroke:
-      return text + " (" + leg + format("h = %.6g m > %.6g m", check.value, check.limit) + ")";
-    case prs3::Reachability::kRodAngleLimit:
-      return text + " (" + leg +
-             format("|theta| = %.6g deg > %.6g deg", std::abs(check.value) * kDegPerRad,
-                    check.limit * kDegPerRad) +
-             ")";
-    case prs3::Reachability::kIllConditioned:
-      return text + " (" + format("rcond %.3g < %.3g", check.value, check.limit) + ")";
-    default:
-      return text;
-  }
-}
-
 /// Appends `names` to `table` (or finds them) and returns their indices.
 std::vector<std::size_t> add_columns(CsvTable& table, const std::vector<std::string>& names) {
   std::vector<std::size_t> indices;
@@ -91,6 +70,27 @@ void require_known(const RobotDescription& robot) {
 
 }  // namespace
 
+std::string describe_pose_check(const prs3::WorkspaceCheck& check) {
+  std::string text(prs3::to_string(check.reason));
+  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
+  switch (check.reason) {
+    case prs3::Reachability::kSliderBelowStroke:
+      return text + " (" + leg + format("h = %.6g m < %.6g m", check.value, check.limit) + ")";
+    case prs3::Reachability::kSliderAboveStroke:
+      return text + " (" + leg + format("h = %.6g m > %.6g m", check.value, check.limit) + ")";
+    case prs3::Reachability::kRodAngleLimit:
+      return text + " (" + leg +
+             format("|theta| = %.6g deg > %.6g deg", std::abs(check.value) * kDegPerRad,
+                    check.limit * kDegPerRad) +
+             ")";
+    case prs3::Reachability::kIllConditioned:
+      return text + " (" + format("rcond %.3g < %.3g", check.value, check.limit) + ")";
+    default:
+      return text;
+  }
+}
+
+
 std::vector<std::string> ik_input_columns(Mechanism mechanism) {
   if (mechanism == Mechanism::kLinearDelta3) return {"x", "y", "z"};
   return {"z", "alpha", "beta"};
@@ -118,7 +118,7 @@ TableResult compute_ik_table(const RobotDescription& robot, const CsvTable& pose
       row[reachable_column] = check.reachable() ? 1 : 0;
       if (!check.reachable()) {
         set_nan(row, c);
-        result.failures.push_back({k + 1, describe(check)});
+        result.failures.push_back({k + 1, describe_pose_check(check)});
         continue;
       }
       const Vec3<double> theta = prs3::compute_rod_angles(model, config);
@@ -189,7 +189,7 @@ TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& slid
         // The solved pose must also respect the limits, as for ik.
         const Vec3<double> q = config.q;
         const prs3::WorkspaceCheck check = prs3::check_pose(model, q, config, vel);
-        if (!check.reachable()) failure = describe(check);
+        if (!check.reachable()) failure = describe_pose_check(check);
       }
       if (!failure.empty()) {
         row[reachable_column] = 0;

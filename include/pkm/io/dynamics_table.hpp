@@ -105,7 +105,4 @@ struct IciScan {
 TableResult compute_ici_map(const RobotDescription& robot, const IciScan& scan,
                             const ProgressCallback& progress = {});
 
-/// "slider above stroke (leg 2: h = 1.02 m > 1 m)" and the like.
-std::string describe_pose_check(const prs3::WorkspaceCheck& check);
-
 }  // namespace pkm::io
