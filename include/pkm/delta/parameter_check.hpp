@@ -36,16 +36,7 @@ inline std::optional<ParameterProblem> check_parameters(const delta::Parameters<
                                               " m is not longer than |R − r| = " +
                                               format_number(gap) +
                                               " m: the legs cannot reach the centred platform"};
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(p.column_azimuth_rad[i]))
-      return ParameterProblem{"column_azimuths_deg", "entry " + std::to_string(i) + " is not finite"};
-    for (int j = 0; j < i; ++j) {
-      if (std::abs(std::remainder(p.column_azimuth_rad[i] - p.column_azimuth_rad[j],
-                                  2 * std::numbers::pi)) < 1e-6)
-        return ParameterProblem{"column_azimuths_deg", "columns " + std::to_string(j + 1) + " and " +
-                                                           std::to_string(i + 1) + " coincide"};
-    }
-  }
+  if (auto problem = check_column_azimuths(p.column_azimuth_rad)) return problem;
   if (!p.gravity_W.allFinite()) return ParameterProblem{"gravity", "is not finite"};
   if (!positive(p.platform_mass_kg))
     return ParameterProblem{"platform.mass", "must be > 0 kg, got " + format_number(p.platform_mass_kg)};

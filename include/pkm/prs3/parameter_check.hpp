@@ -5,6 +5,7 @@
 /// the robot-file spelling (docs/robot-format.md).
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -49,6 +50,20 @@ inline std::optional<std::string> check_inertia(const Mat3<double>& inertia, boo
   return std::nullopt;
 }
 }  // namespace detail
+
+/// Column azimuths (rad): finite and pairwise distinct; shared by every mechanism's check.
+inline std::optional<ParameterProblem> check_column_azimuths(const std::array<double, 3>& azimuth_rad) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(azimuth_rad[i]))
+      return ParameterProblem{"column_azimuths_deg", "entry " + std::to_string(i) + " is not finite"};
+    for (int j = 0; j < i; ++j) {
+      if (std::abs(std::remainder(azimuth_rad[i] - azimuth_rad[j], 2 * std::numbers::pi)) < 1e-6)
+        return ParameterProblem{"column_azimuths_deg", "columns " + std::to_string(j + 1) + " and " +
+                                                           std::to_string(i + 1) + " coincide"};
+    }
+  }
+  return std::nullopt;
+}
 
 /// The actuator and limits sections, shared by every mechanism's check.
 inline std::optional<ParameterProblem> check_actuator_and_limits(const prs3::ActuatorParameters<double>& actuator,
@@ -105,16 +120,7 @@ inline std::optional<ParameterProblem> check_parameters(const prs3::Parameters<d
                                               " m is not longer than |R − r| = " +
                                               format_number(gap) +
                                               " m: the rods cannot reach the platform"};
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(p.column_azimuth_rad[i]))
-      return ParameterProblem{"column_azimuths_deg", "entry " + std::to_string(i) + " is not finite"};
-    for (int j = 0; j < i; ++j) {
-      if (std::abs(std::remainder(p.column_azimuth_rad[i] - p.column_azimuth_rad[j],
-                                  2 * std::numbers::pi)) < 1e-6)
-        return ParameterProblem{"column_azimuths_deg", "columns " + std::to_string(j + 1) + " and " +
-                                                           std::to_string(i + 1) + " coincide"};
-    }
-  }
+  if (auto problem = check_column_azimuths(p.column_azimuth_rad)) return problem;
   if (!p.gravity_W.allFinite()) return ParameterProblem{"gravity", "is not finite"};
   if (!positive(p.platform.mass_kg))
     return ParameterProblem{"platform.mass", "must be > 0 kg, got " + format_number(p.platform.mass_kg)};
