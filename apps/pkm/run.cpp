@@ -214,6 +214,7 @@ int run_command(const RunArgs& a) {
     pp.actuator.encoder_noise_counts = cfg.plant.encoder_noise_counts;
     sim::PlantOptions po;
     po.method = cfg.plant.method == io::PlantMethod::kIda ? sim::Method::kIda : sim::Method::kOde;
+    po.ida = sim::held_command_options();  // the loop's command is a 1 kHz zero-order hold
     const auto& m = cfg.plant.mismatch;
     po.mismatch = {m.platform_mass, m.platform_inertia, m.rod_mass, m.rod_inertia, m.slider_mass, m.rotor_inertia};
     po.friction = cfg.plant.friction;

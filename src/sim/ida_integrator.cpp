@@ -7,6 +7,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <ceres/jet.h>
 #include <cmath>
@@ -22,7 +23,7 @@ namespace pkm::sim {
 namespace {
 
 constexpr int kN = 18;  // y = (s, v, λ, μ)
-using Jet = ceres::Jet<double, 18>;  // seeds: s (0–5), v (6–11), v̇ (12–17)
+using Jet = ceres::Jet<double, 12>;  // seeds: s (0–5), v (6–11); ∂/∂v̇ = M(s) separately
 
 /// The GGL residual (docs/forward-dynamics.md eq. (F7)):
 ///   F_s = ṡ − v − Φ_sᵀ μ,  F_v = r(s, v, v̇) + Φ_sᵀ λ,  F_λ = Φ(s),  F_μ = Φ_s v.
@@ -56,6 +57,63 @@ void ida_quiet_errors(int, const char*, const char*, char* msg, void* user_data)
   std::size_t n = 0;
   for (; msg != nullptr && msg[n] != '\0' && n + 1 < 256; ++n) buffer[n] = msg[n];
   buffer[n] = '\0';
+}
+
+/// IDA's linear solver for the 18 × 18 iteration matrix: LU with partial
+/// pivoting on a fixed-size Eigen matrix (unrolled, no heap) behind the
+/// SUNLinearSolver interface, as a "direct" solver — IDA then treats it like
+/// SUNLinSol_Dense (matrix-based, solution scaled for a stale c_j).
+/// SUNDIALS' dense LU is written for any size and here costs more than the
+/// residuals and the Jacobian together (docs/performance.md).
+struct FixedSizeLu {
+  Eigen::Matrix<double, kN, kN> A{};
+  Eigen::PartialPivLU<Eigen::Matrix<double, kN, kN>> lu{kN};
+  sunindextype last_flag{0};
+};
+FixedSizeLu& fixed_lu(SUNLinearSolver S) { return *static_cast<FixedSizeLu*>(S->content); }
+SUNLinearSolver_Type fixed_lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID fixed_lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int fixed_lu_initialize(SUNLinearSolver S) {
+  fixed_lu(S).last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+int fixed_lu_setup(SUNLinearSolver S, SUNMatrix A) {
+  FixedSizeLu& c = fixed_lu(S);
+  c.A = Eigen::Map<const Eigen::Matrix<double, kN, kN>>(SUNDenseMatrix_Data(A));
+  c.lu.compute(c.A);
+  // A zero pivot: singular (recoverable, IDA retries with a smaller step).
+  const bool singular = !(c.lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0) || !c.lu.matrixLU().allFinite();
+  c.last_flag = singular ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+  return static_cast<int>(c.last_flag);
+}
+int fixed_lu_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  FixedSizeLu& c = fixed_lu(S);
+  Eigen::Map<Eigen::Matrix<double, kN, 1>>(N_VGetArrayPointer(x)) =
+      c.lu.solve(Eigen::Map<const Eigen::Matrix<double, kN, 1>>(N_VGetArrayPointer(b)));
+  c.last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+sunindextype fixed_lu_last_flag(SUNLinearSolver S) { return fixed_lu(S).last_flag; }
+int fixed_lu_free(SUNLinearSolver S) {
+  if (S == nullptr) return SUNLS_SUCCESS;
+  delete static_cast<FixedSizeLu*>(S->content);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+/// Allocates at setup; nullptr on failure.
+SUNLinearSolver new_fixed_size_lu(SUNContext context) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(context);
+  if (S == nullptr) return nullptr;
+  S->ops->gettype = fixed_lu_type;
+  S->ops->getid = fixed_lu_id;
+  S->ops->initialize = fixed_lu_initialize;
+  S->ops->setup = fixed_lu_setup;
+  S->ops->solve = fixed_lu_solve;
+  S->ops->lastflag = fixed_lu_last_flag;
+  S->ops->free = fixed_lu_free;
+  S->content = new FixedSizeLu();
+  return S;
 }
 
 }  // namespace
@@ -94,6 +152,40 @@ struct IdaIntegrator::Impl {
       if (*v != nullptr) N_VDestroy(*v);
     }
     if (context != nullptr) SUNContext_Free(&context);
+  }
+
+  // Jacobian reuse (IdaOptions::jacobian_reuse_*): ∂F/∂y and the M(s) block
+  // of ∂F/∂ẏ at the last evaluation, re-assembled with each new c_j.
+  Eigen::Matrix<double, kN, kN> dF_dy{Eigen::Matrix<double, kN, kN>::Zero()};
+  Mat6<double> M_cached{Mat6<double>::Zero()};
+  Vec6<double> s_cached{Vec6<double>::Zero()};
+  double t_cached{0};
+  long convergence_failures_cached{-1};
+  bool jacobian_cached{false};
+  long jacobian_reassemblies{0};
+
+  IdaStats counters_before_reinit{};  // IDA's counters summed over earlier IDAReInit calls
+
+  /// IDA's counters since the last IDAReInit.
+  IdaStats ida_counters() const {
+    IdaStats c;
+    IDAGetNumSteps(ida, &c.steps);
+    IDAGetNumResEvals(ida, &c.residual_evaluations);
+    IDAGetNumJacEvals(ida, &c.jacobian_evaluations);
+    IDAGetNumNonlinSolvIters(ida, &c.nonlinear_iterations);
+    IDAGetNumErrTestFails(ida, &c.error_test_failures);
+    IDAGetNumNonlinSolvConvFails(ida, &c.convergence_failures);
+    return c;
+  }
+  void accumulate_counters() {
+    const IdaStats c = ida_counters();
+    IdaStats& b = counters_before_reinit;
+    b.steps += c.steps;
+    b.residual_evaluations += c.residual_evaluations;
+    b.jacobian_evaluations += c.jacobian_evaluations;
+    b.nonlinear_iterations += c.nonlinear_iterations;
+    b.error_test_failures += c.error_test_failures;
+    b.convergence_failures += c.convergence_failures;
   }
 
   AppliedLoads<double> loads_at(double time) const {
@@ -144,43 +236,92 @@ int ida_residual(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* use
   return F.allFinite() ? 0 : 1;
 }
 
-/// dF/dy + c_j dF/dẏ: the s, v and v̇ blocks by forward-mode Jets through the
-/// residual (exact), the λ and μ columns (±Φ_sᵀ) from the Jet values.
+/// dF/dy + c_j dF/dẏ, exact (docs/forward-dynamics.md §5):
+///  - the s and v columns by forward-mode Jets (12 seeds) through the residual;
+///  - the v̇ columns: r is linear in v̇ (the DAE's friction is load-independent,
+///    FrictionSwitch), so ∂F_v/∂v̇ = M(s), column k = r(eₖ) − r(0) from six
+///    double force balances at the same (s, v) — a third of the cost of seeding v̇;
+///  - the λ and μ columns (±Φ_sᵀ) from the Jet values; ∂F_s/∂ṡ = I.
+/// Evaluates ∂F/∂y into impl.dF_dy and M(s) into impl.M_cached at (y, ẏ).
+bool evaluate_jacobian_parts(IdaIntegrator::Impl& impl, sunrealtype t, const double* Y, const double* YP) {
+  Vec6<Jet> s, v, vd;
+  for (int k = 0; k < 6; ++k) {
+    s[k] = Jet(Y[k], k);
+    v[k] = Jet(Y[6 + k], 6 + k);
+    vd[k] = Jet(YP[6 + k]);
+  }
+  const Vec3<double> lambda = Eigen::Map<const Vec3<double>>(Y + 12);
+  const Vec3<double> mu = Eigen::Map<const Vec3<double>>(Y + 15);
+  const Vec6<double> sd = Eigen::Map<const Vec6<double>>(YP);
+  const AppliedLoads<double> loads = impl.loads_at(t);
+  Eigen::Matrix<Jet, kN, 1> F;
+  if (dae_residual(impl.model_jet, s, v, sd, vd, lambda, mu, loads.cast<Jet>(), impl.options.friction,
+                   impl.data_jet, F) != KinematicsStatus::kOk) {
+    return false;
+  }
+  // M(s) at the same (s, v), from the double force balance.
+  const Vec6<double> s0 = Eigen::Map<const Vec6<double>>(Y);
+  const Vec6<double> v0 = Eigen::Map<const Vec6<double>>(Y + 6);
+  if (compute_redundant_configuration(impl.model, s0, impl.data) != KinematicsStatus::kOk ||
+      compute_redundant_velocity(impl.model, v0, impl.data) != KinematicsStatus::kOk) {
+    return false;
+  }
+  Vec6<double> r0;
+  impl.M_cached = redundant_mass_matrix(impl.model, v0, loads, impl.options.friction, impl.data, r0);
+  auto& A = impl.dF_dy;
+  for (int row = 0; row < kN; ++row) {
+    for (int k = 0; k < 12; ++k) A(row, k) = F[row].v[k];
+    for (int k = 12; k < kN; ++k) A(row, k) = 0.0;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      const double phi_s = impl.data_jet.Phi_s(i, j).a;
+      A(6 + j, 12 + i) = phi_s;   // ∂F_v/∂λ = Φ_sᵀ
+      A(j, 15 + i) = -phi_s;      // ∂F_s/∂μ = −Φ_sᵀ
+    }
+  }
+  impl.s_cached = s0;
+  impl.t_cached = t;
+  impl.jacobian_cached = A.allFinite() && impl.M_cached.allFinite();
+  return impl.jacobian_cached;
+}
+
+/// The iteration matrix ∂F/∂y + c_j ∂F/∂ẏ, exact at the point where it was
+/// last evaluated (docs/forward-dynamics.md §5):
+///  - the s and v columns by forward-mode Jets (12 seeds) through the residual;
+///  - the v̇ columns: r is linear in v̇ (the DAE's friction is load-independent,
+///    FrictionSwitch), so ∂F_v/∂v̇ = M(s), column k = r(eₖ) − r(0) from six
+///    double force balances — a third of the cost of seeding v̇ too;
+///  - the λ and μ columns (±Φ_sᵀ); ∂F_s/∂ṡ = I.
+/// IDA asks for a new matrix whenever c_j (∝ 1/step) changes by 25 %, which at
+/// a restart is every step. ∂F/∂y and M(s) depend on the state only, so they
+/// are re-used and only re-assembled with the new c_j while the state stays
+/// within `jacobian_reuse_distance` of where they were evaluated, for at most
+/// `jacobian_reuse_age_s`, and never after a Newton convergence failure —
+/// the policy of CVODE's Jacobian-evaluation frequency (modified Newton; the
+/// solution's accuracy is IDA's tolerance either way).
 int ida_jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector, SUNMatrix J,
                  void* user_data, N_Vector, N_Vector, N_Vector) {
   auto& impl = *static_cast<IdaIntegrator::Impl*>(user_data);
   const double* Y = N_VGetArrayPointer(yy);
   const double* YP = N_VGetArrayPointer(yp);
-  Vec6<Jet> s, v, vd;
-  for (int k = 0; k < 6; ++k) {
-    s[k] = Jet(Y[k], k);
-    v[k] = Jet(Y[6 + k], 6 + k);
-    vd[k] = Jet(YP[6 + k], 12 + k);
+  long convergence_failures = 0;
+  IDAGetNumNonlinSolvConvFails(impl.ida, &convergence_failures);
+  const double moved = (Eigen::Map<const Vec6<double>>(Y) - impl.s_cached).cwiseAbs().maxCoeff();
+  const bool reuse = impl.jacobian_cached && convergence_failures == impl.convergence_failures_cached &&
+                     moved <= impl.options.jacobian_reuse_distance &&
+                     std::abs(t - impl.t_cached) <= impl.options.jacobian_reuse_age_s;
+  impl.convergence_failures_cached = convergence_failures;
+  if (reuse) {
+    ++impl.jacobian_reassemblies;
+  } else if (!evaluate_jacobian_parts(impl, t, Y, YP)) {
+    return 1;
   }
-  const Vec3<double> lambda = Eigen::Map<const Vec3<double>>(Y + 12);
-  const Vec3<double> mu = Eigen::Map<const Vec3<double>>(Y + 15);
-  const Vec6<double> sd = Eigen::Map<const Vec6<double>>(YP);
-  Eigen::Matrix<Jet, kN, 1> F;
-  const KinematicsStatus st = dae_residual(impl.model_jet, s, v, sd, vd, lambda, mu,
-                                           impl.loads_at(t).cast<Jet>(), impl.options.friction, impl.data_jet, F);
-  if (st != KinematicsStatus::kOk) return 1;
   Eigen::Map<Eigen::Matrix<double, kN, kN>> Jm(SUNDenseMatrix_Data(J));  // column-major, lda = 18
-  for (int row = 0; row < kN; ++row) {
-    for (int k = 0; k < 6; ++k) {
-      Jm(row, k) = F[row].v[k];
-      Jm(row, 6 + k) = F[row].v[6 + k] + cj * F[row].v[12 + k];
-    }
-    for (int k = 12; k < kN; ++k) Jm(row, k) = 0.0;
-  }
+  Jm = impl.dF_dy;
+  Jm.block<6, 6>(6, 6) += cj * impl.M_cached;  // ∂F_v/∂v̇ = M(s)
   for (int k = 0; k < 6; ++k) Jm(k, k) += cj;  // ∂F_s/∂ṡ = I
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 6; ++j) {
-      const double phi_s = impl.data_jet.Phi_s(i, j).a;
-      Jm(6 + j, 12 + i) = phi_s;   // ∂F_v/∂λ = Φ_sᵀ
-      Jm(j, 15 + i) = -phi_s;      // ∂F_s/∂μ = −Φ_sᵀ
-    }
-  }
-  return Jm.allFinite() ? 0 : 1;
+  return 0;
 }
 
 int ida_roots(sunrealtype, N_Vector yy, N_Vector, sunrealtype* gout, void* user_data) {
@@ -213,7 +354,8 @@ T* check_ptr(T* p, const char* what) {
 IdaIntegrator::IdaIntegrator(const prs3::Model<double>& model, const IdaOptions& options)
     : impl_(std::make_unique<Impl>(model, options)) {
   Impl& m = *impl_;
-  if (!(options.rtol > 0) || !(options.atol_position_m > 0) || !(options.atol_angle_rad > 0) ||
+  if (!(options.jacobian_delta_cj > 0) || !(options.jacobian_reuse_distance >= 0) ||
+      !(options.jacobian_reuse_age_s >= 0) || !(options.rtol > 0) || !(options.atol_position_m > 0) || !(options.atol_angle_rad > 0) ||
       !(options.atol_velocity > 0)) {
     throw std::invalid_argument("pkm::sim::IdaIntegrator: rtol and every atol must be > 0 (rtol " +
                                 std::to_string(options.rtol) + ")");
@@ -244,9 +386,12 @@ IdaIntegrator::IdaIntegrator(const prs3::Model<double>& model, const IdaOptions&
   check(IDASetSuppressAlg(m.ida, SUNTRUE), "IDASetSuppressAlg");
   check(IDASetMaxNumSteps(m.ida, options.max_steps_per_call), "IDASetMaxNumSteps");
   m.A = check_ptr(SUNDenseMatrix(kN, kN, m.context), "SUNDenseMatrix");
-  m.LS = check_ptr(SUNLinSol_Dense(m.y, m.A, m.context), "SUNLinSol_Dense");
+  m.LS = options.linear_solver == IdaLinearSolver::kFixedSizeLu
+             ? check_ptr(new_fixed_size_lu(m.context), "SUNLinSolNewEmpty")
+             : check_ptr(SUNLinSol_Dense(m.y, m.A, m.context), "SUNLinSol_Dense");
   check(IDASetLinearSolver(m.ida, m.LS, m.A), "IDASetLinearSolver");
   check(IDASetJacFn(m.ida, ida_jacobian), "IDASetJacFn");
+  check(IDASetDeltaCjLSetup(m.ida, options.jacobian_delta_cj), "IDASetDeltaCjLSetup");
   const prs3::Limits<double>& lim = model.parameters().limits;
   if (options.slider_end_stop_events && std::isfinite(lim.slider_min_m) && std::isfinite(lim.slider_max_m)) {
     m.root_count = 6;
@@ -259,6 +404,53 @@ IdaIntegrator::~IdaIntegrator() = default;
 IdaIntegrator::IdaIntegrator(IdaIntegrator&&) noexcept = default;
 IdaIntegrator& IdaIntegrator::operator=(IdaIntegrator&&) noexcept = default;
 
+namespace {
+/// IDAReInit at t from a consistent (s, v, v̇, λ), μ = 0; at a restart the
+/// first step is chosen from v̇, at the start IDA picks it. Allocation-free.
+bool reinit_from(IdaIntegrator::Impl& m, double t, const ConsistentState& cs, bool restart) {
+  double* Y = N_VGetArrayPointer(m.y);
+  double* YP = N_VGetArrayPointer(m.yp);
+  Eigen::Map<Vec6<double>>{Y} = cs.s;
+  Eigen::Map<Vec6<double>>(Y + 6) = cs.v;
+  Eigen::Map<Vec3<double>>(Y + 12) = cs.lambda;
+  Eigen::Map<Vec3<double>>(Y + 15).setZero();  // μ = 0
+  Eigen::Map<Vec6<double>>{YP} = cs.v;         // ṡ = v
+  Eigen::Map<Vec6<double>>(YP + 6) = cs.vd;
+  Eigen::Map<Vec6<double>>(YP + 12).setZero();
+  m.t = t;
+  m.accumulate_counters();  // IDAReInit zeroes IDA's own
+  if (IDAReInit(m.ida, t, m.y, m.yp) < 0) return false;
+  // IDA restarts at order 1 (backward Euler), whose local error in s is
+  // ≈ ½ h² v̇. Its own first-step guess (0.1 % of the distance to the output
+  // time) ignores that v̇ is known exactly here; start at half the step whose
+  // error meets the tolerance (IDA's masked WRMS norm ≤ 1) instead
+  // (docs/forward-dynamics.md §5).
+  const double* A = N_VGetArrayPointer(m.atol);
+  double sum = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double w = 1.0 / (m.options.rtol * std::abs(cs.s[k]) + A[k]);
+    sum += (w * cs.vd[k]) * (w * cs.vd[k]);
+  }
+  const double wrms = std::sqrt(sum / kN);
+  const double h0 = restart && wrms > 0 && std::isfinite(wrms) ? 0.5 * std::sqrt(2.0 / wrms) : 0.0;  // 0: IDA's guess
+  return IDASetInitStep(m.ida, h0) >= 0;
+}
+
+/// A restart at time t from the (s, v) in m.y: v̇, λ from the KKT system for
+/// the loads at t (the same construction as initialize()).
+bool restart_consistently(IdaIntegrator::Impl& m, double t) {
+  const double* Y = N_VGetArrayPointer(m.y);
+  const Vec3<double> q(Y[0], Y[1], Y[2]);
+  const Vec3<double> qd(Y[6], Y[7], Y[8]);
+  ConsistentState cs;
+  if (compute_consistent_state(m.model, q, qd, m.loads_at(t), m.options.friction, m.data, cs) !=
+      KinematicsStatus::kOk) {
+    return false;
+  }
+  return reinit_from(m, t, cs, /*restart=*/true);
+}
+}  // namespace
+
 SimStatus IdaIntegrator::initialize(double t0_s, const Vec3<double>& q0, const Vec3<double>& qd0,
                                     const AppliedLoads<double>& loads) {
   Impl& m = *impl_;
@@ -270,16 +462,7 @@ SimStatus IdaIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
       KinematicsStatus::kOk) {
     return SimStatus::kInconsistentStart;
   }
-  double* Y = N_VGetArrayPointer(m.y);
-  double* YP = N_VGetArrayPointer(m.yp);
-  Eigen::Map<Vec6<double>>{Y} = cs.s;
-  Eigen::Map<Vec6<double>>(Y + 6) = cs.v;
-  Eigen::Map<Vec3<double>>(Y + 12) = cs.lambda;
-  Eigen::Map<Vec3<double>>(Y + 15).setZero();  // μ₀ = 0
-  Eigen::Map<Vec6<double>>{YP} = cs.v;         // ṡ₀ = v₀
-  Eigen::Map<Vec6<double>>(YP + 6) = cs.vd;
-  Eigen::Map<Vec6<double>>(YP + 12).setZero();
-  if (IDAReInit(m.ida, t0_s, m.y, m.yp) < 0) return SimStatus::kIntegratorError;
+  if (!reinit_from(m, t0_s, cs, /*restart=*/false)) return SimStatus::kIntegratorError;
   for (bool& f : m.root_fired) f = false;
   m.t = t0_s;
   m.initialized = true;
@@ -289,31 +472,6 @@ SimStatus IdaIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
 
 void IdaIntegrator::set_load_function(LoadFunction function) { impl_->load_function = std::move(function); }
 
-namespace {
-/// IDAReInit at time t from the (s, v) in m.y: v̇, λ from the KKT system for the
-/// loads at t, μ = 0 (the same construction as initialize()). Allocation-free.
-bool restart_consistently(IdaIntegrator::Impl& m, double t) {
-  const double* Y = N_VGetArrayPointer(m.y);
-  const Vec3<double> q(Y[0], Y[1], Y[2]);
-  const Vec3<double> qd(Y[6], Y[7], Y[8]);
-  ConsistentState cs;
-  if (compute_consistent_state(m.model, q, qd, m.loads_at(t), m.options.friction, m.data, cs) !=
-      KinematicsStatus::kOk) {
-    return false;
-  }
-  double* Yw = N_VGetArrayPointer(m.y);
-  double* YP = N_VGetArrayPointer(m.yp);
-  Eigen::Map<Vec6<double>>{Yw} = cs.s;
-  Eigen::Map<Vec6<double>>(Yw + 6) = cs.v;
-  Eigen::Map<Vec3<double>>(Yw + 12) = cs.lambda;
-  Eigen::Map<Vec3<double>>(Yw + 15).setZero();
-  Eigen::Map<Vec6<double>>{YP} = cs.v;
-  Eigen::Map<Vec6<double>>(YP + 6) = cs.vd;
-  Eigen::Map<Vec6<double>>(YP + 12).setZero();
-  m.t = t;
-  return IDAReInit(m.ida, t, m.y, m.yp) >= 0;
-}
-}  // namespace
 
 SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& held) {
   Impl& m = *impl_;
@@ -389,17 +547,19 @@ const char* IdaIntegrator::last_error_message() const { return impl_->last_error
 double IdaIntegrator::last_event_time() const { return impl_->last_event_t; }
 
 IdaStats IdaIntegrator::stats() const {
-  IdaStats s;
-  void* ida = impl_->ida;
-  IDAGetNumSteps(ida, &s.steps);
-  IDAGetNumResEvals(ida, &s.residual_evaluations);
-  IDAGetNumJacEvals(ida, &s.jacobian_evaluations);
-  IDAGetNumNonlinSolvIters(ida, &s.nonlinear_iterations);
-  IDAGetNumErrTestFails(ida, &s.error_test_failures);
-  IDAGetNumNonlinSolvConvFails(ida, &s.convergence_failures);
-  s.root_events = impl_->root_events;
-  s.restarts = impl_->restarts;
-  s.last_flag = impl_->last_flag;
+  const Impl& m = *impl_;
+  IdaStats s = m.ida_counters();
+  const IdaStats& b = m.counters_before_reinit;
+  s.steps += b.steps;
+  s.residual_evaluations += b.residual_evaluations;
+  s.jacobian_evaluations += b.jacobian_evaluations;
+  s.nonlinear_iterations += b.nonlinear_iterations;
+  s.error_test_failures += b.error_test_failures;
+  s.convergence_failures += b.convergence_failures;
+  s.root_events = m.root_events;
+  s.restarts = m.restarts;
+  s.jacobian_reassemblies = m.jacobian_reassemblies;
+  s.last_flag = m.last_flag;
   return s;
 }
 

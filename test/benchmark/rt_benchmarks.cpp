@@ -58,6 +58,7 @@ void lockstep_cycle(benchmark::State& state, sim::Method method) {
   rt::Prs3ControlLoop loop(prs3::Model<double>(p), smc_config());
   sim::PlantOptions po;
   po.method = method;
+  po.ida = sim::held_command_options();  // what `pkm run` uses for a zero-order-hold command
   po.encoder_noise = false;
   sim::Plant plant(p, po);
   prs3::DynamicsData<double> data;

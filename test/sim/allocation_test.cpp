@@ -12,10 +12,13 @@
 namespace pkm::sim {
 namespace {
 
-void expect_no_allocation(Method method, bool with_disturbance_function) {
+void expect_no_allocation(Method method, bool with_disturbance_function, bool held_command = false,
+                          IdaLinearSolver linear_solver = IdaLinearSolver::kFixedSizeLu) {
   const prs3::Parameters<double> p = test::huang2025_with_gravity(9.81);
   PlantOptions o;
   o.method = method;
+  if (held_command) o.ida = held_command_options();
+  o.ida.linear_solver = linear_solver;
   o.imu = {true, 1e-4};
   prs3::Parameters<double> noisy = p;
   noisy.actuator.encoder_noise_counts = 2.0;
@@ -43,6 +46,12 @@ void expect_no_allocation(Method method, bool with_disturbance_function) {
 TEST(SimAllocation, IdaPlantStepsWithoutAllocating) { expect_no_allocation(Method::kIda, false); }
 TEST(SimAllocation, IdaPlantWithDisturbanceFunctionStepsWithoutAllocating) {
   expect_no_allocation(Method::kIda, true);
+}
+TEST(SimAllocation, IdaPlantRestartingAtEveryCommandStepsWithoutAllocating) {
+  expect_no_allocation(Method::kIda, false, /*held_command=*/true);
+}
+TEST(SimAllocation, IdaPlantWithSundialsDenseSolverStepsWithoutAllocating) {
+  expect_no_allocation(Method::kIda, false, false, IdaLinearSolver::kSundialsDense);
 }
 TEST(SimAllocation, OdePlantStepsWithoutAllocating) { expect_no_allocation(Method::kOde, false); }
 

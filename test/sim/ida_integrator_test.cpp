@@ -148,6 +148,70 @@ TEST(IdaIntegrator, EnergyMinusWorkIsConservedWithGravityAndConstantForces) {
   std::printf("[ energy g=9.81 2 s ] drift/T_max %.3e\n", drift / T_max);
 }
 
+/// q after 1 s of the paper-000 eq. (33) forces held for 1 ms each (a 1 kHz
+/// zero-order hold), from a moving start.
+Vec3<double> held_eq33_run(const PlantOptions& o, IdaStats* stats = nullptr) {
+  const prs3::Parameters<double> p = test::huang2025_with_gravity(9.81);
+  Plant plant(p, o);
+  EXPECT_EQ(plant.reset(Vec3<double>(0.01, 0.02, -0.01), Vec3<double>(0.0, 0.05, 0.02)), SimStatus::kOk);
+  SensorReadings r;
+  for (int k = 0; k < 1000; ++k) EXPECT_EQ(plant.step(test::force_eq33(p, 1e-3 * k), 1e-3, r), SimStatus::kOk);
+  if (stats != nullptr) *stats = plant.ida_stats();
+  return plant.state().q;
+}
+
+// The speed options change how IDA gets there, not where: each against an
+// independent reference (RK4 on the minimal coordinates, 64 substeps per
+// period: it integrates a held force exactly to its 1e-12 level here).
+TEST(IdaIntegrator, SpeedOptionsKeepTheHeldForceSolution) {
+  PlantOptions reference;
+  reference.method = Method::kOde;
+  reference.ode.substeps = 64;
+  const Vec3<double> q_ref = held_eq33_run(reference);
+
+  PlantOptions dense;  // SUNDIALS' dense LU instead of the fixed-size one
+  dense.ida.linear_solver = IdaLinearSolver::kSundialsDense;
+  const Vec3<double> q_dense = held_eq33_run(dense);
+
+  PlantOptions exact;  // defaults: a fresh Jacobian for every iteration matrix
+  IdaStats exact_stats;
+  const Vec3<double> q_exact = held_eq33_run(exact, &exact_stats);
+
+  PlantOptions reuse;  // Jacobian re-use only
+  reuse.ida.jacobian_reuse_distance = held_command_options().jacobian_reuse_distance;
+  IdaStats reuse_stats;
+  const Vec3<double> q_reuse = held_eq33_run(reuse, &reuse_stats);
+
+  PlantOptions held;  // + a consistent restart at every command (the control loop's plant)
+  held.ida = held_command_options();
+  IdaStats held_stats;
+  const Vec3<double> q_held = held_eq33_run(held, &held_stats);
+
+  // Issue bound (IDA vs the minimal-coordinate ODE ≤ 1e-7), at rtol 1e-10.
+  for (const Vec3<double>* q : {&q_dense, &q_exact, &q_reuse, &q_held}) {
+    EXPECT_LT((*q - q_ref).cwiseAbs().maxCoeff(), 1e-7);
+  }
+  const double err = (q_exact - q_ref).cwiseAbs().maxCoeff();
+  // The two LUs differ in rounding only, re-used Jacobians in the Newton
+  // path (and so in IDA's step choices): both land well inside the error
+  // they share.
+  EXPECT_LT((q_dense - q_exact).cwiseAbs().maxCoeff(), 0.1 * err);
+  EXPECT_LT((q_reuse - q_exact).cwiseAbs().maxCoeff(), 0.1 * err);
+  // And they save work: most iteration matrices re-assembled, not re-evaluated;
+  // restarts take fewer steps than IDA's error control across every jump.
+  EXPECT_EQ(exact_stats.jacobian_reassemblies, 0);
+  EXPECT_GT(reuse_stats.jacobian_reassemblies, 0.9 * reuse_stats.jacobian_evaluations);
+  EXPECT_EQ(held_stats.restarts, 1000);  // every command differs from the one held before (reset holds 0)
+  EXPECT_LT(held_stats.steps, reuse_stats.steps);
+  std::printf("[ held eq33 1 s ] |q - ref|: dense %.2e, exact %.2e, reuse %.2e, held %.2e; steps %ld / %ld / %ld; "
+              "Jacobians evaluated %ld / %ld / %ld\n",
+              (q_dense - q_ref).cwiseAbs().maxCoeff(), err, (q_reuse - q_ref).cwiseAbs().maxCoeff(),
+              (q_held - q_ref).cwiseAbs().maxCoeff(), exact_stats.steps, reuse_stats.steps, held_stats.steps,
+              exact_stats.jacobian_evaluations - exact_stats.jacobian_reassemblies,
+              reuse_stats.jacobian_evaluations - reuse_stats.jacobian_reassemblies,
+              held_stats.jacobian_evaluations - held_stats.jacobian_reassemblies);
+}
+
 TEST(IdaIntegrator, ReportsErrorsAsStatus) {
   IdaIntegrator ida{prs3::Model<double>(test::huang2025_reference_parameters())};
   EXPECT_EQ(ida.advance(1e-3, AppliedLoads<double>{}), SimStatus::kNotInitialized);

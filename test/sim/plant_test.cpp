@@ -110,7 +110,11 @@ TEST(Plant, DisturbanceForceActsLikeACommand) {
     dist.slider_force_N = d;
     b.set_disturbance(dist);
     c.set_disturbance_function([d](double, AppliedLoads<double>& loads) { loads.slider_force_N += d; });
-    for (Plant* plant : {&a, &b, &c}) ASSERT_EQ(plant->reset(Vec3<double>::Zero()), SimStatus::kOk);
+    // Each starts holding what it will be commanded, so all three start from
+    // the same consistent state and IDA takes the same steps.
+    ASSERT_EQ(a.reset(Vec3<double>::Zero(), Vec3<double>::Zero(), F + d), SimStatus::kOk);
+    ASSERT_EQ(b.reset(Vec3<double>::Zero(), Vec3<double>::Zero(), F), SimStatus::kOk);
+    ASSERT_EQ(c.reset(Vec3<double>::Zero(), Vec3<double>::Zero(), F), SimStatus::kOk);
     SensorReadings r;
     for (int k = 0; k < 300; ++k) {
       ASSERT_EQ(a.step(F + d, 1e-3, r), SimStatus::kOk);

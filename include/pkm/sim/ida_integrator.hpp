@@ -6,7 +6,7 @@
 ///   ṡ = v + Φ_sᵀ μ,   M(s) v̇ = Q(s, v, F) − Φ_sᵀ λ,   Φ(s) = 0,   Φ_s(s) v = 0,
 ///
 /// y = (s, v, λ, μ) ∈ ℝ¹⁸, λ and μ algebraic and out of the error test, an
-/// analytic Jacobian (forward-mode ceres::Jet through the residual), dense
+/// analytic Jacobian (forward-mode ceres::Jet through the residual, M(s) for ∂/∂v̇), dense
 /// LU, consistent start from consistent_state.hpp, slider end stops as roots.
 /// The constructor allocates everything (SUNContext, vectors, matrix, solver);
 /// initialize() and advance() allocate nothing and never throw.
@@ -23,6 +23,12 @@
 
 namespace pkm::sim {
 
+/// The dense solver of IDA's Newton systems (both LU with partial pivoting).
+enum class IdaLinearSolver : std::uint8_t {
+  kFixedSizeLu,    ///< an 18 × 18 Eigen PartialPivLU behind SUNLinearSolver (default, fastest)
+  kSundialsDense,  ///< SUNLinSol_Dense (SUNDIALS' own, any size)
+};
+
 struct IdaOptions {
   double rtol{1e-10};
   double atol_position_m{1e-12};    ///< z and hᵢ (scaled per component)
@@ -38,10 +44,33 @@ struct IdaOptions {
   /// Re-initialise (IDAReInit with consistent v̇, λ) when the held loads change
   /// between advance() calls; false leaves the jump to IDA's error control.
   bool restart_on_load_change{false};
+  /// IDASetDeltaCjLSetup: the iteration matrix ∂F/∂y + c_j ∂F/∂ẏ is re-formed
+  /// when c_j (∝ 1/step) has changed by more than this fraction since it was
+  /// last formed (SUNDIALS default 0.25); IDA scales the correction for the
+  /// stale c_j in between. Larger: fewer Jacobians, more Newton iterations.
+  double jacobian_delta_cj{0.25};
+  /// Re-use of ∂F/∂y and M(s) between iteration-matrix updates (see
+  /// ida_integrator.cpp): at most this far (max |Δs|, m or rad) from where they
+  /// were evaluated and this long (s). 0 (default): evaluate them at every
+  /// update. Re-use makes Newton converge a little less far within IDA's
+  /// tolerance (energy drift ~4 % higher in the tests); held_command_options().
+  double jacobian_reuse_distance{0};
+  double jacobian_reuse_age_s{2e-2};
+  IdaLinearSolver linear_solver{IdaLinearSolver::kFixedSizeLu};
   FrictionSwitch friction{};
 };
 
-/// Cumulative IDA counters (IDAGet*).
+/// IDA tuned for a plant under a 1 kHz zero-order-hold command (the control
+/// loop): a consistent restart at every command change (v̇ and λ jump there)
+/// and Jacobian re-use across the restarts' small first steps
+/// (docs/performance.md: ≈ 8× less work per cycle than the defaults).
+inline IdaOptions held_command_options(IdaOptions o = {}) {
+  o.restart_on_load_change = true;
+  o.jacobian_reuse_distance = 1e-2;
+  return o;
+}
+
+/// IDA counters (IDAGet*), summed over every (re)initialisation since construction.
 struct IdaStats {
   long steps{0};
   long residual_evaluations{0};
@@ -50,7 +79,8 @@ struct IdaStats {
   long error_test_failures{0};
   long convergence_failures{0};
   long root_events{0};  ///< slider end-stop crossings reported
-  long restarts{0};     ///< consistent IDAReInit after a failed step at an input jump (counters restart too)
+  long jacobian_reassemblies{0};  ///< iteration-matrix updates that re-used ∂F/∂y, M(s) (counted in jacobian_evaluations too)
+  long restarts{0};     ///< consistent IDAReInit at an input jump (restart_on_load_change) or after a failed step there
   int last_flag{0};      ///< return value of the last IDASolve (IDA_SUCCESS = 0, IDA_TSTOP_RETURN = 1, < 0 error)
 };
 
