@@ -3,7 +3,8 @@
 # missing first (Debian 12, apt). Stages, each timed:
 #   1. ci        Release, warnings as errors, everything; ctest runs every test
 #                (unit, timing, …; the `package` test is stage 4)
-#   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build, unit tests
+#   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build of the areas
+#                that handle raw memory, threads, sockets, C libraries; unit tests
 #   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
 #                header in one TU (pkm_core_firmware_check) and each header alone
 #   4. package   install into a scratch prefix, build and run test/consumer
