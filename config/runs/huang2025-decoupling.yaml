@@ -11,7 +11,7 @@ controller:
   type: decoupling
   virtual_input_deg: [2, 0.5, 1.0]   # z̈ m/s², α̈ = π/360 and β̈ = π/180 rad/s² written in deg/s²
 plant:
-  method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~100× slower here (docs/control.md)
+  method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~20× slower here (docs/forward-dynamics.md §8)
   encoder_noise: 0
 limits:
   force_max: 1000            # N: the decoupling study has no drive limit

@@ -14,7 +14,7 @@ controller:
   output_limit: 1000
   gravity_feedforward: true
 plant:
-  method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~100× slower here (docs/control.md)
+  method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~20× slower here (docs/forward-dynamics.md §8)
   encoder_noise: 0.5
 limits:
   force_max: 1000

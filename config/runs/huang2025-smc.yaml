@@ -15,7 +15,7 @@ controller:
   kappa: 1
   boundary_layer: 0          # the paper's sign function
 plant:
-  method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~100× slower here (docs/control.md)
+  method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~20× slower here (docs/forward-dynamics.md §8)
   encoder_noise: 0.5         # counts (17-bit encoder)
 limits:
   force_max: 1000            # N: β jumps 45° at t = 0; the rated 328 N would saturate
