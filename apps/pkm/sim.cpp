@@ -103,8 +103,9 @@ Command add_sim_command(CLI::App& pkm) {
   sim->add_option("--substeps", o->substeps, "RK4 steps per 1 ms (ode)")->check(CLI::PositiveNumber);
   sim->add_option("--plot", o->plot, "picture of z, alpha, beta over time (.png or .svg)");
   sim->footer(
-      "Forces are sampled at the start of each 1 ms period and held (zero-order hold, as a\n"
-      "1 kHz drive). Output: t,z,alpha,beta,x,y,gamma,h1,h2,h3,dh1,dh2,dh3,constraint_residual,\n"
+      "Forces act as a continuous function of time inside the integrator (constant, or the\n"
+      "CSV interpolated linearly); the state is written every 1 ms. Output:\n"
+      "t,z,alpha,beta,x,y,gamma,h1,h2,h3,dh1,dh2,dh3,constraint_residual,\n"
       "kinetic_energy,potential_energy,work. Exit 0 ok, 1 the simulation failed (status on\n"
       "stderr; rows up to the failure written), 2 bad input.");
   return {sim, [o]() {

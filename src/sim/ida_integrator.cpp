@@ -136,7 +136,8 @@ struct IdaIntegrator::Impl {
   double last_event_t{std::numeric_limits<double>::quiet_NaN()};
   char last_error[256]{};
   bool initialized{false};
-  double t{0};
+  double t{0};          // time of the state in y (the last advance() target)
+  double t_reached{0};  // IDA's internal time t_n (free stepping: ≥ t)
   AppliedLoads<double> held{};
   LoadFunction load_function{};
   RedundantData<double> data{};
@@ -418,6 +419,7 @@ bool reinit_from(IdaIntegrator::Impl& m, double t, const ConsistentState& cs, bo
   Eigen::Map<Vec6<double>>(YP + 6) = cs.vd;
   Eigen::Map<Vec6<double>>(YP + 12).setZero();
   m.t = t;
+  m.t_reached = t;
   m.accumulate_counters();  // IDAReInit zeroes IDA's own
   if (IDAReInit(m.ida, t, m.y, m.yp) < 0) return false;
   // IDA restarts at order 1 (backward Euler), whose local error in s is
@@ -491,23 +493,55 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     if (!restart_consistently(m, m.t)) return SimStatus::kIntegratorError;
     ++m.restarts;
   }
-  if (m.options.stop_at_samples && IDASetStopTime(m.ida, t_stop_s) < 0) return SimStatus::kIntegratorError;
   bool event = false;
   bool restarted = false;
-  for (;;) {
+  auto note_roots = [&](double t_root) {
+    event = true;
+    ++m.root_events;
+    m.last_event_t = t_root;
+    if (IDAGetRootInfo(m.ida, m.roots_found) == IDA_SUCCESS) {
+      for (int k = 0; k < m.root_count; ++k) {
+        if (m.roots_found[k] != 0) m.root_fired[k] = true;
+      }
+    }
+  };
+  if (!m.options.stop_at_samples) {
+    // Free stepping (every load a continuous function of t): IDA takes its own
+    // steps (IDA_ONE_STEP) until its internal time t_n passes t_stop, and the
+    // output is its interpolating polynomial there (IDAGetDky) — one cheap
+    // evaluation per sample instead of an IDASolve call with its root and
+    // output bookkeeping. Several samples usually share one step.
+    while (m.t_reached < t_stop_s) {
+      sunrealtype t_ret = m.t_reached;
+      const int flag = IDASolve(m.ida, t_stop_s, &t_ret, m.y, m.yp, IDA_ONE_STEP);
+      m.last_flag = flag;
+      if (flag == IDA_ROOT_RETURN) {
+        note_roots(t_ret);
+      } else if (flag < 0) {
+        if (!restarted && restart_consistently(m, t_ret)) {  // from the last step reached (see below)
+          restarted = true;
+          ++m.restarts;
+          continue;
+        }
+        m.t = t_ret;
+        m.update_state();
+        return SimStatus::kIntegratorError;
+      }
+      if (IDAGetCurrentTime(m.ida, &t_ret) < 0) return SimStatus::kIntegratorError;
+      m.t_reached = t_ret;
+    }
+    if (IDAGetDky(m.ida, t_stop_s, 0, m.y) < 0 || IDAGetDky(m.ida, t_stop_s, 1, m.yp) < 0) {
+      return SimStatus::kIntegratorError;
+    }
+  }
+  if (m.options.stop_at_samples && IDASetStopTime(m.ida, t_stop_s) < 0) return SimStatus::kIntegratorError;
+  for (; m.options.stop_at_samples;) {
     sunrealtype t_ret = m.t;
     const int flag = IDASolve(m.ida, t_stop_s, &t_ret, m.y, m.yp, IDA_NORMAL);
     m.t = t_ret;
     m.last_flag = flag;
     if (flag == IDA_ROOT_RETURN) {
-      event = true;
-      ++m.root_events;
-      m.last_event_t = t_ret;
-      if (IDAGetRootInfo(m.ida, m.roots_found) == IDA_SUCCESS) {
-        for (int k = 0; k < m.root_count; ++k) {
-          if (m.roots_found[k] != 0) m.root_fired[k] = true;
-        }
-      }
+      note_roots(t_ret);
       if (t_ret < t_stop_s) continue;
       break;
     }
@@ -526,6 +560,7 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     break;  // IDA_SUCCESS / IDA_TSTOP_RETURN
   }
   m.t = t_stop_s;
+  if (m.options.stop_at_samples) m.t_reached = t_stop_s;
   m.update_state();
   const double* Y = N_VGetArrayPointer(m.y);
   for (int k = 0; k < 12; ++k) {
