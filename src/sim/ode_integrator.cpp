@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -16,24 +17,29 @@ OdeIntegrator::OdeIntegrator(const prs3::Model<double>& model, const OdeOptions&
   }
 }
 
-KinematicsStatus OdeIntegrator::acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd,
-                                             Vec3<double>& qdd) {
+void OdeIntegrator::acceleration_from_terms(double t, const prs3::DynamicsData<double>& terms,
+                                            Vec3<double>& qdd) const {
   AppliedLoads<double> loads = held_;
   if (load_function_) load_function_(t, loads);
   Vec3<double> F = loads.slider_force_N;
   if (options_.friction.slider) {
     // The same load-independent slider friction as the DAE (redundant_dynamics.hpp).
-    const KinematicsStatus st = prs3::compute_dynamics_terms(model_, q, qd, data_);
-    if (st != KinematicsStatus::kOk) return st;
     for (int i = 0; i < 3; ++i) {
-      F[i] -= friction_force(model_.parameters().friction.prismatic, data_.rates.hd[i], 0.0);
+      F[i] -= friction_force(model_.parameters().friction.prismatic, terms.rates.hd[i], 0.0);
     }
-    const Vec3<double> rhs = data_.vel.J_h_q.transpose() * F + prs3::generalized_wrench(data_, loads.wrench) -
-                             data_.C_qd - data_.G;
-    qdd = data_.M.llt().solve(rhs);
-    return KinematicsStatus::kOk;
   }
-  return prs3::compute_forward_dynamics(model_, q, qd, F, loads.wrench, data_, qdd);
+  // Huang 2025 eq. (28)–(29), as prs3::compute_forward_dynamics.
+  const Vec3<double> rhs =
+      terms.vel.J_h_q.transpose() * F + prs3::generalized_wrench(terms, loads.wrench) - terms.C_qd - terms.G;
+  qdd = terms.M.llt().solve(rhs);
+}
+
+KinematicsStatus OdeIntegrator::acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd,
+                                             Vec3<double>& qdd) {
+  const KinematicsStatus st = prs3::compute_dynamics_terms(model_, q, qd, data_);
+  if (st != KinematicsStatus::kOk) return st;
+  acceleration_from_terms(t, data_, qdd);
+  return KinematicsStatus::kOk;
 }
 
 SimStatus OdeIntegrator::initialize(double t0_s, const Vec3<double>& q0, const Vec3<double>& qd0,
@@ -41,13 +47,14 @@ SimStatus OdeIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
   initialized_ = false;
   if (!std::isfinite(t0_s) || !q0.allFinite() || !qd0.allFinite()) return SimStatus::kInvalidArgument;
   held_ = loads;
-  Vec3<double> qdd;
-  if (acceleration(t0_s, q0, qd0, qdd) != KinematicsStatus::kOk) return SimStatus::kInconsistentStart;
+  if (prs3::compute_dynamics_terms(model_, q0, qd0, end_) != KinematicsStatus::kOk) {
+    return SimStatus::kInconsistentStart;
+  }
   q_ = q0;
   qd_ = qd0;
   t_ = t0_s;
   initialized_ = true;
-  if (!update_state()) return SimStatus::kInconsistentStart;
+  update_state();
   return SimStatus::kOk;
 }
 
@@ -62,9 +69,9 @@ SimStatus OdeIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
   const double h = (t_stop_s - t_start) / options_.substeps;
   for (int n = 0; n < options_.substeps; ++n) {
     const double t = t_start + n * h;
-    // Classical RK4 on (q, q̇).
+    // Classical RK4 on (q, q̇); the first stage from the terms at (q_, q̇_).
     Vec3<double> a1, a2, a3, a4;
-    if (acceleration(t, q_, qd_, a1) != KinematicsStatus::kOk) return SimStatus::kKinematicsFailure;
+    acceleration_from_terms(t, end_, a1);
     const Vec3<double> v1 = qd_;
     const Vec3<double> v2 = qd_ + 0.5 * h * a1;
     if (acceleration(t + 0.5 * h, q_ + 0.5 * h * v1, v2, a2) != KinematicsStatus::kOk) {
@@ -76,44 +83,44 @@ SimStatus OdeIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     }
     const Vec3<double> v4 = qd_ + h * a3;
     if (acceleration(t + h, q_ + h * v3, v4, a4) != KinematicsStatus::kOk) return SimStatus::kKinematicsFailure;
-    q_ += (h / 6.0) * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-    qd_ += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    const Vec3<double> q_next = q_ + (h / 6.0) * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+    const Vec3<double> qd_next = qd_ + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
     ++steps_;
-    if (!q_.allFinite() || !qd_.allFinite()) return SimStatus::kNonFinite;
+    if (!q_next.allFinite() || !qd_next.allFinite()) return SimStatus::kNonFinite;
+    // The terms at the new state: its output and the next first stage. A state
+    // the kinematics refuse is not taken (q_, q̇_ and end_ stay consistent).
+    if (prs3::compute_dynamics_terms(model_, q_next, qd_next, end_) != KinematicsStatus::kOk) {
+      prs3::compute_dynamics_terms(model_, q_, qd_, end_);
+      return SimStatus::kKinematicsFailure;
+    }
+    q_ = q_next;
+    qd_ = qd_next;
+    t_ = t + h;
   }
   t_ = t_stop_s;
-  return update_state() ? SimStatus::kOk : SimStatus::kKinematicsFailure;
+  update_state();
+  return SimStatus::kOk;
 }
 
-bool OdeIntegrator::update_state() {
+void OdeIntegrator::update_state() {
   state_.t_s = t_;
   state_.q = q_;
   state_.qd = qd_;
   state_.constraint_residual_m = 0.0;  // minimal coordinates: closures hold by construction
   state_.velocity_residual_m_s = 0.0;
-  const prs3::Configuration<double>* config = nullptr;
-  Vec3<double> hd;
+  const prs3::Configuration<double>& config = end_.config;
   if (options_.report_energy) {
-    if (prs3::compute_dynamics_terms(model_, q_, qd_, data_) != KinematicsStatus::kOk) return false;
-    state_.kinetic_J = prs3::kinetic_energy(data_);
-    state_.potential_J = prs3::potential_energy(model_, data_);
-    config = &data_.config;
-    hd = data_.rates.hd;
+    state_.kinetic_J = prs3::kinetic_energy(end_);
+    state_.potential_J = prs3::potential_energy(model_, end_);
   } else {
-    // Positions and slider rates only: IK and ∂h/∂q, no dynamics terms.
-    if (prs3::compute_inverse_kinematics(model_, q_, data_.config) != KinematicsStatus::kOk) return false;
-    if (prs3::compute_slider_jacobian(model_, data_.config, data_.vel.J_h_q) != KinematicsStatus::kOk) return false;
     state_.kinetic_J = std::numeric_limits<double>::quiet_NaN();
     state_.potential_J = std::numeric_limits<double>::quiet_NaN();
-    config = &data_.config;
-    hd = data_.vel.J_h_q * qd_;
   }
-  state_.x_m = config->x_m;
-  state_.y_m = config->y_m;
-  state_.gamma_rad = config->gamma_rad;
-  state_.h_m = config->h_m;
-  state_.hd_m_s = hd;
-  return true;
+  state_.x_m = config.x_m;
+  state_.y_m = config.y_m;
+  state_.gamma_rad = config.gamma_rad;
+  state_.h_m = config.h_m;
+  state_.hd_m_s = end_.rates.hd;
 }
 
 }  // namespace pkm::sim

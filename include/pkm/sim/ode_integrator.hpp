@@ -5,6 +5,9 @@
 /// with the library's M, C q̇, G (prs3::compute_dynamics_terms), integrated by
 /// classical fixed-step RK4, `substeps` per advance() interval. The loop
 /// closures hold by construction (inverse kinematics in the right-hand side).
+/// M, C q̇, G, J_h depend on the state only, so the terms evaluated at the end
+/// of a step serve the state output and the next step's first stage (with the
+/// loads of that time): three new evaluations per step, not four plus one.
 /// Allocation-free after construction; never throws in advance().
 
 #include "pkm/core/types.hpp"
@@ -20,8 +23,8 @@ namespace pkm::sim {
 struct OdeOptions {
   int substeps{1};  ///< RK4 steps per advance() interval (1 per 1 ms control period by default)
   FrictionSwitch friction{};
-  /// Fill State::kinetic_J / potential_J after every advance (one more dynamics
-  /// evaluation); a plant in a control loop can switch it off (they stay NaN).
+  /// Fill State::kinetic_J / potential_J after every advance (from the end-point
+  /// terms, no extra evaluation); off leaves them NaN.
   bool report_energy{true};
 };
 
@@ -41,12 +44,15 @@ class OdeIntegrator {
   long steps() const { return steps_; }
 
  private:
+  /// q̈ from terms already evaluated at (q, q̇) and the loads at t.
+  void acceleration_from_terms(double t, const prs3::DynamicsData<double>& terms, Vec3<double>& qdd) const;
   KinematicsStatus acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd, Vec3<double>& qdd);
-  bool update_state();  ///< false when the kinematics fail at the new state
+  void update_state();  ///< from end_ (the terms at q_, q̇_)
 
   prs3::Model<double> model_;
   OdeOptions options_;
-  prs3::DynamicsData<double> data_{};
+  prs3::DynamicsData<double> data_{};  ///< stages 2–4
+  prs3::DynamicsData<double> end_{};   ///< at (q_, q̇_): the output and the next first stage
   LoadFunction load_function_{};
   AppliedLoads<double> held_{};
   Vec3<double> q_{Vec3<double>::Zero()}, qd_{Vec3<double>::Zero()};
