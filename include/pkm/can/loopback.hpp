@@ -33,6 +33,11 @@ class LoopbackBus {
     BusState bus_state() const noexcept override {
       return bus_->bus_off_ ? BusState::kBusOff : BusState::kErrorActive;
     }
+    /// In-process: nothing arrives while the caller blocks, so no wait.
+    bool wait_readable(int timeout_ms) noexcept override {
+      (void)timeout_ms;
+      return count_ > 0;
+    }
     /// Frames lost because this endpoint's queue was full.
     std::size_t overruns() const { return overruns_; }
     std::size_t pending() const { return count_; }

@@ -44,7 +44,7 @@ class SocketCanTransport final : public Transport {
   BusState bus_state() const noexcept override { return state_; }
 
   /// poll() for readability; true when a frame is waiting. Never call in the cycle.
-  bool wait_readable(int timeout_ms) noexcept;
+  bool wait_readable(int timeout_ms) noexcept override;
 
   int fd() const { return fd_; }
   const std::string& name() const { return name_; }

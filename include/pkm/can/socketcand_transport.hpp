@@ -39,7 +39,7 @@ class SocketcandTransport final : public Transport {
   bool receive(Frame& frame, TimeUs* timestamp_us) noexcept override;
   BusState bus_state() const noexcept override { return state_; }
   /// poll() until readable or `timeout_ms`; not for the cycle.
-  bool wait_readable(int timeout_ms) noexcept;
+  bool wait_readable(int timeout_ms) noexcept override;
 
   bool closed() const { return closed_; }
   std::uint64_t malformed() const { return malformed_; }

@@ -2,8 +2,10 @@
 /// \file transport.hpp
 /// The interface between the CANopen core and a CAN link. The core never
 /// knows which link it talks to (SocketCAN, socketcand over TCP, the
-/// in-process loopback). Both calls are non-blocking, never allocate and never
-/// throw; opening a transport (its constructor) may do all three.
+/// in-process loopback). send and receive are non-blocking, never allocate and
+/// never throw; opening a transport (its constructor) may do all three.
+/// wait_readable blocks for a bounded time (set-up, and the lock-step wait
+/// for the drives' answer to a SYNC; never in a real-time cycle).
 
 #include <cstdint>
 #include <string_view>
@@ -46,6 +48,13 @@ class Transport : public FrameSink {
   virtual bool receive(Frame& frame, TimeUs* timestamp_us) noexcept = 0;
   /// The controller state as far as the link knows it.
   virtual BusState bus_state() const noexcept = 0;
+  /// Blocks until a frame may be received or `timeout_ms` has passed (poll()
+  /// on an OS link); true when something is waiting. A link that cannot
+  /// block returns at once (this default: false, the caller polls again).
+  virtual bool wait_readable(int timeout_ms) noexcept {
+    (void)timeout_ms;
+    return false;
+  }
 };
 
 }  // namespace pkm::can
