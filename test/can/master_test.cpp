@@ -138,6 +138,39 @@ TEST(CanopenMaster, WrongPdoOrderIsRejectedByTheDrive) {
   EXPECT_EQ(sdo.status(), SdoStatus::kAborted);
 }
 
+TEST(CanopenMaster, EnableTorqueGoesOutWithEnableOperationAndIsAppliedFromThatSync) {
+  Rig rig;
+  const std::array<std::int16_t, 3> preload{78, -5, 1200};
+  for (int i = 0; i < 3; ++i) rig.master.set_enable_torque(i, preload[i]);
+  std::array<int, 3> first_enabled_torque{-99999, -99999, -99999};
+  int rpdos_with_torque_before_enable = 0;
+  for (int k = 0; k < 2000 && rig.master.phase() != MasterPhase::kRunning; ++k) {
+    rig.cycle();
+    Frame f;
+    while (rig.bus.endpoint(2).receive(f, nullptr)) {
+      const bool rpdo = (f.id & 0x780) == 0x200 && f.len == 4;
+      if (rpdo && get_u16(&f.data[0]) != controlword::kEnableOperation && get_u16(&f.data[2]) != 0)
+        ++rpdos_with_torque_before_enable;
+    }
+    for (int i = 0; i < 3; ++i) {
+      if (first_enabled_torque[i] == -99999 && rig.drives[i].state() == Cia402State::kOperationEnabled)
+        first_enabled_torque[i] = rig.drives[i].torque_actual_permille();
+    }
+  }
+  ASSERT_EQ(rig.master.phase(), MasterPhase::kRunning) << rig.error_text();
+  EXPECT_EQ(rpdos_with_torque_before_enable, 0);
+  // The drive holds the preload from the SYNC it enters Operation enabled at
+  // (1200 is clamped to 0x6072 = 1000).
+  EXPECT_EQ(first_enabled_torque[0], 78);
+  EXPECT_EQ(first_enabled_torque[1], -5);
+  EXPECT_EQ(first_enabled_torque[2], 1000);
+  // Running: the target torque takes over; a stop drops the preload too.
+  rig.master.set_target_torque(0, 7);
+  rig.cycle();
+  EXPECT_EQ(rig.drives[0].torque_actual_permille(), 7);
+  EXPECT_EQ(rig.drives[1].torque_actual_permille(), 0);
+}
+
 struct Running : ::testing::Test {
   Rig rig;
   void SetUp() override {

@@ -97,11 +97,16 @@ struct MasterError {
   TimeUs time_us{0};
 };
 
-/// "axis 1 (node 2): SDO abort 0x06020000 (object does not exist …) writing 0x6060:00".
+/// "axis 1 (node 2): SDO abort 0x06020000 (object does not exist …) writing 0x6060:00";
+/// an error of no single axis (bus-off, a requested stop) reads "all drives: bus-off".
 inline int format_error(const MasterError& e, char* out, std::size_t n) {
   const std::string_view what = to_string(e.code);
   char head[40];
-  std::snprintf(head, sizeof head, "axis %d (node %u)", e.axis, e.node_id);
+  if (e.axis >= 0) {
+    std::snprintf(head, sizeof head, "axis %d (node %u)", e.axis, e.node_id);
+  } else {
+    std::snprintf(head, sizeof head, "all drives");  // bus-off, application stop
+  }
   switch (e.code) {
     case MasterErrorCode::kSdoAbort:
     case MasterErrorCode::kSdoTxFailed: {
@@ -272,11 +277,15 @@ class CanopenMaster {
                                              : controlword::kDisableVoltage;
         const bool torque_ok = phase_ == MasterPhase::kRunning &&
                                a.stepper.state() == Cia402State::kOperationEnabled;
+        // While enabling, the RPDO that carries Enable operation carries the
+        // preload: the drive applies it from the SYNC it enters Operation enabled at.
+        const bool preload = phase_ == MasterPhase::kEnabling && cw == controlword::kEnableOperation;
+        const std::int16_t torque = torque_ok ? a.target_permille : (preload ? a.enable_permille : 0);
         Frame f;
         f.id = 0x200u + a.node;
         f.len = 4;
         put_u16(&f.data[0], cw);
-        put_u16(&f.data[2], static_cast<std::uint16_t>(torque_ok ? a.target_permille : 0));
+        put_u16(&f.data[2], static_cast<std::uint16_t>(torque));
         tx(f);
       }
       Frame sync;
@@ -305,6 +314,14 @@ class CanopenMaster {
   void set_target_torque(int axis, std::int16_t permille) {
     const std::int16_t lim = static_cast<std::int16_t>(config_.drives[axis].max_torque_permille);
     axes_[axis].target_permille = permille > lim ? lim : (permille < -lim ? static_cast<std::int16_t>(-lim) : permille);
+  }
+  /// Torque (‰ of rated, clamped to ±0x6072) sent with Enable operation during
+  /// start-up, until the master runs and set_target_torque() takes over: the
+  /// holding torque of a vertical axis, so it does not drop in the cycles
+  /// between its enable and the loop's first command. Default 0.
+  void set_enable_torque(int axis, std::int16_t permille) {
+    const std::int16_t lim = static_cast<std::int16_t>(config_.drives[axis].max_torque_permille);
+    axes_[axis].enable_permille = permille > lim ? lim : (permille < -lim ? static_cast<std::int16_t>(-lim) : permille);
   }
   /// Application stop: quick stop (or torque off) on every axis.
   void request_quick_stop(TimeUs now) {
@@ -365,6 +382,7 @@ class CanopenMaster {
     bool hb_lost{false};
     bool tpdo_lost{false};
     std::int16_t target_permille{0};
+    std::int16_t enable_permille{0};
   };
 
   bool running_phase() const { return phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kRunning; }
@@ -573,6 +591,7 @@ class CanopenMaster {
       if (a.stepper.target() == Cia402Target::kDisableVoltage && phase_ == MasterPhase::kSafeStop) continue;
       a.stepper.set_target(target, now);
       a.target_permille = 0;
+      a.enable_permille = 0;
     }
   }
   /// Safe stop of every axis with `target`; keeps the first error.
