@@ -93,7 +93,7 @@ void run_cycles(ControlLoop& loop, Plant& plant, const SessionOptions& o, Shared
     shared.ring.push(r);
     if (d.stop) loop.request_stop(kStopOverrun);
     skipped_before = d.skipped;
-    if (d.skipped > 0) {
+    if (d.skipped > 0 && !plant.advances_itself()) {
       // The world kept going while the loop was away: held command until the
       // watchdog timeout, then torque off.
       const Nanoseconds away = static_cast<Nanoseconds>(d.skipped) * T;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "pkm/io/robot_file.hpp"
@@ -59,6 +61,50 @@ TEST(Session, LockstepWithSkipPolicyHasNoMissesAndAllRecords) {
   EXPECT_EQ(a.result.schedule.late_cycles, 0u);
   EXPECT_EQ(a.records.back().t_s, 1.0);
   for (std::size_t k = 1; k < a.records.size(); ++k) ASSERT_GT(a.records[k].t_s, a.records[k - 1].t_s);
+}
+
+/// Rk4Plant that counts advance() calls, stalls once for 5 periods, and
+/// says whether it advances by itself (drives on a bus) or is a simulation.
+class StallingPlant final : public Plant {
+ public:
+  StallingPlant(const prs3::Parameters<double>& p, bool advances_itself) : inner_(p, false), self_(advances_itself) {
+    inner_.reset(Vec3<double>(0.001, 0, 0));
+  }
+  void read(SensorFrame& s) override { inner_.read(s); }
+  void write(const Vec3<double>& F) override { inner_.write(F); }
+  PlantStatus advance(double dt) override {
+    if (++advances == 3) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return inner_.advance(dt);
+  }
+  Vec3<double> true_pose() const override { return inner_.true_pose(); }
+  bool advances_itself() const override { return self_; }
+  int advances{0};
+
+ private:
+  test::Rk4Plant inner_;
+  bool self_;
+};
+
+TEST(Session, SkippedSlotsAreReplayedForASimulationButNotForAPlantThatAdvancesItself) {
+  const prs3::Parameters<double> p = io::load_robot(test::source_path("config/robots/huang2025.yaml")).prs3;
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  SessionOptions o;
+  o.mode = ClockMode::kRealtime;
+  o.schedule.policy = OverrunPolicy::kSkip;
+  o.duration_s = 0.02;
+  for (const bool self : {false, true}) {
+    Prs3ControlLoop loop(prs3::Model<double>(p), c);
+    StallingPlant plant(p, self);
+    const SessionResult r = run_session(loop, plant, o, nullptr);
+    ASSERT_GE(r.schedule.skipped_slots, 3u) << "the 5 ms stall must skip slots";
+    if (self) {
+      EXPECT_EQ(static_cast<std::uint64_t>(plant.advances), r.cycles);  // one SYNC per cycle, no replay
+    } else {
+      EXPECT_GT(static_cast<std::uint64_t>(plant.advances), r.cycles);  // the missed time integrated
+    }
+  }
 }
 
 }  // namespace

@@ -3,8 +3,9 @@
 /// What the control loop drives, seen from the loop: read the sensors, write
 /// the command, advance one period. Implemented by the simulated plants
 /// (sim_plant_adapter.hpp, delta_plant.hpp, the tests' RK4 plant) and, on a
-/// machine, by a drive interface. read/write/advance must not allocate or
-/// throw; reset() may.
+/// machine, by a drive interface (pkm/can/rt_plant.hpp: advance() sends the
+/// SYNC and, in lock-step, waits for the drives' answer). read/write/advance
+/// must not allocate or throw; reset() may.
 
 #include <array>
 #include <cstdint>
@@ -38,8 +39,12 @@ class Plant {
   virtual PlantStatus advance(double dt_s) = 0;
   /// Ground truth in task coordinates ((z, α, β) or (x, y, z)), for telemetry.
   virtual Vec3<double> true_pose() const = 0;
-  /// What went wrong after kFault (a static string).
+  /// What went wrong after kFault (a string the plant owns; valid until its next call).
   virtual const char* fault_message() const { return ""; }
+  /// True for a plant that moves without advance() — drives on a bus live on
+  /// the wall clock (or on their own SYNCs): the session then does not replay
+  /// skipped slots through advance(). False for a simulation (the default).
+  virtual bool advances_itself() const { return false; }
 };
 
 }  // namespace pkm::rt

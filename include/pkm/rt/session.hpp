@@ -12,7 +12,10 @@
 /// plant.advance(T) → scheduler decision. Skipped slots (kSkip) advance the
 /// plant over the missed time with the held command, zero once the watchdog
 /// timeout has passed (a stalled loop's drive goes torque-off); the loop's
-/// own stall check then latches kStopWatchdog. A non-real-time writer thread
+/// own stall check then latches kStopWatchdog. A plant that advances itself
+/// (drives on a bus, Plant::advances_itself) is not replayed: it has moved.
+/// Such a plant's advance() may block, bounded, in lock-step (it waits for
+/// the drives' answer to its SYNC); that wait is not part of compute time. A non-real-time writer thread
 /// drains the ring into a RecordConsumer (CSV, statistics).
 ///
 /// The session allocates at setup (ring, threads); the cycle does not.
