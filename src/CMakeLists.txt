@@ -72,11 +72,12 @@ pkm_set_warnings(pkm_rt)
 list(APPEND PKM_EXPORT_TARGETS pkm_rt)
 set(PKM_PACKAGE_DEPENDENCIES_rt "Threads" PARENT_SCOPE)
 
-# pkm::can — the OS transports of the CANopen master (SocketCAN, socketcand
-# over TCP). The CANopen core itself is header-only in include/pkm/can/.
+# pkm::can — the OS side of the CANopen master: transports (SocketCAN,
+# socketcand over TCP), the monotonic clock. The CANopen core itself is header-only in include/pkm/can/.
 add_library(pkm_can
   can/socketcan_transport.cpp
-  can/socketcand.cpp)
+  can/socketcand.cpp
+  can/clock.cpp)
 add_library(pkm::can ALIAS pkm_can)
 set_target_properties(pkm_can PROPERTIES EXPORT_NAME can)
 target_link_libraries(pkm_can PUBLIC pkm_core)

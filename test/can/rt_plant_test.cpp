@@ -1,8 +1,13 @@
 // Tests for pkm/can/rt_plant.hpp: CanDrives through the pkm::rt::Plant
-// interface the 1 kHz loop uses, against three simulated drives.
+// interface the 1 kHz loop uses, against three simulated drives — on the
+// loopback bus stepped by the test, and in lock-step, where advance() waits
+// (bounded) for the TPDOs of its SYNC from drives that answer only while the
+// master waits (the way `pkm drive-sim` answers over TCP).
 #include "pkm/can/rt_plant.hpp"
 
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "allocation_counter.hpp"
 #include "pkm/can/loopback.hpp"
@@ -13,10 +18,14 @@
 namespace pkm::can {
 namespace {
 
-TEST(CanDrivesPlant, RunsAsAnRtPlantAndReportsAFaultAsPlantStatus) {
+std::array<DriveUnits, 3> huang2025_units() {
   const io::RobotDescription robot = io::load_robot(test::source_path("config/robots/huang2025.yaml"));
   const prs3::Model<double> model(robot.prs3);
-  std::array<DriveUnits, 3> units{DriveUnits(model), DriveUnits(model), DriveUnits(model)};
+  return {DriveUnits(model), DriveUnits(model), DriveUnits(model)};
+}
+
+TEST(CanDrivesPlant, RunsAsAnRtPlantAndReportsAFaultAsPlantStatus) {
+  const std::array<DriveUnits, 3> units = huang2025_units();
   LoopbackBus<2> bus;
   MasterConfig c;
   CanDrives drives(c, bus.endpoint(0), units);
@@ -48,10 +57,107 @@ TEST(CanDrivesPlant, RunsAsAnRtPlantAndReportsAFaultAsPlantStatus) {
   EXPECT_EQ(counter.allocations(), 0u);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(s.encoder_counts[i], 100 * (i + 1));
   EXPECT_EQ(sim[2].torque_actual_permille(), units[2].permille_from_force(7));
+  EXPECT_TRUE(p.advances_itself());
   bus.inject(0, make_error_frame(error_class::kBusOff));
   EXPECT_EQ(cycle(Vec3<double>::Zero()), rt::PlantStatus::kFault);
-  EXPECT_STREQ(p.fault_message(), "bus-off");
+  EXPECT_STREQ(p.fault_message(), "all drives: bus-off");
   EXPECT_TRUE(std::isnan(p.true_pose()[0]));
+}
+
+// A test clock: 20 µs per reading, so a wait that never ends runs into its timeout.
+TimeUs g_test_now_us = 0;
+TimeUs test_clock() noexcept { return g_test_now_us += 20; }
+
+/// The master's end of a loopback bus whose drives answer only while the
+/// master waits (wait_readable services them), like a drive simulator
+/// behind TCP: nothing is answered until the master blocks for it.
+class AnsweringLink final : public Transport {
+ public:
+  AnsweringLink() {
+    for (int i = 0; i < 3; ++i) {
+      drives[i] = SimulatedDrive(static_cast<std::uint8_t>(i + 1), &bus.endpoint(1));
+      drives[i].start(0);
+      drives[i].set_position_counts(1000 * (i + 1));
+    }
+  }
+  TxStatus send(const Frame& f) noexcept override { return bus.endpoint(0).send(f); }
+  bool receive(Frame& f, TimeUs* t) noexcept override { return bus.endpoint(0).receive(f, t); }
+  BusState bus_state() const noexcept override { return BusState::kErrorActive; }
+  bool wait_readable(int timeout_ms) noexcept override {
+    (void)timeout_ms;
+    ++waits;
+    if (!answering) return bus.endpoint(0).pending() > 0;
+    Frame f;
+    while (bus.endpoint(1).receive(f, nullptr))
+      for (auto& d : drives) d.on_frame(f, g_test_now_us);
+    for (auto& d : drives) d.poll(g_test_now_us);
+    return bus.endpoint(0).pending() > 0;
+  }
+  LoopbackBus<2> bus;
+  std::array<SimulatedDrive, 3> drives;
+  bool answering{true};
+  int waits{0};
+};
+
+TEST(CanDrivesPlant, LockstepAdvanceReturnsWithTheTpdosOfItsSyncWithoutAllocating) {
+  AnsweringLink link;
+  MasterConfig c;
+  CanDrives drives(c, link, huang2025_units());
+  CanPlantOptions o;
+  o.clock = &test_clock;
+  o.lockstep = true;
+  CanDrivesPlant plant(drives, 0, o);
+  drives.start(test_clock());
+  rt::SensorFrame s;
+  // Start-up by hand: configuring (answers only while waiting), then enabling in lock-step.
+  for (int k = 0; k < 5000 && drives.master().phase() != MasterPhase::kRunning; ++k) {
+    plant.read(s);
+    plant.write(Vec3<double>::Zero());
+    if (drives.master().phase() == MasterPhase::kConfiguring) {
+      drives.write_forces(Vec3<double>::Zero(), test_clock());
+      link.wait_readable(1);
+    } else {
+      ASSERT_EQ(plant.advance(0.001), rt::PlantStatus::kOk) << plant.fault_message();
+    }
+  }
+  ASSERT_EQ(drives.master().phase(), MasterPhase::kRunning) << plant.fault_message();
+  const std::uint32_t tpdos0 = drives.master().feedback(2).tpdos;
+  const std::uint64_t syncs0 = plant.counters().syncs;
+  pkm::test::AllocationCounter counter;
+  for (int k = 0; k < 200; ++k) {
+    plant.read(s);
+    plant.write(Vec3<double>(1, 2, 3 + k % 5));
+    ASSERT_EQ(plant.advance(0.001), rt::PlantStatus::kOk) << plant.fault_message();
+    // The TPDO of this very SYNC is in before advance() returns.
+    ASSERT_EQ(drives.master().feedback(2).tpdos, tpdos0 + static_cast<std::uint32_t>(k) + 1);
+    ASSERT_EQ(drives.master().feedback(2).torque_actual_permille, drives.units(2).permille_from_force(3 + k % 5));
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_EQ(plant.counters().syncs - syncs0, 200u);
+  EXPECT_EQ(plant.counters().stale_reads, 0u);
+  EXPECT_EQ(plant.counters().feedback_timeouts, 0u);
+  EXPECT_EQ(s.encoder_counts[1], 2000);
+
+  // Drives that stop answering: the wait ends at its timeout with a fault naming the axis.
+  link.answering = false;
+  plant.read(s);
+  const TimeUs t0 = g_test_now_us;
+  EXPECT_EQ(plant.advance(0.001), rt::PlantStatus::kFault);
+  EXPECT_GE(g_test_now_us - t0, o.feedback_timeout_us);
+  EXPECT_LT(g_test_now_us - t0, o.feedback_timeout_us + 1000);
+  EXPECT_EQ(plant.counters().feedback_timeouts, 1u);
+  EXPECT_NE(std::string(plant.fault_message()).find("axis 0 (node 1) sent no TPDO within 100 ms"), std::string::npos)
+      << plant.fault_message();
+  EXPECT_EQ(plant.advance(0.001), rt::PlantStatus::kFault);  // latched
+}
+
+TEST(CanDrivesPlant, LockstepWithoutAClockIsRefusedAtConstruction) {
+  LoopbackBus<2> bus;
+  MasterConfig c;
+  CanDrives drives(c, bus.endpoint(0), huang2025_units());
+  CanPlantOptions o;
+  o.lockstep = true;
+  EXPECT_THROW(CanDrivesPlant(drives, 0, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,14 +7,19 @@
 /// state machines and sends RPDOs + SYNC. That is the cycle order
 /// drain → supervisor → (controller) → 402 steppers → RPDOs → SYNC → telemetry.
 ///
+/// Lock-step (a simulated machine that moves one period per SYNC, `pkm
+/// drive-sim`): await_feedback() after write_forces() blocks, bounded, until
+/// every axis has sent the TPDO1 of that SYNC, so the master cannot run ahead
+/// of the drives. In real time the 1 kHz runner paces the SYNCs instead.
+///
 /// Units from the robot file (units.hpp). No allocation or exceptions after
-/// the constructor. (pkm::rt's Plant interface did not exist when this was
-/// written; CanDrives is the thin interface an adapter wraps.)
+/// the constructor. rt_plant.hpp adapts CanDrives to pkm::rt::Plant.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "pkm/can/clock.hpp"
 #include "pkm/can/master.hpp"
 #include "pkm/can/transport.hpp"
 #include "pkm/can/units.hpp"
@@ -34,6 +39,14 @@ struct DriveSensors {
   MasterPhase phase{MasterPhase::kIdle};
   bool fresh{false};      ///< every axis delivered a TPDO since the last read
   bool ok{false};         ///< running, every axis Operation enabled
+};
+
+/// The outcome of a lock-step wait for the TPDOs of the last SYNC.
+struct FeedbackWait {
+  bool complete{false};   ///< every axis answered
+  int missing_axis{-1};   ///< the first axis still missing (complete = false)
+  bool master_stopped{false};  ///< gave up early: the master went to safe stop / start-up failed
+  TimeUs waited_us{0};
 };
 
 class CanDrives {
@@ -71,12 +84,48 @@ class CanDrives {
 
   /// Slider forces → target torque (‰, clamped to 0x6072), steppers, RPDOs, SYNC.
   void write_forces(const Vec3<double>& force_N, TimeUs now) {
-    for (int i = 0; i < kAxes; ++i) master_.set_target_torque(i, units_[i].permille_from_force(force_N[i]));
+    for (int i = 0; i < kAxes; ++i) {
+      master_.set_target_torque(i, units_[i].permille_from_force(force_N[i]));
+      tpdos_at_sync_[i] = master_.feedback(i).tpdos;
+    }
     master_.transmit(now);
+  }
+
+  /// Lock-step: drains frames as they come (on_frame only; the supervisor
+  /// runs in the next read_sensors) until every axis has delivered a TPDO1
+  /// since the last write_forces(), for at most `timeout_us` on `clock`
+  /// (blocking in Transport::wait_readable, ≤ 10 ms at a time). Gives up at
+  /// once when the master is in safe stop or start-up failed, unless
+  /// `while_stopped` (bringing the drives down after a stop). Only meaningful
+  /// once PDOs run. Allocation-free; `clock` must advance.
+  FeedbackWait await_feedback(TimeUs timeout_us, ClockUs clock, bool while_stopped = false) {
+    FeedbackWait w;
+    const TimeUs t0 = clock();
+    for (;;) {
+      const TimeUs now = clock();
+      drain(now);
+      w.waited_us = now - t0;
+      w.missing_axis = -1;
+      for (int i = 0; i < kAxes && w.missing_axis < 0; ++i)
+        if (master_.feedback(i).tpdos == tpdos_at_sync_[i]) w.missing_axis = i;
+      if (w.missing_axis < 0) {
+        w.complete = true;
+        return w;
+      }
+      const MasterPhase p = master_.phase();
+      if (!while_stopped && (p == MasterPhase::kSafeStop || p == MasterPhase::kStartupFailed)) {
+        w.master_stopped = true;
+        return w;
+      }
+      if (w.waited_us >= timeout_us) return w;
+      const TimeUs left_ms = (timeout_us - w.waited_us + 999) / 1000;
+      transport_->wait_readable(static_cast<int>(left_ms < 10 ? left_ms : 10));
+    }
   }
 
   CanopenMaster& master() { return master_; }
   const CanopenMaster& master() const { return master_; }
+  Transport& transport() { return *transport_; }
   const DriveUnits& units(int axis) const { return units_[axis]; }
 
  private:
@@ -92,6 +141,7 @@ class CanDrives {
   CanopenMaster master_;
   std::array<DriveUnits, 3> units_;
   std::array<std::uint32_t, 3> last_tpdos_{};
+  std::array<std::uint32_t, 3> tpdos_at_sync_{};
 };
 
 }  // namespace pkm::can
