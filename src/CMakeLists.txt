@@ -73,11 +73,13 @@ list(APPEND PKM_EXPORT_TARGETS pkm_rt)
 set(PKM_PACKAGE_DEPENDENCIES_rt "Threads" PARENT_SCOPE)
 
 # pkm::can — the OS side of the CANopen master: transports (SocketCAN,
-# socketcand over TCP), the monotonic clock. The CANopen core itself is header-only in include/pkm/can/.
+# socketcand over TCP), the monotonic clock, start-up/stop of the drives on
+# the wall clock. The CANopen core itself is header-only in include/pkm/can/.
 add_library(pkm_can
   can/socketcan_transport.cpp
   can/socketcand.cpp
-  can/clock.cpp)
+  can/clock.cpp
+  can/drive_startup.cpp)
 add_library(pkm::can ALIAS pkm_can)
 set_target_properties(pkm_can PROPERTIES EXPORT_NAME can)
 target_link_libraries(pkm_can PUBLIC pkm_core)

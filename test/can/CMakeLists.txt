@@ -11,6 +11,7 @@ if(TARGET pkm_can)
   pkm_add_test(pkm_can_transport_tests SOURCES
     socketcan_transport_test.cpp
     socketcand_transport_test.cpp
-    LIBS pkm_can LABELS can)
+    drive_startup_test.cpp
+    LIBS pkm_can pkm_io LABELS can)
   include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/interop.cmake OPTIONAL)
 endif()

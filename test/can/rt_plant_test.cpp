@@ -10,6 +10,7 @@
 #include <string>
 
 #include "allocation_counter.hpp"
+#include "answering_link.hpp"
 #include "pkm/can/loopback.hpp"
 #include "pkm/can/simulated_drive.hpp"
 #include "pkm/io/robot_file.hpp"
@@ -64,57 +65,22 @@ TEST(CanDrivesPlant, RunsAsAnRtPlantAndReportsAFaultAsPlantStatus) {
   EXPECT_TRUE(std::isnan(p.true_pose()[0]));
 }
 
-// A test clock: 20 µs per reading, so a wait that never ends runs into its timeout.
-TimeUs g_test_now_us = 0;
-TimeUs test_clock() noexcept { return g_test_now_us += 20; }
-
-/// The master's end of a loopback bus whose drives answer only while the
-/// master waits (wait_readable services them), like a drive simulator
-/// behind TCP: nothing is answered until the master blocks for it.
-class AnsweringLink final : public Transport {
- public:
-  AnsweringLink() {
-    for (int i = 0; i < 3; ++i) {
-      drives[i] = SimulatedDrive(static_cast<std::uint8_t>(i + 1), &bus.endpoint(1));
-      drives[i].start(0);
-      drives[i].set_position_counts(1000 * (i + 1));
-    }
-  }
-  TxStatus send(const Frame& f) noexcept override { return bus.endpoint(0).send(f); }
-  bool receive(Frame& f, TimeUs* t) noexcept override { return bus.endpoint(0).receive(f, t); }
-  BusState bus_state() const noexcept override { return BusState::kErrorActive; }
-  bool wait_readable(int timeout_ms) noexcept override {
-    (void)timeout_ms;
-    ++waits;
-    if (!answering) return bus.endpoint(0).pending() > 0;
-    Frame f;
-    while (bus.endpoint(1).receive(f, nullptr))
-      for (auto& d : drives) d.on_frame(f, g_test_now_us);
-    for (auto& d : drives) d.poll(g_test_now_us);
-    return bus.endpoint(0).pending() > 0;
-  }
-  LoopbackBus<2> bus;
-  std::array<SimulatedDrive, 3> drives;
-  bool answering{true};
-  int waits{0};
-};
-
 TEST(CanDrivesPlant, LockstepAdvanceReturnsWithTheTpdosOfItsSyncWithoutAllocating) {
-  AnsweringLink link;
+  fake::AnsweringLink link;
   MasterConfig c;
   CanDrives drives(c, link, huang2025_units());
   CanPlantOptions o;
-  o.clock = &test_clock;
+  o.clock = &fake::clock_us;
   o.lockstep = true;
   CanDrivesPlant plant(drives, 0, o);
-  drives.start(test_clock());
+  drives.start(fake::clock_us());
   rt::SensorFrame s;
   // Start-up by hand: configuring (answers only while waiting), then enabling in lock-step.
   for (int k = 0; k < 5000 && drives.master().phase() != MasterPhase::kRunning; ++k) {
     plant.read(s);
     plant.write(Vec3<double>::Zero());
     if (drives.master().phase() == MasterPhase::kConfiguring) {
-      drives.write_forces(Vec3<double>::Zero(), test_clock());
+      drives.write_forces(Vec3<double>::Zero(), fake::clock_us());
       link.wait_readable(1);
     } else {
       ASSERT_EQ(plant.advance(0.001), rt::PlantStatus::kOk) << plant.fault_message();
@@ -141,10 +107,10 @@ TEST(CanDrivesPlant, LockstepAdvanceReturnsWithTheTpdosOfItsSyncWithoutAllocatin
   // Drives that stop answering: the wait ends at its timeout with a fault naming the axis.
   link.answering = false;
   plant.read(s);
-  const TimeUs t0 = g_test_now_us;
+  const TimeUs t0 = fake::g_now_us;
   EXPECT_EQ(plant.advance(0.001), rt::PlantStatus::kFault);
-  EXPECT_GE(g_test_now_us - t0, o.feedback_timeout_us);
-  EXPECT_LT(g_test_now_us - t0, o.feedback_timeout_us + 1000);
+  EXPECT_GE(fake::g_now_us - t0, o.feedback_timeout_us);
+  EXPECT_LT(fake::g_now_us - t0, o.feedback_timeout_us + 1000);
   EXPECT_EQ(plant.counters().feedback_timeouts, 1u);
   EXPECT_NE(std::string(plant.fault_message()).find("axis 0 (node 1) sent no TPDO within 100 ms"), std::string::npos)
       << plant.fault_message();
