@@ -41,6 +41,19 @@ TEST_F(Huang, PermilleQuantisationAndClamp) {
   EXPECT_EQ(u.permille_from_force(std::nan("")), 0);
 }
 
+TEST_F(Huang, TorqueLimitForAForceLimitPassesExactlyThatForce) {
+  // huang2025: τ_rated 0.29 N·m = 328 N; the SMC run's 1000 N → ⌈3048.7⌉ = 3049 ‰.
+  const std::uint16_t lim = DriveUnits::permille_limit_for_force(model, 1000);
+  EXPECT_EQ(lim, 3049);
+  const DriveUnits u(model, lim);
+  EXPECT_GE(u.force_from_permille(static_cast<std::int16_t>(lim)), 1000.0);
+  EXPECT_LT(u.force_from_permille(static_cast<std::int16_t>(lim - 1)), 1000.0);
+  EXPECT_EQ(u.permille_from_force(1000), lim);  // not clamped below the loop's limit
+  EXPECT_EQ(DriveUnits::permille_limit_for_force(model, u.force_from_permille(1000)), 1000);  // exact: no extra ‰
+  EXPECT_EQ(DriveUnits::permille_limit_for_force(model, INFINITY), 32767);
+  EXPECT_EQ(DriveUnits::permille_limit_for_force(model, 0), 1);
+}
+
 TEST_F(Huang, CountsAndPosition) {
   const DriveUnits u(model, 1000, 0.1);
   const auto& a = robot.prs3.actuator;

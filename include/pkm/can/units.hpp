@@ -43,6 +43,14 @@ class DriveUnits {
     const double c = pm > lim ? lim : (pm < -lim ? -lim : pm);
     return static_cast<std::int16_t>(std::lround(c));
   }
+  /// The smallest 0x6072 limit (‰ of rated) that passes |F| ≤ force_max_N:
+  /// ⌈1000 τ(F)/τ_rated⌉ in 1..32767 (an infinite limit gives 32767).
+  static std::uint16_t permille_limit_for_force(const prs3::Model<double>& model, double force_max_N) {
+    const DriveUnits u(model);
+    const double pm = std::ceil(1000.0 * u.torque_from_force_Nm(std::abs(force_max_N)) / u.rated_torque_Nm_ - 1e-9);
+    if (!(pm < 32767.0)) return 32767;
+    return static_cast<std::uint16_t>(pm < 1.0 ? 1.0 : pm);
+  }
   /// Slider force for a torque in ‰ of rated (0x6077 torque actual).
   double force_from_permille(std::int16_t permille) const {
     return force_from_torque_N(rated_torque_Nm_ * permille / 1000.0);
