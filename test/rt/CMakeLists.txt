@@ -6,5 +6,6 @@ pkm_add_test(pkm_rt_tests SOURCES
   prs3_loop_test.cpp
   delta_loop_test.cpp
   session_test.cpp
+  tracking_summary_test.cpp
   run_config_test.cpp
   LIBS pkm_rt pkm_io)

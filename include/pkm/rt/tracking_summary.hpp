@@ -5,7 +5,8 @@
 /// and |motor torque|, and the settling time per axis.
 ///
 /// Error: plant truth − reference when the record carries a finite truth
-/// (simulation), else estimate − reference.
+/// (simulation), else estimate − reference (drives on a bus know only their
+/// encoders); from_truth() says which one the statistics are of.
 /// Settling time of axis i: the first time after which |eᵢ| stays within the
 /// band max(band_fraction · |eᵢ(0)|, absolute_bandᵢ) to the end of the run
 /// (0 if it never leaves it). Defaults: 2 % of the initial error, absolute
@@ -26,7 +27,9 @@ class TrackingSummary {
       : absolute_band_(absolute_band), band_fraction_(band_fraction) {}
 
   void add(const CycleRecord& r) {
-    const Vec3<double> e = r.q_true.allFinite() ? Vec3<double>(r.q_true - r.q_ref) : r.error;
+    const bool truth = r.q_true.allFinite();
+    const Vec3<double> e = truth ? Vec3<double>(r.q_true - r.q_ref) : r.error;
+    truth_count_ += truth ? 1 : 0;
     if (count_ == 0) {
       e0_ = e;
       for (int i = 0; i < 3; ++i) band_[i] = std::max(band_fraction_ * std::abs(e[i]), absolute_band_[i]);
@@ -44,6 +47,10 @@ class TrackingSummary {
   }
 
   std::size_t count() const { return count_; }
+  /// Every record had a plant truth (else some or all errors are estimate − reference).
+  bool from_truth() const { return count_ > 0 && truth_count_ == count_; }
+  /// Records whose error was plant truth − reference.
+  std::size_t truth_count() const { return truth_count_; }
   Vec3<double> rms() const { return count_ ? Vec3<double>((sum_sq_ / double(count_)).cwiseSqrt()) : Vec3<double>::Zero(); }
   const Vec3<double>& max_abs() const { return max_; }
   const Vec3<double>& settling_time() const { return settle_; }
@@ -60,6 +67,7 @@ class TrackingSummary {
   Vec3<double> sum_sq_{Vec3<double>::Zero()}, max_{Vec3<double>::Zero()}, settle_{Vec3<double>::Zero()};
   double peak_force_{0}, peak_torque_{0}, last_t_{0};
   std::size_t count_{0};
+  std::size_t truth_count_{0};
 };
 
 }  // namespace pkm::rt
