@@ -1,13 +1,16 @@
 /// \file run.cpp
-/// `pkm run`: a closed-loop simulated run from a run file (config/runs/*.yaml,
+/// `pkm run`: a closed-loop run from a run file (config/runs/*.yaml,
 /// docs/control.md): the 1 kHz loop (pkm::rt) against the simulated plant
-/// (pkm::sim for the 3-PRS, the projected-model RK4 plant for the delta), in
-/// lock-step or real time; one CSV row per cycle, a summary on stdout, and
+/// (pkm::sim for the 3-PRS, the projected-model RK4 plant for the delta) or,
+/// with --plant can --can URL, against three CiA 402 slider drives over CAN
+/// (pkm::can: `pkm drive-sim` over socketcand, or a real bus; docs/canopen.md),
+/// in lock-step or real time; one CSV row per cycle, a summary on stdout, and
 /// the tracking plot.
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -15,10 +18,15 @@
 #include <string>
 
 #include "commands.hpp"
+#include "pkm/can/can_drives.hpp"
+#include "pkm/can/drive_startup.hpp"
+#include "pkm/can/rt_plant.hpp"
+#include "pkm/can/socketcand_transport.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
 #include "pkm/io/run_config.hpp"
 #include "pkm/prs3/dynamics.hpp"
+#include "pkm/prs3/forward_kinematics.hpp"
 #include "pkm/rt/delta_loop.hpp"
 #include "pkm/rt/delta_plant.hpp"
 #include "pkm/rt/prs3_loop.hpp"
@@ -41,7 +49,111 @@ struct RunArgs {
   std::string plot;
   std::string virtual_input;
   std::string plant_method;
+  std::string can_url;
 };
+
+/// The CAN plant of --plant can: the link, the master with its three
+/// drives, and the adapter the loop sees.
+struct CanRig {
+  std::string url;
+  std::unique_ptr<can::Transport> transport;
+  std::unique_ptr<can::CanDrives> drives;
+  std::unique_ptr<can::CanDrivesPlant> plant;
+  can::DriveCycleOptions cycle;
+  can::StartupReport startup;
+};
+
+/// Opens `url`, starts the drives (NMT, SDO scripts, CiA 402 enable with the
+/// holding-force preload) and returns the rig with the drives in Operation
+/// enabled. Throws TransportError / DriveStartupError (bounded: 2 s connect,
+/// 10 s start-up) and UsageError for a loop the master cannot run.
+std::unique_ptr<CanRig> open_can_rig(const io::RunConfig& cfg, const prs3::Model<double>& model,
+                                     const std::string& url, bool lockstep) {
+  auto rig = std::make_unique<CanRig>();
+  rig->url = url;
+  can::MasterConfig mc;
+  mc.cycle_us = static_cast<std::uint32_t>(std::llround(static_cast<double>(cfg.loop.period_ns) * 1e-3));
+  // 0x6072 just above the loop's force limit, so the drive clamps where the limiter saturates.
+  const std::uint16_t limit = can::DriveUnits::permille_limit_for_force(model, cfg.loop.limits.force_max_N);
+  for (int i = 0; i < 3; ++i) mc.drives[i].max_torque_permille = limit;
+  const can::ConfigCheck check = can::validate(mc);
+  if (!check.ok) throw UsageError(cfg.source_path + ": the CAN master cannot run this loop: " + check.message);
+  const Vec3<double>& offset = cfg.loop.encoder_offset_m;  // h = counts · lead / cpr + offset, as the loop reads it
+  const std::array<can::DriveUnits, 3> units{can::DriveUnits(model, limit, offset[0]),
+                                             can::DriveUnits(model, limit, offset[1]),
+                                             can::DriveUnits(model, limit, offset[2])};
+  try {
+    rig->transport = can::open_transport(url);
+  } catch (const can::TransportError& e) {
+    throw can::TransportError(std::string("--can ") + url + ": " + e.what() +
+                              " (is the bus there? e.g. `pkm drive-sim --listen 127.0.0.1:PORT` for socketcand)");
+  }
+  rig->drives = std::make_unique<can::CanDrives>(mc, *rig->transport, units);
+  rig->cycle.lockstep = lockstep;
+  // Enable preload: the slider forces that hold the pose the encoders report
+  // (inverse dynamics at rest on the controller's model), as the simulated
+  // plant starts at rest holding its start pose.
+  const can::HoldForce hold = [&model](const can::DriveSensors& s, Vec3<double>& F) {
+    prs3::Configuration<double> config;
+    Mat3<double> J_h_q;
+    const Vec3<double> guess = prs3::forward_kinematics_cold_start(model, s.h_m);
+    if (prs3::compute_forward_kinematics(model, s.h_m, guess, config, J_h_q).status != KinematicsStatus::kOk) {
+      return false;
+    }
+    prs3::DynamicsData<double> data;
+    const Vec3<double> zero = Vec3<double>::Zero();
+    return prs3::compute_inverse_dynamics(model, config.q, zero, zero, prs3::PlatformWrench<double>{},
+                                          data, F) == KinematicsStatus::kOk;
+  };
+  rig->startup = can::start_drives(*rig->drives, rig->cycle, hold);
+  can::CanPlantOptions po;
+  po.clock = &can::monotonic_us;
+  po.lockstep = lockstep;
+  po.feedback_timeout_us = rig->cycle.feedback_timeout_us;
+  rig->plant = std::make_unique<can::CanDrivesPlant>(*rig->drives, 0, po);
+  return rig;
+}
+
+void print_can_summary(const CanRig& rig, const rt::SessionResult& res, bool realtime, bool stopped,
+                       const Vec3<double>& q_start, const Vec3<double>& initial_pose) {
+  const can::CanPlantCounters& c = rig.plant->counters();
+  const can::CanopenMaster& m = rig.drives->master();
+  const double deg = 180 / std::numbers::pi;
+  std::printf("CAN plant: %s, drives nodes %u-%u, %s; start-up %.3f s (%llu SYNCs while enabling)\n",
+              rig.url.c_str(), unsigned{m.config().drives[0].node_id}, unsigned{m.config().drives[2].node_id},
+              realtime ? "SYNC paced by the 1 kHz runner" : "lock-step (each SYNC waits for its TPDOs)",
+              static_cast<double>(rig.startup.elapsed_us) * 1e-6,
+              static_cast<unsigned long long>(rig.startup.syncs));
+  const Vec3<double>& Fh = rig.startup.hold_force_N;
+  if (rig.startup.preloaded) {
+    std::printf("  enabled holding the start pose: F = %.2f, %.2f, %.2f N (0x6072 = %u permille)\n", Fh[0], Fh[1],
+                Fh[2], unsigned{m.config().drives[0].max_torque_permille});
+  } else {
+    std::printf("  enabled with zero torque (no holding force: forward kinematics failed on the encoders)\n");
+  }
+  std::printf("  start pose from the encoders: z %.4f mm, alpha %.4f deg, beta %.4f deg "
+              "(run file initial_pose: z %.4f mm, alpha %.4f deg, beta %.4f deg)\n",
+              q_start[0] * 1000, q_start[1] * deg, q_start[2] * deg, initial_pose[0] * 1000, initial_pose[1] * deg,
+              initial_pose[2] * deg);
+  std::printf("  %llu cycles, %llu SYNCs; dropped cycles: %llu (stale feedback %llu, TPDO wait timeouts %llu, "
+              "skipped slots %llu)\n",
+              static_cast<unsigned long long>(res.cycles), static_cast<unsigned long long>(c.syncs),
+              static_cast<unsigned long long>(c.stale_reads + c.feedback_timeouts + res.schedule.skipped_slots),
+              static_cast<unsigned long long>(c.stale_reads), static_cast<unsigned long long>(c.feedback_timeouts),
+              static_cast<unsigned long long>(res.schedule.skipped_slots));
+  if (!realtime) {
+    const auto& w = rig.plant->feedback_wait();
+    auto us = [](rt::Nanoseconds ns) { return static_cast<double>(ns) * 1e-3; };
+    std::printf("  SYNC -> last TPDO us: p50 %.0f  p99 %.0f  max %.0f; run wall time %.3f s\n",
+                us(w.percentile(0.5)), us(w.percentile(0.99)), us(w.max()),
+                static_cast<double>(res.wall_time_ns) * 1e-9);
+  }
+  const auto& mc = m.counters();
+  std::printf("  master: %llu frames in, %llu tx failures, %llu EMCY, %llu later errors; drives %s after the run\n",
+              static_cast<unsigned long long>(mc.frames_in), static_cast<unsigned long long>(mc.tx_failures),
+              static_cast<unsigned long long>(mc.emcy), static_cast<unsigned long long>(mc.later_errors),
+              stopped ? "in quick stop" : "NOT confirmed stopped");
+}
 
 Vec3<double> parse_vec3(const std::string& text, const std::string& option) {
   Vec3<double> v;
@@ -74,7 +186,8 @@ std::vector<std::string> robot_dirs() {
   return d;
 }
 
-void draw_plots(const std::string& csv_path, const std::string& png, bool is_delta) {
+/// `from_truth`: plot the plant truth (`<axis>_true`), else the estimate (`<axis>`: the CAN plant has no truth).
+void draw_plots(const std::string& csv_path, const std::string& png, bool is_delta, bool from_truth) {
   io::CsvTable t = io::read_csv(csv_path);
   const std::array<std::string, 3> ax = is_delta ? std::array<std::string, 3>{"x", "y", "z"}
                                                  : std::array<std::string, 3>{"z", "alpha", "beta"};
@@ -84,7 +197,7 @@ void draw_plots(const std::string& csv_path, const std::string& png, bool is_del
     const bool angle = !is_delta && i > 0;
     const double s = angle ? 180 / std::numbers::pi : 1000;
     const std::string unit = angle ? "_deg" : "_mm";
-    const std::size_t cq = t.column(ax[i] + "_true"), cr = t.column(ax[i] + "_ref");
+    const std::size_t cq = t.column(from_truth ? ax[i] + "_true" : ax[i]), cr = t.column(ax[i] + "_ref");
     const std::size_t a = t.add_column(ax[i] + unit, 0), b = t.add_column(ax[i] + "_ref" + unit, 0);
     const std::size_t e = t.add_column("e_" + ax[i] + unit, 0);
     for (auto& row : t.rows) {
@@ -97,7 +210,8 @@ void draw_plots(const std::string& csv_path, const std::string& png, bool is_del
     errors.push_back("e_" + ax[i] + unit);
   }
   io::LinePlot p;
-  p.title = "tracking (plant truth and reference; lengths mm, angles deg)";
+  const std::string what = from_truth ? "plant truth" : "estimate from the encoders";
+  p.title = "tracking (" + what + " and reference; lengths mm, angles deg)";
   p.x_column = "t";
   p.x_label = "t [s]";
   p.y_columns = tracking;
@@ -106,7 +220,7 @@ void draw_plots(const std::string& csv_path, const std::string& png, bool is_del
   std::string err_png = png;
   const auto dot = err_png.rfind('.');
   err_png.insert(dot == std::string::npos ? err_png.size() : dot, "-error");
-  p.title = "tracking error, plant truth − reference (mm / deg)";
+  p.title = "tracking error, " + what + " − reference (mm / deg)";
   p.y_columns = errors;
   const io::PlotResult r2 = io::plot_lines(t, p, err_png);
   if (!r2.rendered) std::cerr << "pkm run: warning: plot not drawn: " << r2.message << "\n";
@@ -120,7 +234,14 @@ void print_summary(const io::RunConfig& cfg, const rt::SessionResult& res, const
   std::printf("run %s: %s, %s controller, %llu cycles at %.0f Hz (%s)\n", cfg.name.c_str(),
               cfg.robot.name.c_str(), std::string(rt::to_string(cfg.loop.controller)).c_str(),
               static_cast<unsigned long long>(res.cycles), cfg.rate_hz, realtime ? "real time" : "lock-step");
-  std::printf("tracking error (plant truth - reference):\n");
+  if (ts.from_truth()) {
+    std::printf("tracking error (plant truth - reference):\n");
+  } else if (ts.truth_count() == 0) {
+    std::printf("tracking error (ESTIMATE from the encoders - reference; this plant reports no truth):\n");
+  } else {
+    std::printf("tracking error (plant truth - reference in %zu of %zu cycles, else estimate - reference):\n",
+                ts.truth_count(), ts.count());
+  }
   for (int i = 0; i < 3; ++i) {
     const bool angle = !is_delta && i > 0;
     const double s = angle ? 180 / std::numbers::pi : 1000;
@@ -159,6 +280,12 @@ void print_summary(const io::RunConfig& cfg, const rt::SessionResult& res, const
 
 int run_command(const RunArgs& a) {
   if (a.realtime && a.lockstep) throw UsageError("--realtime and --lockstep exclude each other");
+  const bool can_plant = a.plant_method == "can";
+  if (can_plant && a.can_url.empty()) {
+    throw UsageError("--plant can needs --can URL (socketcand://HOST:PORT[/CHANNEL], e.g. the port of "
+                     "`pkm drive-sim --listen`, or socketcan://IFACE)");
+  }
+  if (!can_plant && !a.can_url.empty()) throw UsageError("--can URL is used only with --plant can");
   io::RunConfig cfg = io::load_run_config(a.config, robot_dirs());
   if (a.duration) {
     if (!(*a.duration > 0)) throw UsageError("--duration must be > 0");
@@ -175,9 +302,12 @@ int run_command(const RunArgs& a) {
       cfg.plant.method = io::PlantMethod::kIda;
     } else if (a.plant_method == "ode") {
       cfg.plant.method = io::PlantMethod::kOde;
-    } else {
-      throw UsageError("--plant must be ida or ode");
+    } else if (!can_plant) {
+      throw UsageError("--plant must be ida, ode or can");
     }
+  }
+  if (can_plant && cfg.robot.mechanism != io::Mechanism::kPrs3) {
+    throw UsageError("--plant can drives the three slider drives of a 3-PRS; " + cfg.robot.name + " is not one");
   }
   const bool realtime = a.realtime;
   const bool is_delta = cfg.robot.mechanism == io::Mechanism::kLinearDelta3;
@@ -191,7 +321,9 @@ int run_command(const RunArgs& a) {
 
   std::unique_ptr<rt::ControlLoop> loop;
   std::unique_ptr<sim::Plant> sim_plant;
-  std::unique_ptr<rt::Plant> plant;
+  std::unique_ptr<rt::Plant> sim_adapter;
+  std::unique_ptr<CanRig> can_rig;
+  rt::Plant* plant = nullptr;
   std::optional<rt::TrajectoryViolation> violation;
   if (is_delta) {
     auto l = std::make_unique<rt::DeltaControlLoop>(
@@ -205,7 +337,11 @@ int run_command(const RunArgs& a) {
     po.substeps = cfg.plant.substeps;
     auto p = std::make_unique<rt::DeltaOdePlant>(cfg.robot.delta, po);
     if (!p->reset(cfg.initial_pose)) throw UsageError(cfg.source_path + ": initial_pose is out of reach");
-    plant = std::move(p);
+    sim_adapter = std::move(p);
+    loop = std::move(l);
+  } else if (can_plant) {
+    auto l = std::make_unique<rt::Prs3ControlLoop>(prs3::Model<double>(cfg.robot.prs3), cfg.loop);
+    violation = l->find_workspace_violation(cfg.duration_s, cfg.initial_pose);
     loop = std::move(l);
   } else {
     auto l = std::make_unique<rt::Prs3ControlLoop>(prs3::Model<double>(cfg.robot.prs3), cfg.loop);
@@ -240,7 +376,7 @@ int run_command(const RunArgs& a) {
     l->start(first, 0);
     const Vec3<double> F1 = l->step(first, 0);
     if (!l->stopped() && sim::is_usable(sim_plant->reset(cfg.initial_pose, Vec3<double>::Zero(), F1))) adapter->prime();
-    plant = std::move(adapter);
+    sim_adapter = std::move(adapter);
     loop = std::move(l);
   }
   if (violation) {
@@ -249,6 +385,15 @@ int run_command(const RunArgs& a) {
     throw UsageError(cfg.source_path + ": the reference leaves the workspace at t = " + buf + " s: " +
                      violation->reason + " (checked at the control rate before the run)");
   }
+  if (can_plant) {
+    // Start-up (NMT, SDO scripts, CiA 402 enable) before the loop starts; the
+    // loop then starts from wherever the encoders say the machine is.
+    const auto& l = static_cast<const rt::Prs3ControlLoop&>(*loop);
+    can_rig = open_can_rig(cfg, l.model(), a.can_url, !realtime);
+    plant = can_rig->plant.get();
+  } else {
+    plant = sim_adapter.get();
+  }
 
   std::unique_ptr<rt::CsvRecordWriter> csv;
   if (!a.out.empty()) {
@@ -256,16 +401,26 @@ int run_command(const RunArgs& a) {
   }
   rt::TrackingSummary summary;
   if (is_delta) summary = rt::TrackingSummary(Vec3<double>::Constant(1e-5), 0.02);
+  Vec3<double> q_start = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
   const rt::SessionResult res = rt::run_session(*loop, *plant, so, [&](const rt::CycleRecord& r) {
+    if (summary.count() == 0) q_start = r.q;
     summary.add(r);
     if (csv) csv->write(r);
   });
+  // Bring the drives down (quick stop) whatever ended the run; bounded, never throws.
+  bool drives_stopped = false;
+  if (can_rig) {
+    can::DriveCycleOptions stop = can_rig->cycle;
+    stop.timeout_us = 1'000'000;
+    drives_stopped = can::stop_drives(*can_rig->drives, stop);
+  }
   csv.reset();
   print_summary(cfg, res, summary, is_delta, realtime);
+  if (can_rig) print_can_summary(*can_rig, res, realtime, drives_stopped, q_start, cfg.initial_pose);
   if (!a.out.empty()) std::printf("telemetry: %s (%zu rows)\n", a.out.c_str(), summary.count());
   if (!a.plot.empty()) {
     if (a.out.empty()) throw UsageError("--plot needs --out (the plot is drawn from the telemetry CSV)");
-    draw_plots(a.out, a.plot, is_delta);
+    draw_plots(a.out, a.plot, is_delta, summary.from_truth());
   }
   return res.stop_reason == rt::kStopNone ? kExitOk : kExitRowsFailed;
 }
@@ -274,15 +429,23 @@ int run_command(const RunArgs& a) {
 
 Command add_run_command(CLI::App& pkm) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* app = pkm.add_subcommand("run", "closed-loop simulated run from a run file (config/runs/*.yaml)");
+  CLI::App* app = pkm.add_subcommand(
+      "run", "closed-loop run from a run file (config/runs/*.yaml): simulated plant, or drives over CAN");
   app->add_option("--config", args->config, "run file (docs/control.md)")->required()->check(CLI::ExistingFile);
   app->add_flag("--realtime", args->realtime, "periodic executor on CLOCK_MONOTONIC at the run's rate");
-  app->add_flag("--lockstep", args->lockstep, "as fast as possible on the virtual time grid (default)");
+  app->add_flag("--lockstep", args->lockstep,
+                "as fast as possible on the virtual time grid (default); --plant can: each SYNC waits for the "
+                "drives' TPDOs");
   app->add_option("--duration", args->duration, "override the run file's duration, s");
   app->add_option("--out", args->out, "telemetry CSV, one row per cycle");
   app->add_option("--plot", args->plot, "tracking plot (.png/.svg; also <name>-error.png); needs --out");
   app->add_option("--virtual-input", args->virtual_input, "decoupling: v = z̈,α̈,β̈ (m/s², rad/s²), e.g. 1,0,0");
-  app->add_option("--plant", args->plant_method, "override plant.method: ida or ode (3-PRS)");
+  app->add_option("--plant", args->plant_method,
+                  "override plant.method: ida or ode (3-PRS simulation), or can: three CiA 402 slider drives "
+                  "(nodes 1-3) reached through --can");
+  app->add_option("--can", args->can_url,
+                  "CAN link for --plant can: socketcand://HOST:PORT[/CHANNEL] (e.g. pkm drive-sim) or "
+                  "socketcan://IFACE");
   app->footer("Exit codes: 0 the run completed, 1 it ended in a safe stop, 2 usage or input error.");
   return {app, [args] { return run_command(*args); }};
 }

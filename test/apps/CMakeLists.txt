@@ -59,3 +59,20 @@ foreach(sub id traj ici)
 endforeach()
 pkm_cli_test(pkm_cli.id_missing_column 2 "missing columns 'alpha, dz" id --robot ${PROJECT_SOURCE_DIR}/config/robots/chen2021.yaml
   --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused_id.csv)
+
+# `pkm run --plant can` against `pkm drive-sim` over socketcand on a free
+# loopback port (label interop: two processes over TCP, like the python
+# canopen test; not `unit`, so the sanitizer stage does not spawn them), and
+# its failures (no --can, nothing listening, no drives, drives gone mid-run).
+if(TARGET pkm_can)
+  add_executable(pkm_can_run_tests can_run_test.cpp)
+  target_link_libraries(pkm_can_run_tests PRIVATE pkm_test_support GTest::gtest_main pkm_rt pkm_sim pkm_can pkm_io)
+  pkm_set_warnings(pkm_can_run_tests)
+  add_dependencies(pkm_can_run_tests pkm)
+  target_compile_definitions(pkm_can_run_tests PRIVATE
+    PKM_BINARY="$<TARGET_FILE:pkm>"
+    PKM_APP_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+  gtest_discover_tests(pkm_can_run_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "interop;cli" TIMEOUT 60)
+endif()
+pkm_cli_test(pkm_cli.run_bad_plant 2 "--plant must be ida, ode or can" run --config
+  ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml --plant foo)
