@@ -46,9 +46,9 @@ void compute_motion_rates(const Model<Scalar>& model, const Configuration<Scalar
   rates.hd = vel.J_h_q * qd;
   const Vec3<Scalar> w = rates.V.template tail<3>();
   const Vec3<Scalar> euler_d = rates.xi_d.template tail<3>();
-  const Mat3<Scalar> E_dot = angular_velocity_map_derivative(
-      p.rotation_chart, config.q[1], config.q[2], config.gamma_rad, euler_d[0], euler_d[1],
-      euler_d[2]);
+  // Ė from the configuration's sines and cosines (no trigonometry again).
+  const Mat3<Scalar> E_dot =
+      angular_velocity_map_derivative_from_trig(p.rotation_chart, config.trig, euler_d[0], euler_d[1], euler_d[2]);
   const Vec3<Scalar> E_dot_euler_d = E_dot * euler_d;
 
   // Plane constraints differentiated twice (tᵢ constant):

@@ -47,9 +47,8 @@ struct DynamicsData {
   Mat3<Scalar> M{Mat3<Scalar>::Zero()};   ///< task-space inertia, kg / kg·m / kg·m²
   Vec3<Scalar> C_qd{Vec3<Scalar>::Zero()};  ///< Coriolis/centrifugal generalised force C(q, q̇) q̇
   Vec3<Scalar> G{Vec3<Scalar>::Zero()};   ///< gravity generalised force
-  /// World-frame rotational inertia of the platform body and of each rod.
+  /// World-frame rotational inertia of the platform body (about its COM).
   Mat3<Scalar> I_platform_W{Mat3<Scalar>::Zero()};
-  std::array<Mat3<Scalar>, 3> I_rod_W{};
   Vec3<Scalar> r_PC_W{Vec3<Scalar>::Zero()};  ///< platform COM − P, world
 };
 
@@ -107,16 +106,19 @@ KinematicsStatus compute_dynamics_terms(const Model<Scalar>& model, const Vec3<S
   // Rods: rotation about their hinges, COM anywhere along the rod.
   const Scalar m_rod = p.rod.mass_kg;
   const Scalar m_slider = p.slider_mass_kg + model.reflected_rotor_mass_kg();
+  // A rod turns about its hinge axis t only (t fixed in the world, the rod in
+  // the plane ⊥ t): ω_L = θ̇ t, ω̇_L = θ̈ t. Its rotational terms projected on q,
+  // J_ωᵀ(I ω̇ + ω × I ω), reduce to I_tt J_θᵀ θ̈ — tᵀ(ω × Iω) = 0 and
+  // tᵀ I t = I_yy of the rod frame (y = t), whatever its products of inertia
+  // (docs/dynamics.md §2).
+  const Scalar I_hinge = p.rod.inertia_com_L(1, 1);
   for (int i = 0; i < 3; ++i) {
-    const Mat3<Scalar> R_WL = rod_orientation(model, c, i);
-    data.I_rod_W[i] = R_WL * p.rod.inertia_com_L * R_WL.transpose();
     const Mat3<Scalar>& J_v = v.J_vrod_q[i];
-    const Mat3<Scalar>& J_wL = v.J_wrod_q[i];
-    const Vec3<Scalar>& wL = r.w_rod[i];
+    const Eigen::Matrix<Scalar, 1, 3> J_theta = v.J_theta_q.row(i);
     M.noalias() += m_rod * (J_v.transpose() * J_v);
-    M.noalias() += J_wL.transpose() * (data.I_rod_W[i] * J_wL);
+    M.noalias() += I_hinge * (J_theta.transpose() * J_theta);
     Cqd.noalias() += m_rod * (J_v.transpose() * r.vd_rod_bias[i]);
-    Cqd.noalias() += J_wL.transpose() * (data.I_rod_W[i] * r.wd_rod_bias[i] + wL.cross(data.I_rod_W[i] * wL));
+    Cqd.noalias() += (I_hinge * r.theta_dd_bias[i]) * J_theta.transpose();
     G.noalias() -= m_rod * (J_v.transpose() * g);
     // Slider i moves along +Z with ḣᵢ = J_h.row(i) q̇; the rotor adds inertia, not weight.
     const Eigen::Matrix<Scalar, 1, 3> J_hi = v.J_h_q.row(i);

@@ -98,7 +98,9 @@ KinematicsStatus compute_joint_reactions(const Model<Scalar>& model, const Vec3<
     const Vec3<Scalar>& w_L = r.w_rod[i];
     rod_force[i] = p.rod.mass_kg * (a_L - g);
     const Vec3<Scalar> r_LA = -k * c.d_AB_W[i];  // A − C_L
-    rod_moment[i] = data.I_rod_W[i] * wd_L + w_L.cross(data.I_rod_W[i] * w_L) - r_LA.cross(rod_force[i]);
+    const Mat3<Scalar> R_WL = rod_orientation(model, c, i);
+    const Mat3<Scalar> I_rod_W = R_WL * p.rod.inertia_com_L * R_WL.transpose();
+    rod_moment[i] = I_rod_W * wd_L + w_L.cross(I_rod_W * w_L) - r_LA.cross(rod_force[i]);
   }
   const Eigen::PartialPivLU<Mat9> lu(A);
 
