@@ -9,6 +9,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <ceres/jet.h>
 #include <cmath>
 #include <limits>
@@ -27,20 +28,52 @@ using Jet = ceres::Jet<double, 12>;  // seeds: s (0–5), v (6–11); ∂/∂v̇
 
 /// The GGL residual (docs/forward-dynamics.md eq. (F7)):
 ///   F_s = ṡ − v − Φ_sᵀ μ,  F_v = r(s, v, v̇) + Φ_sᵀ λ,  F_λ = Φ(s),  F_μ = Φ_s v.
+/// Stick–slip state of the sliders (docs/forward-dynamics.md §6): off, or per
+/// slider the sign σ of its sliding phase (+1 up, −1 down) or 0 while stuck.
+struct StickSlip {
+  bool enabled{false};
+  std::array<int, 3> sign{1, 1, 1};
+};
+
+/// Slider friction in the force balance under the stick–slip modes: a sliding
+/// slider gets the exact law with its phase's σ; a stuck one has no force-
+/// balance row — ḣᵢ = 0 replaces it, and the friction that holds it is what
+/// that row would need (stuck_friction()).
+template <class Scalar>
+void apply_stick_slip(const prs3::Model<Scalar>& model, const Vec6<Scalar>& v, const StickSlip& modes,
+                      Eigen::Matrix<Scalar, kN, 1>& F) {
+  const auto& law = model.parameters().friction.prismatic;
+  for (int i = 0; i < 3; ++i) {
+    if (modes.sign[i] == 0) {
+      F[9 + i] = v[3 + i];
+    } else {
+      F[9 + i] += friction_force_with_sign(law, v[3 + i], Scalar(0), Scalar(modes.sign[i]));
+    }
+  }
+}
+
 template <class Scalar>
 KinematicsStatus dae_residual(const prs3::Model<Scalar>& model, const Vec6<Scalar>& s, const Vec6<Scalar>& v,
                               const Vec6<double>& sd, const Vec6<Scalar>& vd, const Vec3<double>& lambda,
                               const Vec3<double>& mu, const AppliedLoads<Scalar>& loads, FrictionSwitch friction,
-                              RedundantData<Scalar>& data, Eigen::Matrix<Scalar, kN, 1>& F) {
+                              const StickSlip& modes, RedundantData<Scalar>& data, Eigen::Matrix<Scalar, kN, 1>& F) {
   KinematicsStatus st = compute_redundant_configuration(model, s, data);
   if (st != KinematicsStatus::kOk) return st;
   st = compute_redundant_velocity(model, v, data);
   if (st != KinematicsStatus::kOk) return st;
-  const Vec6<Scalar> r = compute_force_balance(model, v, vd, loads, friction, data);
+  const Vec6<Scalar> r = compute_force_balance(model, v, vd, loads, modes.enabled ? FrictionSwitch{} : friction, data);
   const Vec3<Scalar> lam = lambda.template cast<Scalar>();
   const Vec3<Scalar> m = mu.template cast<Scalar>();
   F.template segment<6>(0) = sd.template cast<Scalar>() - v - data.Phi_s.transpose() * m;
   F.template segment<6>(6) = r + data.Phi_s.transpose() * lam;
+  if (modes.enabled) {
+    apply_stick_slip(model, v, modes, F);
+    // A stuck slider's height is held, not projected: the GGL correction Φ_sᵀμ
+    // moves only the coordinates that are free.
+    for (int i = 0; i < 3; ++i) {
+      if (modes.sign[i] == 0) F[3 + i] = Scalar(sd[3 + i]) - v[3 + i];
+    }
+  }
   F.template segment<3>(12) = data.phi;
   F.template segment<3>(15) = data.phi_v;
   return KinematicsStatus::kOk;
@@ -131,7 +164,7 @@ struct IdaIntegrator::Impl {
   long root_events{0};
   long restarts{0};  // consistent re-initialisations after a failed step (input jumps)
   int last_flag{0};
-  int roots_found[6]{};
+  int roots_found[9]{};
   bool root_fired[6]{};  // disarmed after its crossing until initialize() (see ida_roots)
   double last_event_t{std::numeric_limits<double>::quiet_NaN()};
   char last_error[256]{};
@@ -142,6 +175,10 @@ struct IdaIntegrator::Impl {
   LoadFunction load_function{};
   RedundantData<double> data{};
   RedundantData<Jet> data_jet{};
+  StickSlip modes{};           // IdaOptions: exact slider law with stick–slip events
+  int end_stop_roots{0};       // 6 when the slider end stops are roots, else 0
+  long stick_slip_events{0};
+  double last_stick_slip_t{std::numeric_limits<double>::quiet_NaN()};
   MechanismState state{};
 
   Impl(const prs3::Model<double>& m, const IdaOptions& o) : model(m), model_jet(m.cast<Jet>()), options(o) {}
@@ -231,7 +268,7 @@ int ida_residual(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* use
   const Vec6<double> vd = Eigen::Map<const Vec6<double>>(YP + 6);
   Eigen::Matrix<double, kN, 1> F;
   const KinematicsStatus st = dae_residual(impl.model, s, v, sd, vd, lambda, mu, impl.loads_at(t),
-                                           impl.options.friction, impl.data, F);
+                                           impl.options.friction, impl.modes, impl.data, F);
   if (st != KinematicsStatus::kOk) return 1;  // recoverable: IDA retries with a smaller step
   Eigen::Map<Eigen::Matrix<double, kN, 1>>(N_VGetArrayPointer(rr)) = F;
   return F.allFinite() ? 0 : 1;
@@ -256,7 +293,7 @@ bool evaluate_jacobian_parts(IdaIntegrator::Impl& impl, sunrealtype t, const dou
   const Vec6<double> sd = Eigen::Map<const Vec6<double>>(YP);
   const AppliedLoads<double> loads = impl.loads_at(t);
   Eigen::Matrix<Jet, kN, 1> F;
-  if (dae_residual(impl.model_jet, s, v, sd, vd, lambda, mu, loads.cast<Jet>(), impl.options.friction,
+  if (dae_residual(impl.model_jet, s, v, sd, vd, lambda, mu, loads.cast<Jet>(), impl.options.friction, impl.modes,
                    impl.data_jet, F) != KinematicsStatus::kOk) {
     return false;
   }
@@ -269,6 +306,9 @@ bool evaluate_jacobian_parts(IdaIntegrator::Impl& impl, sunrealtype t, const dou
   }
   Vec6<double> r0;
   impl.M_cached = redundant_mass_matrix(impl.model, v0, loads, impl.options.friction, impl.data, r0);
+  for (int i = 0; i < 3; ++i) {
+    if (impl.modes.enabled && impl.modes.sign[i] == 0) impl.M_cached.row(3 + i).setZero();  // the row is ḣᵢ = 0
+  }
   auto& A = impl.dF_dy;
   for (int row = 0; row < kN; ++row) {
     for (int k = 0; k < 12; ++k) A(row, k) = F[row].v[k];
@@ -279,6 +319,12 @@ bool evaluate_jacobian_parts(IdaIntegrator::Impl& impl, sunrealtype t, const dou
       const double phi_s = impl.data_jet.Phi_s(i, j).a;
       A(6 + j, 12 + i) = phi_s;   // ∂F_v/∂λ = Φ_sᵀ
       A(j, 15 + i) = -phi_s;      // ∂F_s/∂μ = −Φ_sᵀ
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (impl.modes.enabled && impl.modes.sign[k] == 0) {  // stuck: ḣ = v, v = 0 (no λ, no μ)
+      A.block<1, 3>(9 + k, 12).setZero();
+      A.block<1, 3>(3 + k, 15).setZero();
     }
   }
   impl.s_cached = s0;
@@ -325,17 +371,48 @@ int ida_jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vect
   return 0;
 }
 
-int ida_roots(sunrealtype, N_Vector yy, N_Vector, sunrealtype* gout, void* user_data) {
-  const auto& impl = *static_cast<IdaIntegrator::Impl*>(user_data);
+KinematicsStatus consistent_state_with_modes(IdaIntegrator::Impl& m, double t, const Vec3<double>& q,
+                                             const Vec3<double>& qd_in, ConsistentState& out, Vec3<double>& f_stuck);
+
+/// The friction each stuck slider needs to stay at rest at the state in Y,
+/// from the constrained dynamics there (the KKT system of
+/// consistent_state_with_modes) rather than from IDA's ẏ: at rest IDA takes
+/// long steps, and its interpolated accelerations are too rough for a
+/// breakaway test. Sign convention of friction_force: f > 0 resists upward
+/// motion, so a released slider moves toward sign(f). Allocation-free.
+bool stuck_friction(IdaIntegrator::Impl& impl, double t, const double* Y, Vec3<double>& f) {
+  ConsistentState cs;
+  return consistent_state_with_modes(impl, t, Vec3<double>(Y[0], Y[1], Y[2]), Vec3<double>(Y[6], Y[7], Y[8]), cs, f) ==
+             KinematicsStatus::kOk &&
+         f.allFinite();
+}
+
+int ida_roots(sunrealtype t, N_Vector yy, N_Vector, sunrealtype* gout, void* user_data) {
+  auto& impl = *static_cast<IdaIntegrator::Impl*>(user_data);
   const double* Y = N_VGetArrayPointer(yy);
   const prs3::Limits<double>& lim = impl.model.parameters().limits;
   // A stop that has fired is disarmed (constant −1): at the root the difference
   // h − limit is zero to the last bit, and IDA's restart check would otherwise
   // see "a root at and very near t" and stop. Whether a slider is beyond its
   // stop is checked after every period instead (advance()).
-  for (int i = 0; i < 3; ++i) {
-    gout[2 * i] = impl.root_fired[2 * i] ? -1.0 : Y[3 + i] - lim.slider_min_m;
-    gout[2 * i + 1] = impl.root_fired[2 * i + 1] ? -1.0 : lim.slider_max_m - Y[3 + i];
+  if (impl.end_stop_roots > 0) {
+    for (int i = 0; i < 3; ++i) {
+      gout[2 * i] = impl.root_fired[2 * i] ? -1.0 : Y[3 + i] - lim.slider_min_m;
+      gout[2 * i + 1] = impl.root_fired[2 * i + 1] ? -1.0 : lim.slider_max_m - Y[3 + i];
+    }
+  }
+  if (impl.modes.enabled) {
+    // Stick–slip (IDASetRootDirection −1 on these): a sliding slider stops when
+    // σ ḣ falls through 0; a stuck one breaks away when the friction it needs
+    // reaches the breakaway level, F_s − |f| falls through 0.
+    double* g = gout + impl.end_stop_roots;
+    Vec3<double> f = Vec3<double>::Zero();
+    const bool any_stuck = impl.modes.sign[0] == 0 || impl.modes.sign[1] == 0 || impl.modes.sign[2] == 0;
+    if (any_stuck && !stuck_friction(impl, t, Y, f)) return 1;
+    const double f_s = breakaway_force(impl.model.parameters().friction.prismatic, 0.0);
+    for (int i = 0; i < 3; ++i) {
+      g[i] = impl.modes.sign[i] == 0 ? f_s - std::abs(f[i]) : impl.modes.sign[i] * Y[9 + i];
+    }
   }
   return 0;
 }
@@ -395,9 +472,18 @@ IdaIntegrator::IdaIntegrator(const prs3::Model<double>& model, const IdaOptions&
   check(IDASetDeltaCjLSetup(m.ida, options.jacobian_delta_cj), "IDASetDeltaCjLSetup");
   const prs3::Limits<double>& lim = model.parameters().limits;
   if (options.slider_end_stop_events && std::isfinite(lim.slider_min_m) && std::isfinite(lim.slider_max_m)) {
-    m.root_count = 6;
+    m.end_stop_roots = 6;
+  }
+  // An exact (non-smooth) slider law is integrated event by event: stick–slip.
+  const auto& law = model.parameters().friction.prismatic;
+  m.modes.enabled = options.friction.slider && law.law != FrictionLaw::kNone && !law.smooth;
+  m.root_count = m.end_stop_roots + (m.modes.enabled ? 3 : 0);
+  if (m.root_count > 0) {
     check(IDARootInit(m.ida, m.root_count, ida_roots), "IDARootInit");
     check(IDASetNoInactiveRootWarn(m.ida), "IDASetNoInactiveRootWarn");
+    int direction[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // end stops: either way
+    for (int k = m.end_stop_roots; k < m.root_count; ++k) direction[k] = -1;  // stick–slip: falling through 0
+    check(IDASetRootDirection(m.ida, direction), "IDASetRootDirection");
   }
 }
 
@@ -438,6 +524,89 @@ bool reinit_from(IdaIntegrator::Impl& m, double t, const ConsistentState& cs, bo
   return IDASetInitStep(m.ida, h0) >= 0;
 }
 
+/// Consistent (s, v, v̇, λ) at (q, q̇) under the stick–slip modes (§4 and §6):
+/// a stuck slider gets ḣᵢ = 0 (q̇ = J_h⁻¹ ḣ with that rate zeroed, the other
+/// sliders' rates kept) and v̇ᵢ = 0, whose multiplier is the friction holding
+/// it, `f_stuck` (0 for sliding sliders):
+///   [M Φ_sᵀ Eᵀ; Φ_s 0 0; E 0 0] [v̇; λ; f] = [−r₀; −Φ̇_s v; 0],
+/// r₀ the force balance at v̇ = 0 with each sliding slider's friction (its σ),
+/// E the rows e_{3+i}ᵀ of the stuck sliders (identity rows f_i = 0 otherwise).
+KinematicsStatus consistent_state_with_modes(IdaIntegrator::Impl& m, double t, const Vec3<double>& q,
+                                             const Vec3<double>& qd_in, ConsistentState& out, Vec3<double>& f_stuck) {
+  prs3::Configuration<double> config;
+  KinematicsStatus st = prs3::compute_inverse_kinematics(m.model, q, config);
+  if (st != KinematicsStatus::kOk) return st;
+  Mat3<double> J_h_q;
+  st = prs3::compute_slider_jacobian(m.model, config, J_h_q);
+  if (st != KinematicsStatus::kOk) return st;
+  Vec3<double> hd = J_h_q * qd_in;
+  Vec3<double> qd = qd_in;
+  bool any_stuck = false;
+  for (int i = 0; i < 3; ++i) {
+    if (m.modes.sign[i] == 0) {
+      hd[i] = 0.0;
+      any_stuck = true;
+    }
+  }
+  if (any_stuck) qd = J_h_q.partialPivLu().solve(hd);
+  out.s << q, config.h_m;
+  out.v << qd, hd;
+  st = compute_redundant_configuration(m.model, out.s, m.data);
+  if (st != KinematicsStatus::kOk) return st;
+  st = compute_redundant_velocity(m.model, out.v, m.data);
+  if (st != KinematicsStatus::kOk) return st;
+  Vec6<double> r0;
+  const Mat6<double> M = redundant_mass_matrix(m.model, out.v, m.loads_at(t), FrictionSwitch{}, m.data, r0);
+  const auto& law = m.model.parameters().friction.prismatic;
+  Eigen::Matrix<double, 12, 12> kkt = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 1> rhs = Eigen::Matrix<double, 12, 1>::Zero();
+  kkt.topLeftCorner<6, 6>() = M;
+  kkt.block<6, 3>(0, 6) = m.data.Phi_s.transpose();
+  kkt.block<3, 6>(6, 0) = m.data.Phi_s;
+  for (int i = 0; i < 3; ++i) {
+    if (m.modes.sign[i] == 0) {
+      kkt(3 + i, 9 + i) = 1.0;  // the holding friction acts on slider i
+      kkt(9 + i, 3 + i) = 1.0;  // v̇ᵢ = 0
+    } else {
+      r0[3 + i] += friction_force_with_sign(law, out.v[3 + i], 0.0, double(m.modes.sign[i]));
+      kkt(9 + i, 9 + i) = 1.0;  // f_i = 0
+    }
+  }
+  rhs.head<6>() = -r0;
+  rhs.segment<3>(6) = -constraint_acceleration_bias(m.model, m.data);
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 12, 12>> lu(kkt);
+  if (!(std::abs(lu.determinant()) > 0.0) || !std::isfinite(lu.determinant())) {
+    return KinematicsStatus::kConstraintSingular;
+  }
+  const Eigen::Matrix<double, 12, 1> x = lu.solve(rhs);
+  out.vd = x.head<6>();
+  out.lambda = x.segment<3>(6);
+  f_stuck = x.tail<3>();
+  return KinematicsStatus::kOk;
+}
+
+/// Stick–slip modes at rest-or-moving (q, q̇): a stuck slider whose holding
+/// friction would exceed the breakaway level slides toward sign(f); repeated
+/// until no slider changes (at most three releases). Then the consistent state.
+KinematicsStatus settle_modes(IdaIntegrator::Impl& m, double t, const Vec3<double>& q, const Vec3<double>& qd,
+                              ConsistentState& cs) {
+  const double f_s = breakaway_force(m.model.parameters().friction.prismatic, 0.0);
+  for (int pass = 0; pass < 4; ++pass) {
+    Vec3<double> f;
+    const KinematicsStatus st = consistent_state_with_modes(m, t, q, qd, cs, f);
+    if (st != KinematicsStatus::kOk) return st;
+    bool changed = false;
+    for (int i = 0; i < 3; ++i) {
+      if (m.modes.sign[i] == 0 && std::abs(f[i]) > f_s) {
+        m.modes.sign[i] = f[i] > 0 ? 1 : -1;
+        changed = true;
+      }
+    }
+    if (!changed) return KinematicsStatus::kOk;
+  }
+  return KinematicsStatus::kOk;
+}
+
 /// A restart at time t from the (s, v) in m.y: v̇, λ from the KKT system for
 /// the loads at t (the same construction as initialize()).
 bool restart_consistently(IdaIntegrator::Impl& m, double t) {
@@ -445,11 +614,28 @@ bool restart_consistently(IdaIntegrator::Impl& m, double t) {
   const Vec3<double> q(Y[0], Y[1], Y[2]);
   const Vec3<double> qd(Y[6], Y[7], Y[8]);
   ConsistentState cs;
-  if (compute_consistent_state(m.model, q, qd, m.loads_at(t), m.options.friction, m.data, cs) !=
-      KinematicsStatus::kOk) {
-    return false;
-  }
+  const KinematicsStatus st = m.modes.enabled
+                                  ? settle_modes(m, t, q, qd, cs)
+                                  : compute_consistent_state(m.model, q, qd, m.loads_at(t), m.options.friction, m.data, cs);
+  if (st != KinematicsStatus::kOk) return false;
   return reinit_from(m, t, cs, /*restart=*/true);
+}
+
+/// A stick–slip root at t (m.y, m.yp there): a slider that stopped sticks, a
+/// stuck one that reached breakaway slides toward its holding force; then the
+/// modes settle (a stopped slider pushed beyond breakaway slides on, the other
+/// way) and IDA restarts from a consistent state.
+bool switch_stick_slip(IdaIntegrator::Impl& m, double t) {
+  Vec3<double> f = Vec3<double>::Zero();
+  if (!stuck_friction(m, t, N_VGetArrayPointer(m.y), f)) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (m.roots_found[m.end_stop_roots + i] == 0) continue;
+    m.modes.sign[i] = m.modes.sign[i] != 0 ? 0 : (f[i] > 0 ? 1 : -1);
+  }
+  ++m.stick_slip_events;
+  m.last_stick_slip_t = t;
+  m.jacobian_cached = false;  // the equations changed
+  return restart_consistently(m, t);
 }
 }  // namespace
 
@@ -460,8 +646,21 @@ SimStatus IdaIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
   if (!std::isfinite(t0_s) || !q0.allFinite() || !qd0.allFinite()) return SimStatus::kInvalidArgument;
   m.held = loads;
   ConsistentState cs;
-  if (compute_consistent_state(m.model, q0, qd0, m.loads_at(t0_s), m.options.friction, m.data, cs) !=
-      KinematicsStatus::kOk) {
+  if (m.modes.enabled) {
+    // Sliders moving at the start slide their way; those at rest start stuck
+    // unless the start needs more than breakaway to hold them.
+    prs3::Configuration<double> config;
+    Mat3<double> J_h_q;
+    if (prs3::compute_inverse_kinematics(m.model, q0, config) != KinematicsStatus::kOk ||
+        prs3::compute_slider_jacobian(m.model, config, J_h_q) != KinematicsStatus::kOk) {
+      return SimStatus::kInconsistentStart;
+    }
+    const Vec3<double> hd = J_h_q * qd0;
+    for (int i = 0; i < 3; ++i) m.modes.sign[i] = hd[i] > 0 ? 1 : (hd[i] < 0 ? -1 : 0);
+    if (settle_modes(m, t0_s, q0, qd0, cs) != KinematicsStatus::kOk) return SimStatus::kInconsistentStart;
+    m.jacobian_cached = false;
+  } else if (compute_consistent_state(m.model, q0, qd0, m.loads_at(t0_s), m.options.friction, m.data, cs) !=
+             KinematicsStatus::kOk) {
     return SimStatus::kInconsistentStart;
   }
   if (!reinit_from(m, t0_s, cs, /*restart=*/false)) return SimStatus::kIntegratorError;
@@ -495,15 +694,25 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
   }
   bool event = false;
   bool restarted = false;
-  auto note_roots = [&](double t_root) {
-    event = true;
-    ++m.root_events;
-    m.last_event_t = t_root;
-    if (IDAGetRootInfo(m.ida, m.roots_found) == IDA_SUCCESS) {
-      for (int k = 0; k < m.root_count; ++k) {
-        if (m.roots_found[k] != 0) m.root_fired[k] = true;
+  // A root: an end stop is reported (and disarmed); a stick–slip root switches
+  // the slider's mode and restarts IDA there. false: the restart failed.
+  auto handle_roots = [&](double t_root) {
+    if (IDAGetRootInfo(m.ida, m.roots_found) != IDA_SUCCESS) return false;
+    bool stick_slip = false;
+    for (int k = 0; k < m.root_count; ++k) {
+      if (m.roots_found[k] == 0) continue;
+      if (k < m.end_stop_roots) {
+        m.root_fired[k] = true;
+        event = true;
+        ++m.root_events;
+        m.last_event_t = t_root;
+      } else {
+        stick_slip = true;
       }
     }
+    if (!stick_slip) return true;
+    if (!switch_stick_slip(m, t_root)) return false;
+    return !m.options.stop_at_samples || IDASetStopTime(m.ida, t_stop_s) >= 0;
   };
   if (!m.options.stop_at_samples) {
     // Free stepping (every load a continuous function of t): IDA takes its own
@@ -516,7 +725,7 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
       const int flag = IDASolve(m.ida, t_stop_s, &t_ret, m.y, m.yp, IDA_ONE_STEP);
       m.last_flag = flag;
       if (flag == IDA_ROOT_RETURN) {
-        note_roots(t_ret);
+        if (!handle_roots(t_ret)) return SimStatus::kIntegratorError;
       } else if (flag < 0) {
         if (!restarted && restart_consistently(m, t_ret)) {  // from the last step reached (see below)
           restarted = true;
@@ -541,7 +750,7 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     m.t = t_ret;
     m.last_flag = flag;
     if (flag == IDA_ROOT_RETURN) {
-      note_roots(t_ret);
+      if (!handle_roots(t_ret)) return SimStatus::kIntegratorError;
       if (t_ret < t_stop_s) continue;
       break;
     }
@@ -549,7 +758,7 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
       // A held input that jumps (a zero-order-hold command) is a discontinuity:
       // the BDF history no longer fits. Restart once from the state reached,
       // with consistent accelerations and multipliers for the new loads.
-      if (!restarted && restart_consistently(m, t_ret)) {
+      if (!restarted && restart_consistently(m, t_ret) && IDASetStopTime(m.ida, t_stop_s) >= 0) {
         restarted = true;
         ++m.restarts;
         continue;
@@ -573,6 +782,17 @@ SimStatus IdaIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
 }
 
 const MechanismState& IdaIntegrator::state() const { return impl_->state; }
+std::array<SliderMotion, 3> IdaIntegrator::slider_motion() const {
+  std::array<SliderMotion, 3> out{};
+  for (int i = 0; i < 3; ++i) {
+    const int sign = impl_->modes.sign[i];
+    out[i] = !impl_->modes.enabled ? SliderMotion::kSmoothLaw
+             : sign == 0           ? SliderMotion::kStuck
+             : sign > 0            ? SliderMotion::kSlidingUp
+                                   : SliderMotion::kSlidingDown;
+  }
+  return out;
+}
 Vec3<double> IdaIntegrator::lambda() const {
   return Eigen::Map<const Vec3<double>>(N_VGetArrayPointer(impl_->y) + 12);
 }
@@ -580,6 +800,7 @@ Vec3<double> IdaIntegrator::mu() const { return Eigen::Map<const Vec3<double>>(N
 const IdaOptions& IdaIntegrator::options() const { return impl_->options; }
 const char* IdaIntegrator::last_error_message() const { return impl_->last_error; }
 double IdaIntegrator::last_event_time() const { return impl_->last_event_t; }
+double IdaIntegrator::last_stick_slip_time() const { return impl_->last_stick_slip_t; }
 
 IdaStats IdaIntegrator::stats() const {
   const Impl& m = *impl_;
@@ -594,6 +815,7 @@ IdaStats IdaIntegrator::stats() const {
   s.root_events = m.root_events;
   s.restarts = m.restarts;
   s.jacobian_reassemblies = m.jacobian_reassemblies;
+  s.stick_slip_events = m.stick_slip_events;
   s.last_flag = m.last_flag;
   return s;
 }

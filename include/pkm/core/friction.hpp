@@ -54,18 +54,14 @@ struct JointFriction {
 ///   f_c = coulomb_N + μ f_n, f_s = coulomb_N + μ_s f_n,
 /// σ = sgn (exact; σ(0) = 0) or tanh(v/v_ε) (smooth). The Stribeck term is
 /// present only for kCoulombViscousStatic, f_v only for the viscous laws.
+/// The same law with the sign σ ∈ {−1, 0, +1} given: a sliding phase of an
+/// event-driven (stick–slip) integration keeps σ fixed from its start
+/// (docs/forward-dynamics.md §6), so the law stays smooth inside the phase.
 template <class Scalar>
-Scalar friction_force(const JointFriction<Scalar>& f, const Scalar& v, const Scalar& f_n) {
+Scalar friction_force_with_sign(const JointFriction<Scalar>& f, const Scalar& v, const Scalar& f_n,
+                                const Scalar& sigma) {
   using std::exp;
-  using std::tanh;
   if (f.law == FrictionLaw::kNone) return Scalar(0);
-  Scalar sigma;
-  if (f.smooth) {
-    sigma = tanh(v / f.smoothing_velocity_m_s);
-  } else {
-    const double vv = value_of(v);
-    sigma = Scalar(vv > 0 ? 1.0 : (vv < 0 ? -1.0 : 0.0));
-  }
   const Scalar f_c = f.coulomb_N + f.mu * f_n;
   Scalar level = f_c;
   if (f.law == FrictionLaw::kCoulombViscousStatic) {
@@ -78,6 +74,29 @@ Scalar friction_force(const JointFriction<Scalar>& f, const Scalar& v, const Sca
     out += f.viscous_Ns_per_m * v;
   }
   return out;
+}
+
+template <class Scalar>
+Scalar friction_force(const JointFriction<Scalar>& f, const Scalar& v, const Scalar& f_n) {
+  using std::tanh;
+  if (f.law == FrictionLaw::kNone) return Scalar(0);
+  Scalar sigma;
+  if (f.smooth) {
+    sigma = tanh(v / f.smoothing_velocity_m_s);
+  } else {
+    const double vv = value_of(v);
+    sigma = Scalar(vv > 0 ? 1.0 : (vv < 0 ? -1.0 : 0.0));
+  }
+  return friction_force_with_sign(f, v, f_n, sigma);
+}
+
+/// The largest friction force a joint at rest can hold (breakaway): f_s of
+/// eq. (35) for kCoulombViscousStatic, f_c otherwise.
+template <class Scalar>
+Scalar breakaway_force(const JointFriction<Scalar>& f, const Scalar& f_n) {
+  if (f.law == FrictionLaw::kNone) return Scalar(0);
+  if (f.law == FrictionLaw::kCoulombViscousStatic) return f.coulomb_N + f.mu_static * f_n;
+  return f.coulomb_N + f.mu * f_n;
 }
 
 }  // namespace pkm

@@ -11,6 +11,7 @@
 /// The constructor allocates everything (SUNContext, vectors, matrix, solver);
 /// initialize() and advance() allocate nothing and never throw.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -22,6 +23,14 @@
 #include "pkm/sim/status.hpp"
 
 namespace pkm::sim {
+
+/// How a slider's friction is integrated (docs/forward-dynamics.md §6).
+enum class SliderMotion : std::uint8_t {
+  kSmoothLaw,    ///< friction off, or a smooth (tanh) law: no stick–slip events
+  kSlidingUp,    ///< exact law, sliding with σ = +1
+  kSlidingDown,  ///< exact law, sliding with σ = −1
+  kStuck,        ///< exact law, held at rest by static friction (ḣ = 0)
+};
 
 /// The dense solver of IDA's Newton systems (both LU with partial pivoting).
 enum class IdaLinearSolver : std::uint8_t {
@@ -79,6 +88,7 @@ struct IdaStats {
   long error_test_failures{0};
   long convergence_failures{0};
   long root_events{0};  ///< slider end-stop crossings reported
+  long stick_slip_events{0};      ///< slider mode switches (stop → stick, breakaway, reversal)
   long jacobian_reassemblies{0};  ///< iteration-matrix updates that re-used ∂F/∂y, M(s) (counted in jacobian_evaluations too)
   long restarts{0};     ///< consistent IDAReInit at an input jump (restart_on_load_change) or after a failed step there
   int last_flag{0};      ///< return value of the last IDASolve (IDA_SUCCESS = 0, IDA_TSTOP_RETURN = 1, < 0 error)
@@ -107,6 +117,13 @@ class IdaIntegrator {
   SimStatus advance(double t_stop_s, const AppliedLoads<double>& held);
 
   const MechanismState& state() const;
+  /// Stick–slip mode of each slider. With an exact (non-smooth) slider law and
+  /// friction on, the DAE is integrated event by event: a sliding slider keeps
+  /// its σ; when ḣ falls to 0 (an IDA root) it sticks if its holding force is
+  /// within breakaway; a stuck slider (ḣ = 0 replaces its force balance)
+  /// breaks away when the holding force reaches it; each switch restarts IDA
+  /// from a consistent state.
+  std::array<SliderMotion, 3> slider_motion() const;
   Vec3<double> lambda() const;  ///< multipliers of Φ (N, generalised force per metre of Φ)
   Vec3<double> mu() const;      ///< GGL velocity-projection multipliers (≈ 0)
   IdaStats stats() const;
@@ -115,6 +132,8 @@ class IdaIntegrator {
   const char* last_error_message() const;
   /// Time of the last slider end-stop crossing located by IDA's root finder (NaN if none).
   double last_event_time() const;
+  /// Time of the last stick–slip mode switch (NaN if none).
+  double last_stick_slip_time() const;
 
  /// Implementation detail (SUNDIALS objects, workspaces); not for users.
   struct Impl;
