@@ -74,7 +74,9 @@ TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
     for (int b = 0; b < r.base.rank; ++b) {
       const ParameterEstimate& e = r.base_estimates[b];
       const double err = std::abs(e.value - beta[b]);
-      if (e.relative_sigma() < 0.01) EXPECT_LE(err / std::abs(beta[b]), 0.02) << e.name;
+      if (e.relative_sigma() < 0.01) {
+        EXPECT_LE(err / std::abs(beta[b]), 0.02) << e.name;
+      }
       if (e.relative_sigma() < 0.10) {
         ++checks_3sigma;
         within_3sigma += err <= 3 * e.sigma ? 1 : 0;
@@ -90,8 +92,12 @@ TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
         EXPECT_LE(std::abs(e.value - friction_truth(truth, e.name)), 3 * e.sigma) << e.name;
       } else {
         // Anchors G8: within 25 % when %σ < 10 %; flagged when %σ > 30 %.
-        if (e.identifiable && e.relative_sigma() < 0.10) EXPECT_LE(rel, 0.25) << e.name;
-        if (e.relative_sigma() > 0.30) EXPECT_FALSE(e.identifiable) << e.name;
+        if (e.identifiable && e.relative_sigma() < 0.10) {
+          EXPECT_LE(rel, 0.25) << e.name;
+        }
+        if (e.relative_sigma() > 0.30) {
+          EXPECT_FALSE(e.identifiable) << e.name;
+        }
       }
     }
     // Held-out motion: force RMS against the noise floor, predicted by
@@ -146,8 +152,12 @@ TEST(FilteredVelocities, PositionsOnlyLog) {
   const IdentificationResult r = identify(guess, compute_task_motion(prs3::Model<double>(guess), m), m.F, {});
   for (const ParameterEstimate& e : r.friction_estimates) {
     const double rel = std::abs(e.value / friction_truth(truth, e.name) - 1);
-    if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") EXPECT_LE(rel, 0.05) << e.name;
-    if (e.name == "prismatic.mu") EXPECT_LE(rel, 0.10) << e.name;
+    if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") {
+      EXPECT_LE(rel, 0.05) << e.name;
+    }
+    if (e.name == "prismatic.mu") {
+      EXPECT_LE(rel, 0.10) << e.name;
+    }
   }
   const test::Data h = test::simulate(truth, test::excitation(truth, 17, 10, 0.7, kDuration), kDuration, kRate, 0.01, 78);
   const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);

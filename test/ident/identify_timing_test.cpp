@@ -25,8 +25,12 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
     for (int b = 0; b < r.base.rank; ++b) {
       const ParameterEstimate& e = r.base_estimates[b];
       std::printf("  %-50s true %12.6g  identified %12.6g  sigma %10.3g\n", e.name.c_str(), beta[b], e.value, e.sigma);
-      if (e.relative_sigma() < 0.01) EXPECT_LE(std::abs(e.value / beta[b] - 1), 0.02) << e.name;
-      if (e.relative_sigma() < 0.10) EXPECT_LE(std::abs(e.value - beta[b]), 3 * e.sigma) << e.name;
+      if (e.relative_sigma() < 0.01) {
+        EXPECT_LE(std::abs(e.value / beta[b] - 1), 0.02) << e.name;
+      }
+      if (e.relative_sigma() < 0.10) {
+        EXPECT_LE(std::abs(e.value - beta[b]), 3 * e.sigma) << e.name;
+      }
     }
     const prs3::FrictionParameters<double>& f = truth.friction;
     for (const ParameterEstimate& e : r.friction_estimates) {
@@ -38,9 +42,13 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
       std::printf("  %-50s true %12.6g  identified %12.6g  sigma %10.3g %s\n", e.name.c_str(), t, e.value, e.sigma,
                   e.identifiable ? "" : "(not identifiable)");
       const double rel = std::abs(e.value / t - 1);
-      if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") EXPECT_LE(rel, 0.03) << e.name;
-      else if (e.name == "prismatic.mu") EXPECT_LE(rel, 0.05) << e.name;
-      else EXPECT_TRUE(rel <= 0.25 || !e.identifiable) << e.name;
+      if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") {
+        EXPECT_LE(rel, 0.03) << e.name;
+      } else if (e.name == "prismatic.mu") {
+        EXPECT_LE(rel, 0.05) << e.name;
+      } else {
+        EXPECT_TRUE(rel <= 0.25 || !e.identifiable) << e.name;
+      }
     }
     const test::Data h = test::simulate(truth, test::excitation(truth, 17, 20, 0.7), 10.0, 1000.0, 0.01, 4);
     const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);

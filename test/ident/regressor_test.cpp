@@ -32,7 +32,7 @@ TEST_P(Regressor, ReproducesInverseDynamicsAndReactionsAtOtherParameters) {
     if (compute_sample_regressor(expansion, q, qd, qdd, s) != KinematicsStatus::kOk) continue;
     ++checked;
     prs3::DynamicsData<double> data;
-    Vec3<double> F_vp;
+    Vec3<double> F_vp = Vec3<double>::Zero();  // set by compute_inverse_dynamics (GCC 12 -Wmaybe-uninitialized)
     ASSERT_EQ(prs3::compute_inverse_dynamics(model, q, qd, qdd, prs3::PlatformWrench<double>{}, data, F_vp),
               KinematicsStatus::kOk);
     const Vec3<double> F_y = s.rows.block<3, kStandardCount>(kRowF, 0) * pi + s.rows.block<3, 1>(kRowF, kStandardCount);
