@@ -10,6 +10,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -110,29 +111,115 @@ void friction_coefficients(const Problem& p, const T* eta, T* values) {
   for (int k = 0; k < kFrictionCount; ++k) values[k] = p.free[k] ? exp(eta[k]) : T(p.fixed[k]);
 }
 
-/// Residuals (measured − model)/σ_j of samples [begin, end).
-struct ForceResidual {
-  const Problem* problem;
-  int begin, end;
-  template <class T>
-  bool operator()(const T* beta, const T* eta_f, const T* eta_g, T* residual) const {
-    T pi[kStandardCount];
-    problem->inertial(beta, pi);
-    T values[kFrictionCount];
-    friction_coefficients(*problem, eta_f, values);
-    const prs3::FrictionParameters<T> friction = friction_from_values(problem->structure, values);
-    using std::exp;
-    const T gain = problem->gain_per_efficiency * exp(eta_g[0]);
-    for (int s = begin; s < end; ++s) {
-      const Vec3<T> F = compute_model_forces((*problem->regressors)[s], pi, friction);
-      const Vec3<double>& m = (*problem->measured)[s];
+/// Derivatives carried by the Jacobian pass: π (kStandardCount), then the
+/// friction coefficient values (kFrictionNames order).
+constexpr int kJetSize = kStandardCount + kFrictionCount;
+using ForceJet = ceres::Jet<double, kJetSize>;
+/// Fixed-point steps that carry derivatives, started from the converged double
+/// iterate (piggyback differentiation of a contraction, Griewank & Walther 2008
+/// §15.3): the derivative error falls like κᵏ with κ ≈ μ r / l ≈ 10⁻³
+/// (friction_model.hpp), so 2 steps leave ~10⁻⁶ of the R/S friction part.
+constexpr int kPiggybackSteps = 2;
+
+/// F at π and the coefficient `values`, and dF = ∂F/∂(π, values) (3 × kJetSize).
+/// F and the reactions are affine in π (regressor.hpp), so the frictionless rows
+/// enter as Jets seeded with the regressor rows themselves (no arithmetic on
+/// derivatives); only the friction terms are evaluated on Jets.
+void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
+                                    const prs3::FrictionParameters<double>& structure, const double* values,
+                                    const prs3::FrictionParameters<double>& friction, Vec3<double>& F,
+                                    Eigen::Matrix<double, 3, kJetSize>& dF) {
+  const RegressorRows<double> y = compute_frictionless_rows(s, pi);
+  if (!friction.any()) {
+    F = y.segment<3>(kRowF);
+    dF.leftCols<kStandardCount>() = s.rows.block<3, kStandardCount>(kRowF, 0);
+    dF.rightCols<kFrictionCount>().setZero();
+    return;
+  }
+  const bool passive = has_passive_friction(friction);
+  CoupleChange<double> df = CoupleChange<double>::Zero();
+  if (passive) {
+    for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
+      df = compute_friction_couple_step(s, y, df, friction);
+    }
+  }
+  F = compute_forces_from_reactions(s, y, df, friction);  // the same value as compute_model_forces
+  RegressorRows<ForceJet> yj;
+  for (int r = 0; r < kRegressorRows; ++r) {
+    yj[r].a = y[r];
+    yj[r].v.head<kStandardCount>() = s.rows.row(r).head<kStandardCount>().transpose();
+    yj[r].v.tail<kFrictionCount>().setZero();
+  }
+  ForceJet vj[kFrictionCount];
+  for (int k = 0; k < kFrictionCount; ++k) vj[k] = ForceJet(values[k], kStandardCount + k);
+  const prs3::FrictionParameters<ForceJet> fj = friction_from_values(structure, vj);
+  CoupleChange<ForceJet> dfj = df.cast<ForceJet>();
+  if (passive) {
+    for (int step = 0; step < kPiggybackSteps; ++step) dfj = compute_friction_couple_step(s, yj, dfj, fj);
+  }
+  const Vec3<ForceJet> Fj = compute_forces_from_reactions(s, yj, dfj, fj);
+  for (int i = 0; i < 3; ++i) dF.row(i) = Fj[i].v.transpose();
+}
+
+/// Residuals (measured − model)/σ_j of the samples `samples` (a block of the
+/// log, or every k-th sample of one for the decimated solve), with the
+/// Jacobian from compute_forces_and_derivatives and the chain rule through
+/// coefficient = exp(η) and the drive gain g = (2π/lead) exp(η_g).
+class ForceResidual final : public ceres::CostFunction {
+ public:
+  /// `weight` multiplies every residual: √stride for every stride-th sample,
+  /// so a decimated problem has the full log's χ² scale (and the same balance
+  /// against the null-space pull).
+  ForceResidual(const Problem* problem, std::vector<int> samples, double weight)
+      : problem_(problem), samples_(std::move(samples)), weight_(weight) {
+    set_num_residuals(3 * static_cast<int>(samples_.size()));
+    *mutable_parameter_block_sizes() = {kStandardCount, kFrictionCount, kGain};
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Problem& p = *problem_;
+    const double* pi = parameters[0];
+    double values[kFrictionCount];
+    friction_coefficients(p, parameters[1], values);
+    const prs3::FrictionParameters<double> friction = friction_from_values(p.structure, values);
+    const double gain = p.gain_per_efficiency * std::exp(parameters[2][0]);
+    const bool derivatives = jacobians != nullptr && (jacobians[0] || jacobians[1] || jacobians[2]);
+    Eigen::Matrix<double, 3, kJetSize> dF;
+    for (std::size_t n = 0; n < samples_.size(); ++n) {
+      const SampleRegressor& g = (*p.regressors)[static_cast<std::size_t>(samples_[n])];
+      Vec3<double> F;
+      if (derivatives) {
+        compute_forces_and_derivatives(g, pi, p.structure, values, friction, F, dF);
+      } else {
+        F = compute_model_forces(g, pi, friction);
+      }
+      const Vec3<double>& m = (*p.measured)[static_cast<std::size_t>(samples_[n])];
       for (int i = 0; i < 3; ++i) {
-        const T meas = problem->torque ? T(m[i]) * gain : T(m[i]);
-        residual[3 * (s - begin) + i] = (meas - F[i]) * problem->inv_sigma[i];
+        const std::size_t row = 3 * n + static_cast<std::size_t>(i);
+        const double w = weight_ * p.inv_sigma[i];
+        const double meas = p.torque ? m[i] * gain : m[i];
+        residuals[row] = (meas - F[i]) * w;
+        if (!derivatives) continue;
+        if (jacobians[0]) {
+          for (int k = 0; k < kStandardCount; ++k) jacobians[0][row * kStandardCount + static_cast<std::size_t>(k)] = -w * dF(i, k);
+        }
+        if (jacobians[1]) {
+          for (int k = 0; k < kFrictionCount; ++k) {
+            // ∂c/∂η = c for c = exp(η); a held coefficient does not depend on η.
+            jacobians[1][row * kFrictionCount + static_cast<std::size_t>(k)] =
+                p.free[static_cast<std::size_t>(k)] ? -w * dF(i, kStandardCount + k) * values[k] : 0.0;
+          }
+        }
+        if (jacobians[2]) jacobians[2][row] = p.torque ? w * meas : 0.0;
       }
     }
     return true;
   }
+
+ private:
+  const Problem* problem_;
+  std::vector<int> samples_;
+  double weight_;
 };
 
 /// w P_N S⁻¹ (π − π₀): the unseen directions stay near the initial guess.
@@ -332,7 +419,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   const Eigen::Matrix<double, kStandardCount, 1> pi_nominal = standard_parameters(robot);
   std::vector<int> fcols;  // friction indices with a stage-1 column
   for (int k : {0, 1, 2}) {
-    if (fmask[k]) fcols.push_back(k);
+    if (fmask[static_cast<std::size_t>(k)]) fcols.push_back(k);
   }
   const int p1 = r + static_cast<int>(fcols.size()) + (gain_identifiable ? 1 : 0);
   Eigen::MatrixXd W(3 * N, p1);
@@ -492,38 +579,60 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   }
   eta_g[0] = std::log(efficiency);
 
-  ceres::Problem cp;
-  const int block = std::max(1, options.samples_per_block);
-  for (std::size_t a = 0; a < N; a += static_cast<std::size_t>(block)) {
-    const int b = static_cast<int>(std::min(N, a + static_cast<std::size_t>(block)));
-    auto* cost = new ceres::AutoDiffCostFunction<ForceResidual, ceres::DYNAMIC, kStandardCount, kFrictionCount, kGain>(
-        new ForceResidual{&problem, static_cast<int>(a), b}, 3 * (b - static_cast<int>(a)));
-    ceres::LossFunction* loss = options.huber ? new ceres::HuberLoss(options.huber_scale) : nullptr;
-    cp.AddResidualBlock(cost, loss, beta_block, eta_f, eta_g);
-  }
-  {
-    auto* prior = new NullSpacePrior;
-    prior->P = options.null_space_weight *
-               (Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks) * S.cwiseInverse().asDiagonal();
-    for (int i = 0; i < kStandardCount; ++i) {
-      for (int k = 0; k < kStandardCount; ++k) {
-        if (std::abs(prior->P(i, k) * S[k]) < 1e-14) prior->P(i, k) = 0;
-      }
+  // The null-space pull w P_N S⁻¹ (π − π_init), shared by both problems below.
+  Eigen::MatrixXd prior_P = options.null_space_weight *
+                            (Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks) *
+                            S.cwiseInverse().asDiagonal();
+  for (int i = 0; i < kStandardCount; ++i) {
+    for (int k = 0; k < kStandardCount; ++k) {
+      if (std::abs(prior_P(i, k) * S[k]) < 1e-14) prior_P(i, k) = 0;
     }
+  }
+  // Which friction coefficients are held: a SubsetManifold (or the whole block constant).
+  auto hold_friction = [&](ceres::Problem& cp) {
+    std::vector<int> constant;
+    for (int k = 0; k < kFrictionCount; ++k) {
+      if (!problem.free[static_cast<std::size_t>(k)]) constant.push_back(k);
+    }
+    if (static_cast<int>(constant.size()) == kFrictionCount) {
+      cp.SetParameterBlockConstant(eta_f);
+    } else if (!constant.empty()) {
+      cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant));
+    }
+  };
+  // The least-squares problem on every `stride`-th sample (residual blocks of
+  // samples_per_block samples).
+  auto build_problem = [&](std::size_t stride) {
+    auto cp = std::make_unique<ceres::Problem>();
+    const std::size_t block = static_cast<std::size_t>(std::max(1, options.samples_per_block));
+    std::vector<int> samples;
+    for (std::size_t s = 0; s < N; s += stride) samples.push_back(static_cast<int>(s));
+    for (std::size_t a = 0; a < samples.size(); a += block) {
+      const std::size_t b = std::min(samples.size(), a + block);
+      auto* cost = new ForceResidual(&problem, std::vector<int>(samples.begin() + static_cast<std::ptrdiff_t>(a),
+                                                               samples.begin() + static_cast<std::ptrdiff_t>(b)),
+                                     std::sqrt(static_cast<double>(stride)));
+      ceres::LossFunction* loss = options.huber ? new ceres::HuberLoss(options.huber_scale) : nullptr;
+      cp->AddResidualBlock(cost, loss, beta_block, eta_f, eta_g);
+    }
+    auto* prior = new NullSpacePrior;
+    prior->P = prior_P;
     prior->pi0 = pi_init;
-    cp.AddResidualBlock(new ceres::AutoDiffCostFunction<NullSpacePrior, kStandardCount, kStandardCount>(prior), nullptr,
-                        beta_block);
-  }
-  std::vector<int> constant_friction;
-  for (int k = 0; k < kFrictionCount; ++k) {
-    if (!fmask[static_cast<std::size_t>(k)]) constant_friction.push_back(k);
-  }
-  if (static_cast<int>(constant_friction.size()) == kFrictionCount) {
-    cp.SetParameterBlockConstant(eta_f);
-  } else if (!constant_friction.empty()) {
-    cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant_friction));
-  }
-  if (!gain_identifiable) cp.SetParameterBlockConstant(eta_g);
+    cp->AddResidualBlock(new ceres::AutoDiffCostFunction<NullSpacePrior, kStandardCount, kStandardCount>(prior),
+                         nullptr, beta_block);
+    hold_friction(*cp);
+    if (!gain_identifiable) cp->SetParameterBlockConstant(eta_g);
+    return std::make_pair(std::move(cp), samples.size());
+  };
+  // Decimation: the LM iterations run on every `stride`-th sample (about
+  // options.decimated_samples of them), then LM continues on the full log from
+  // that point to the same tolerances, so the estimate is the full-data
+  // optimum; the covariance is that of the full log.
+  const std::size_t stride =
+      options.decimated_samples > 0
+          ? std::max<std::size_t>(1, N / static_cast<std::size_t>(options.decimated_samples))
+          : 1;
+  auto [cp, coarse_samples] = build_problem(stride);
   int n_free = r + (gain_identifiable ? 1 : 0);  // σ_j: the directions F sees
   std::array<bool, kFrictionCount> dropped{};
   for (bool f : fmask) n_free += f ? 1 : 0;
@@ -554,13 +663,16 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
     so.num_threads = options.num_threads;
-    so.function_tolerance = 1e-15;
+    // Long (decimated) logs stop at a relative cost change of 1e-10: with the
+    // residuals in σ units the cost is χ²/2 ≈ 3N/2, so the step left is
+    // < 1e-10 · 3N/2 ≈ 5e-6 (N = 30 000) in χ² — far below the Δχ² = 1 of one σ.
+    so.function_tolerance = stride > 1 ? 1e-10 : 1e-15;
     so.gradient_tolerance = 1e-18;
     so.parameter_tolerance = 1e-15;
     so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     so.minimizer_progress_to_stdout = options.verbose;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &cp, &summary);
+    ceres::Solve(so, cp.get(), &summary);
     result.ceres_iterations = static_cast<int>(summary.iterations.size());
     // Re-weight with σ_j of the full model (stage 1's constant-friction fit
     // overestimates them; Gautier & Poignet's σ_j² = ‖ρ_j‖²/(N − p/3)) and polish.
@@ -569,12 +681,14 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     for (int i = 0; i < 3; ++i) sigma2[i] = std::sqrt(ss[i] / (static_cast<double>(N) - n_free / 3.0));
     if (sigma2.minCoeff() > 1e-9 * std::max(1.0, sigma.maxCoeff())) {
       problem.inv_sigma = sigma2.cwiseInverse();
-      ceres::Solve(so, &cp, &summary);
+      ceres::Solve(so, cp.get(), &summary);
       result.ceres_iterations += static_cast<int>(summary.iterations.size());
     }
     // Essential parameters: friction coefficients whose %σ exceeds 30 % (or
     // that collapsed toward 0) are fixed at the robot file's value and the
-    // rest re-identified (FloBaRoID / Díaz-Rodríguez 2010 practice).
+    // rest re-identified (FloBaRoID / Díaz-Rodríguez 2010 practice). On the
+    // decimated problem (residuals × √stride) σ is that of the full log up to the
+    // rounding of N/stride: σ_full = σ √(n_coarse stride / N).
     if (options.covariance) {
       ceres::Covariance::Options co;
       co.algorithm_type = ceres::DENSE_SVD;
@@ -584,10 +698,11 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       std::vector<std::pair<const double*, const double*>> pairs{{eta_f, eta_f}};
       double Cf[kFrictionCount * kFrictionCount] = {};
       bool changed = false;
-      if (covariance.Compute(pairs, &cp) && covariance.GetCovarianceBlock(eta_f, eta_f, Cf)) {
+      const double to_full = std::sqrt(static_cast<double>(coarse_samples * stride) / static_cast<double>(N));
+      if (covariance.Compute(pairs, cp.get()) && covariance.GetCovarianceBlock(eta_f, eta_f, Cf)) {
         for (int k = 0; k < kFrictionCount; ++k) {
           if (!problem.free[static_cast<std::size_t>(k)]) continue;
-          const double sd_eta = std::sqrt(std::max(Cf[k * kFrictionCount + k], 0.0));
+          const double sd_eta = to_full * std::sqrt(std::max(Cf[k * kFrictionCount + k], 0.0));
           const bool collapsed = std::exp(eta_f[k]) < 1e-3 * f_init[static_cast<std::size_t>(k)];
           if (sd_eta > 0.3 || collapsed) {
             problem.free[static_cast<std::size_t>(k)] = false;
@@ -602,18 +717,22 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
         }
       }
       if (changed) {
-        std::vector<int> constant;
-        for (int k = 0; k < kFrictionCount; ++k) {
-          if (!problem.free[static_cast<std::size_t>(k)]) constant.push_back(k);
-        }
-        if (static_cast<int>(constant.size()) == kFrictionCount) {
-          cp.SetParameterBlockConstant(eta_f);
-        } else {
-          cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant));
-        }
-        ceres::Solve(so, &cp, &summary);
+        hold_friction(*cp);
+        ceres::Solve(so, cp.get(), &summary);
         result.ceres_iterations += static_cast<int>(summary.iterations.size());
       }
+    }
+    if (stride > 1) {
+      // LM on the full log from the decimated optimum (typically 1–3 iterations).
+      cp = build_problem(1).first;
+      // Warm start: π has weakly seen, correlated directions whose small
+      // eigenvalues of JᵀJ the LM damping μ diag(JᵀJ) swamps at Ceres' initial
+      // radius (1e4), so LM would creep toward the nearby optimum, the radius
+      // growing ×3 per step. The decimated problem has the same JᵀJ up to the
+      // factor N/n and diag scaling, so its final radius carries over.
+      if (!summary.iterations.empty()) so.initial_trust_region_radius = summary.iterations.back().trust_region_radius;
+      ceres::Solve(so, cp.get(), &summary);
+      result.ceres_iterations += static_cast<int>(summary.iterations.size());
     }
     result.ceres_report = summary.BriefReport();
     result.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -644,7 +763,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       for (const double* a : blocks) {
         for (const double* b : blocks) pairs.emplace_back(a, b);
       }
-      if (covariance.Compute(pairs, &cp)) have_cov = covariance.GetCovarianceMatrix(blocks, C.data());
+      if (covariance.Compute(pairs, cp.get())) have_cov = covariance.GetCovarianceMatrix(blocks, C.data());
     }
     // β = K π: Cov_β = K C_π Kᵀ.
     cov_beta = base.K * C.topLeftCorner(kStandardCount, kStandardCount) * base.K.transpose();

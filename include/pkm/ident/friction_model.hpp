@@ -18,12 +18,16 @@ namespace pkm::ident {
 /// (≈ 10⁻³), so 4 reach round-off.
 inline constexpr int kFrictionIterations = 4;
 
-/// F (N) for inertial parameters `pi` (kStandardCount) and `friction`.
 template <class Scalar>
-Vec3<Scalar> compute_model_forces(const SampleRegressor& s, const Scalar* pi,
-                                  const prs3::FrictionParameters<Scalar>& friction) {
-  using Row = Eigen::Matrix<Scalar, kRegressorRows, 1>;
-  Row y;
+using RegressorRows = Eigen::Matrix<Scalar, kRegressorRows, 1>;
+template <class Scalar>
+using CoupleChange = Eigen::Matrix<Scalar, 9, 1>;  ///< change of f_S (and f_R) per leg, 3 each
+
+/// y = [F; f_P; f_R; f_S] = rows · [π; 1], the frictionless forces and
+/// reactions (regressor.hpp).
+template <class Scalar>
+RegressorRows<Scalar> compute_frictionless_rows(const SampleRegressor& s, const Scalar* pi) {
+  RegressorRows<Scalar> y;
   for (int r = 0; r < kRegressorRows; ++r) {
     Scalar acc(s.rows(r, kStandardCount));
     for (int k = 0; k < kStandardCount; ++k) {
@@ -31,42 +35,57 @@ Vec3<Scalar> compute_model_forces(const SampleRegressor& s, const Scalar* pi,
     }
     y[r] = acc;
   }
-  Vec3<Scalar> F = y.template segment<3>(kRowF);
-  if (!friction.any()) return F;
+  return y;
+}
+
+/// True when the R or S joint has friction (the fixed point is needed).
+template <class Scalar>
+bool has_passive_friction(const prs3::FrictionParameters<Scalar>& friction) {
+  return friction.revolute.law != FrictionLaw::kNone || friction.spherical.law != FrictionLaw::kNone;
+}
+
+/// One step df ← A⁻¹ couples(y + df) of the fixed point: the R and S friction
+/// couples from the current reactions (Chen 2021 eq. (51)–(52)), and the change
+/// of f_S they cause through the reaction system (couple_response).
+template <class Scalar>
+CoupleChange<Scalar> compute_friction_couple_step(const SampleRegressor& s, const RegressorRows<Scalar>& y,
+                                                  const CoupleChange<Scalar>& df,
+                                                  const prs3::FrictionParameters<Scalar>& friction) {
   const JointFriction<Scalar>& fr = friction.revolute;
   const JointFriction<Scalar>& fs = friction.spherical;
-  const bool passive = fr.law != FrictionLaw::kNone || fs.law != FrictionLaw::kNone;
-  Eigen::Matrix<Scalar, 9, 1> df = Eigen::Matrix<Scalar, 9, 1>::Zero();  // change of f_S
-  if (passive) {
-    for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
-      Eigen::Matrix<Scalar, 6, 1> couples = Eigen::Matrix<Scalar, 6, 1>::Zero();
-      for (int i = 0; i < 3; ++i) {
-        const Vec3<Scalar> f_S = y.template segment<3>(kRowS + 3 * i) + df.template segment<3>(3 * i);
-        const Vec3<Scalar> f_R = y.template segment<3>(kRowR + 3 * i) + df.template segment<3>(3 * i);
-        // R joint (Chen 2021 eq. (52)): τ_R = −r f(r ω_t, |f_R|) about tᵢ.
-        Scalar tau_R(0);
-        if (fr.law != FrictionLaw::kNone) {
-          tau_R = -fr.radius_m * friction_force(fr, fr.radius_m * Scalar(s.hinge_rate[i]),
-                                                prs3::detail::safe_norm(f_R));
-        }
-        // S joint (eq. (51)): couple −r f(r|ω_rel|, |f_S|) ω_rel/|ω_rel| on the platform.
-        Vec3<Scalar> m_S = Vec3<Scalar>::Zero();
-        if (fs.law != FrictionLaw::kNone) {
-          const Vec3<Scalar> w_rel = s.w_rel_W[i].template cast<Scalar>();
-          const Scalar w_norm = prs3::detail::safe_norm(w_rel);
-          const Scalar torque =
-              fs.radius_m * friction_force(fs, fs.radius_m * w_norm, prs3::detail::safe_norm(f_S));
-          m_S = -(torque / w_norm) * w_rel;
-        }
-        // Right-hand side of the reaction system (joint_reactions.hpp): the
-        // platform moment row gets −m_S, the hinge row tᵢ·m_S − τ_R.
-        couples.template head<3>() -= m_S;
-        couples[3 + i] = s.hinge_axis_W[i].template cast<Scalar>().dot(m_S) - tau_R;
-      }
-      df = s.couple_response.template cast<Scalar>() * couples;
+  Eigen::Matrix<Scalar, 6, 1> couples = Eigen::Matrix<Scalar, 6, 1>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Vec3<Scalar> f_S = y.template segment<3>(kRowS + 3 * i) + df.template segment<3>(3 * i);
+    const Vec3<Scalar> f_R = y.template segment<3>(kRowR + 3 * i) + df.template segment<3>(3 * i);
+    // R joint (Chen 2021 eq. (52)): τ_R = −r f(r ω_t, |f_R|) about tᵢ.
+    Scalar tau_R(0);
+    if (fr.law != FrictionLaw::kNone) {
+      tau_R = -fr.radius_m * friction_force(fr, fr.radius_m * Scalar(s.hinge_rate[i]), prs3::detail::safe_norm(f_R));
     }
-    for (int i = 0; i < 3; ++i) F[i] += df[3 * i + 2];  // F = … + f_R,z, f_R = rod force + f_S
+    // S joint (eq. (51)): couple −r f(r|ω_rel|, |f_S|) ω_rel/|ω_rel| on the platform.
+    Vec3<Scalar> m_S = Vec3<Scalar>::Zero();
+    if (fs.law != FrictionLaw::kNone) {
+      const Vec3<Scalar> w_rel = s.w_rel_W[i].template cast<Scalar>();
+      const Scalar w_norm = prs3::detail::safe_norm(w_rel);
+      const Scalar torque = fs.radius_m * friction_force(fs, fs.radius_m * w_norm, prs3::detail::safe_norm(f_S));
+      m_S = -(torque / w_norm) * w_rel;
+    }
+    // Right-hand side of the reaction system (joint_reactions.hpp): the
+    // platform moment row gets −m_S, the hinge row tᵢ·m_S − τ_R.
+    couples.template head<3>() -= m_S;
+    couples[3 + i] = s.hinge_axis_W[i].template cast<Scalar>().dot(m_S) - tau_R;
   }
+  return s.couple_response.template cast<Scalar>() * couples;
+}
+
+/// F from the frictionless rows y and the converged couple change df: the
+/// rod's f_R,z plus the guide friction of the slider.
+template <class Scalar>
+Vec3<Scalar> compute_forces_from_reactions(const SampleRegressor& s, const RegressorRows<Scalar>& y,
+                                           const CoupleChange<Scalar>& df,
+                                           const prs3::FrictionParameters<Scalar>& friction) {
+  Vec3<Scalar> F = y.template segment<3>(kRowF);
+  for (int i = 0; i < 3; ++i) F[i] += df[3 * i + 2];  // F = … + f_R,z, f_R = rod force + f_S
   const JointFriction<Scalar>& fp = friction.prismatic;
   if (fp.law != FrictionLaw::kNone) {
     for (int i = 0; i < 3; ++i) {
@@ -76,6 +95,21 @@ Vec3<Scalar> compute_model_forces(const SampleRegressor& s, const Scalar* pi,
     }
   }
   return F;
+}
+
+/// F (N) for inertial parameters `pi` (kStandardCount) and `friction`.
+template <class Scalar>
+Vec3<Scalar> compute_model_forces(const SampleRegressor& s, const Scalar* pi,
+                                  const prs3::FrictionParameters<Scalar>& friction) {
+  const RegressorRows<Scalar> y = compute_frictionless_rows(s, pi);
+  if (!friction.any()) return y.template segment<3>(kRowF);
+  CoupleChange<Scalar> df = CoupleChange<Scalar>::Zero();
+  if (has_passive_friction(friction)) {
+    for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
+      df = compute_friction_couple_step(s, y, df, friction);
+    }
+  }
+  return compute_forces_from_reactions(s, y, df, friction);
 }
 
 }  // namespace pkm::ident

@@ -53,7 +53,11 @@ struct IdentificationOptions {
   double huber_scale{2.5};
   int max_iterations{60};
   int num_threads{2};
-  int samples_per_block{40};    ///< residual block size (amortises the Jet work)
+  int samples_per_block{40};    ///< residual block size
+  /// LM iterates on about this many evenly spaced samples first, then on the
+  /// full log to the same tolerances (0: full log only). Logs shorter than
+  /// twice this are used whole.
+  int decimated_samples{3000};
   /// Weight of the pull of the unseen directions of π toward the initial
   /// guess (relative units; they still move when friction sees them).
   double null_space_weight{1.0};
