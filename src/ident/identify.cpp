@@ -11,6 +11,7 @@
 #include <Eigen/SVD>
 #include <chrono>
 #include <cstdio>
+#include <iomanip>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -526,6 +527,36 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     if (gain_identifiable && x1[c] > 0) efficiency = x1[c] / lead_gain;
   }
 
+  // Essential friction parameters, first pass (stage 1): a coefficient whose
+  // stage-1 σ/value exceeds 30 % (or that comes out ≤ 0) is not identifiable
+  // from this motion and is held at the robot file's value before stage 2, so
+  // LM does not slide it down the valley it shares with the others (for the
+  // load-dependent slider μ: when |f_P| hardly varies, μ|f_P| σ(ḣ) is nearly
+  // the Coulomb column σ(ḣ) — the chen2021 case, docs/identification.md).
+  std::array<bool, kFrictionCount> stage1_held{};
+  std::vector<std::string> stage1_reason(kFrictionCount);
+  {
+    int c = r;
+    for (int k : fcols) {
+      const double rel = std::sqrt(std::max(cov1(c, c), 0.0)) / std::abs(x1[c]);
+      if (!(x1[c] > 0) || !(rel <= 0.3)) {
+        stage1_held[static_cast<std::size_t>(k)] = true;
+        std::ostringstream why;
+        why.precision(3);
+        why << kFrictionNames[k] << ": not identifiable from this motion (stage 1: value " << x1[c] << ", σ/value "
+            << rel;
+        if (k == 2 && fcols.front() == 0) {
+          const Eigen::VectorXd a = W.col(r), b = W.col(c);
+          why << "; its column |f_P| σ(ḣ) has correlation " << std::setprecision(6) << a.dot(b) / (a.norm() * b.norm())
+              << " with the Coulomb column σ(ḣ): the slider load hardly varies along this motion";
+        }
+        why << "); held at the robot file's value";
+        stage1_reason[static_cast<std::size_t>(k)] = why.str();
+      }
+      ++c;
+    }
+  }
+
   // Stage-1 estimates for the report.
   result.base_estimates.resize(static_cast<std::size_t>(r));
   const Eigen::VectorXd beta_nominal = base.K * pi_nominal;
@@ -561,6 +592,12 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   problem.structure = structure;
   problem.free = fmask;
   problem.fixed = friction_values(structure);
+  for (int k = 0; k < kFrictionCount; ++k) {
+    if (stage1_held[static_cast<std::size_t>(k)]) {
+      problem.free[static_cast<std::size_t>(k)] = false;
+      problem.fixed[static_cast<std::size_t>(k)] = friction_values(robot_in.friction)[static_cast<std::size_t>(k)];
+    }
+  }
   problem.inv_sigma = sigma.cwiseInverse();
   problem.rank = r;
   problem.pi_init = pi_init;
@@ -634,7 +671,10 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
           : 1;
   auto [cp, coarse_samples] = build_problem(stride);
   int n_free = r + (gain_identifiable ? 1 : 0);  // σ_j: the directions F sees
-  std::array<bool, kFrictionCount> dropped{};
+  std::array<bool, kFrictionCount> dropped = stage1_held;
+  for (int k = 0; k < kFrictionCount; ++k) {
+    if (stage1_held[static_cast<std::size_t>(k)]) result.not_identifiable.push_back(stage1_reason[static_cast<std::size_t>(k)]);
+  }
   for (bool f : fmask) n_free += f ? 1 : 0;
 
   auto residual_ss = [&]() {
