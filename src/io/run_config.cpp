@@ -3,6 +3,7 @@
 /// unknown-key detection; every error names file, line and key.
 
 #include "pkm/io/run_config.hpp"
+#include "pkm/io/csv.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -123,7 +124,66 @@ std::string resolve_robot(const std::string& value, const std::string& base_dir,
   return value;
 }
 
-control::Trajectory read_trajectory(const Reader& rd, const YAML::Node& t, bool is_delta, std::string& type) {
+/// trajectory {type: csv, file}: a table with t and the three task
+/// coordinates ((z, alpha, beta) or (x, y, z)), optionally their rates d* and
+/// accelerations dd* (else central differences, TableTrajectory::from_positions);
+/// other columns are ignored, so a `pkm excite` output is used as written.
+control::TableTrajectory read_csv_trajectory(const Reader& rd, const YAML::Node& t, bool is_delta,
+                                             const std::string& base_dir) {
+  const std::string value = rd.text(t, "file", "trajectory.", "");
+  if (value.empty()) rd.fail("trajectory.file", "missing (a CSV file, relative to the run file)", t);
+  const std::filesystem::path relative = std::filesystem::path(base_dir) / value;
+  const std::string path = std::filesystem::path(value).is_absolute() || !std::filesystem::exists(relative)
+                               ? value
+                               : relative.string();
+  const std::vector<std::string> axes =
+      is_delta ? std::vector<std::string>{"x", "y", "z"} : std::vector<std::string>{"z", "alpha", "beta"};
+  try {
+    const CsvTable table = read_csv(path);
+    std::vector<std::string> q_names{"t"};
+    q_names.insert(q_names.end(), axes.begin(), axes.end());
+    const std::vector<std::size_t> q_cols = table.columns_of(q_names);
+    auto all = [&](const std::string& prefix) {
+      for (const std::string& a : axes) {
+        if (!table.find_column(prefix + a)) return false;
+      }
+      return true;
+    };
+    const bool rates = all("d") && all("dd");
+    std::vector<std::size_t> d_cols, dd_cols;
+    if (rates) {
+      d_cols = table.columns_of({"d" + axes[0], "d" + axes[1], "d" + axes[2]});
+      dd_cols = table.columns_of({"dd" + axes[0], "dd" + axes[1], "dd" + axes[2]});
+    }
+    const std::size_t n = table.row_count();
+    if (n < 2) throw CsvError(path, "a trajectory table needs at least 2 rows, got " + std::to_string(n));
+    std::vector<double> time(n);
+    std::vector<Vec3<double>> q(n);
+    std::vector<control::TrajectorySample> samples(n);
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::vector<double>& row = table.rows[r];
+      time[r] = row[q_cols[0]];
+      if (r > 0 && !(time[r] > time[r - 1])) {
+        throw CsvError(path, "data row " + std::to_string(r + 1) + ": t must increase");
+      }
+      for (int i = 0; i < 3; ++i) {
+        q[r][i] = row[q_cols[static_cast<std::size_t>(1 + i)]];
+        samples[r].q[i] = q[r][i];
+        if (rates) {
+          samples[r].qd[i] = row[d_cols[static_cast<std::size_t>(i)]];
+          samples[r].qdd[i] = row[dd_cols[static_cast<std::size_t>(i)]];
+        }
+      }
+    }
+    return rates ? control::TableTrajectory(std::move(time), std::move(samples))
+                 : control::TableTrajectory::from_positions(std::move(time), q);
+  } catch (const CsvError& e) {
+    rd.fail("trajectory.file", e.what(), t["file"]);
+  }
+}
+
+control::Trajectory read_trajectory(const Reader& rd, const YAML::Node& t, bool is_delta, std::string& type,
+                                    const std::string& base_dir) {
   const std::string p = "trajectory.";
   type = rd.text(t, "type", p, "");
   control::Trajectory out;
@@ -168,15 +228,17 @@ control::Trajectory read_trajectory(const Reader& rd, const YAML::Node& t, bool 
     k.t0_s = rd.number(t, "t0", p, 0);
     k.duration_s = rd.positive(t, "duration", p, 1);
     out.kind = k;
+  } else if (type == "csv") {
+    keys({"file"});
+    out.kind = read_csv_trajectory(rd, t, is_delta, base_dir);
   } else if (type.empty()) {
     rd.fail("trajectory.type", "missing", t);
   } else {
     rd.fail("trajectory.type", "unknown trajectory '" + type +
                                    "' (hold, huang2025_smc, huang2025_exp54, huang2025_exp55, chen2021_cone, "
-                                   "minh2020_circle, quintic)",
+                                   "minh2020_circle, quintic, csv)",
             t["type"]);
   }
-  (void)is_delta;
   out.offset = rd.vec3(t, "offset", p, Vec3<double>::Zero());
   return out;
 }
@@ -287,7 +349,7 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
     }
   }
   if (!root["trajectory"]) rd.fail("trajectory", "missing", root);
-  cfg.loop.trajectory = read_trajectory(rd, root["trajectory"], is_delta, cfg.trajectory_type);
+  cfg.loop.trajectory = read_trajectory(rd, root["trajectory"], is_delta, cfg.trajectory_type, base_dir);
   if (!root["controller"]) rd.fail("controller", "missing", root);
   read_controller(rd, root["controller"], cfg, is_delta);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "pkm/rt/delta_loop.hpp"
@@ -69,6 +70,46 @@ TEST(RunConfig, ErrorsNameFileLineAndKey) {
   expect_error(with_robot("trajectory: {type: spiral}\ncontroller: {type: decoupling}\n"), "trajectory.type", 2);
   expect_error(with_robot("trajectory: {type: hold}\ncontroller: {type: computed_torque, kp: [1, 2]}\n"),
                "controller.kp", 3);
+}
+
+// trajectory {type: csv}: the table's own rates when it has them (a `pkm
+// excite` output), central differences otherwise; a missing column is named.
+TEST(RunConfig, CsvTrajectoryReadsTheTable) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_run_config_csv";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream with_rates(dir / "rates.csv");
+    with_rates << "t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta,h1\n";
+    for (int k = 0; k <= 10; ++k) {
+      const double t = 0.1 * k;
+      // z = t², α = 0.1 t, β = 0: rates written exactly, then a junk column.
+      with_rates << t << "," << t * t << "," << 0.1 * t << ",0," << 2 * t << ",0.1,0,2,0,0,7\n";
+    }
+    std::ofstream positions(dir / "positions.csv");
+    positions << "t,z,alpha,beta\n";
+    for (int k = 0; k <= 10; ++k) positions << 0.1 * k << "," << 0.5 * 0.1 * k << ",0,0\n";
+    std::ofstream bad(dir / "bad.csv");
+    bad << "t,z,beta\n0,0,0\n1,0,0\n";
+  }
+  const std::string body = "controller: {type: decoupling}\ntrajectory: {type: csv, file: ";
+  const RunConfig a = load_run_config_from_string(with_robot(body + "rates.csv}\n"), "a.yaml", dir.string(), kRobots);
+  EXPECT_EQ(a.trajectory_type, "csv");
+  const control::TrajectorySample s = a.loop.trajectory.sample(0.55);
+  EXPECT_NEAR(s.q[0], 0.5 * (0.25 + 0.36), 1e-12);  // linear between rows
+  EXPECT_NEAR(s.qd[0], 1.1, 1e-12);
+  EXPECT_NEAR(s.qdd[0], 2.0, 1e-12);
+  EXPECT_NEAR(s.qd[1], 0.1, 1e-12);
+  const RunConfig b =
+      load_run_config_from_string(with_robot(body + "positions.csv}\n"), "b.yaml", dir.string(), kRobots);
+  EXPECT_NEAR(b.loop.trajectory.sample(0.5).qd[0], 0.5, 1e-12);  // differentiated
+  try {
+    load_run_config_from_string(with_robot(body + "bad.csv}\n"), "c.yaml", dir.string(), kRobots);
+    FAIL() << "expected RunConfigError";
+  } catch (const RunConfigError& e) {
+    EXPECT_EQ(e.key(), "trajectory.file");
+    EXPECT_NE(std::string(e.what()).find("alpha"), std::string::npos) << e.what();
+  }
+  expect_error(with_robot("controller: {type: decoupling}\ntrajectory: {type: csv}\n"), "trajectory.file", 3);
 }
 
 }  // namespace
