@@ -194,6 +194,9 @@ class ForceResidual final : public ceres::CostFunction {
       } else {
         F = compute_model_forces(g, pi, friction);
       }
+      // A trial step far outside the data's range (e.g. exp(η) overflowing):
+      // report the evaluation as failed, so LM shrinks its radius.
+      if (!F.allFinite() || (derivatives && !dF.allFinite())) return false;
       const Vec3<double>& m = (*p.measured)[static_cast<std::size_t>(samples_[n])];
       for (int i = 0; i < 3; ++i) {
         const std::size_t row = 3 * n + static_cast<std::size_t>(i);
@@ -712,7 +715,19 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     so.minimizer_progress_to_stdout = options.verbose;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, cp.get(), &summary);
+    // Each later solve starts from the previous one's trust radius: π has
+    // weakly seen, correlated directions whose small eigenvalues of JᵀJ the LM
+    // damping μ diag(JᵀJ) swamps at Ceres' initial radius (1e4), so LM would
+    // creep toward a nearby optimum, the radius growing ×3 per step. (The
+    // decimated problem has the full one's JᵀJ scale, so its radius carries
+    // over too.)
+    auto solve = [&]() {
+      if (!summary.iterations.empty()) {
+        so.initial_trust_region_radius = std::max(summary.iterations.back().trust_region_radius, 1e4);
+      }
+      ceres::Solve(so, cp.get(), &summary);
+    };
+    solve();
     result.ceres_iterations = static_cast<int>(summary.iterations.size());
     // Re-weight with σ_j of the full model (stage 1's constant-friction fit
     // overestimates them; Gautier & Poignet's σ_j² = ‖ρ_j‖²/(N − p/3)) and polish.
@@ -721,7 +736,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     for (int i = 0; i < 3; ++i) sigma2[i] = std::sqrt(ss[i] / (static_cast<double>(N) - n_free / 3.0));
     if (sigma2.minCoeff() > 1e-9 * std::max(1.0, sigma.maxCoeff())) {
       problem.inv_sigma = sigma2.cwiseInverse();
-      ceres::Solve(so, cp.get(), &summary);
+      solve();
       result.ceres_iterations += static_cast<int>(summary.iterations.size());
     }
     // Essential parameters: friction coefficients whose %σ exceeds 30 % (or
@@ -758,20 +773,14 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       }
       if (changed) {
         hold_friction(*cp);
-        ceres::Solve(so, cp.get(), &summary);
+        solve();
         result.ceres_iterations += static_cast<int>(summary.iterations.size());
       }
     }
     if (stride > 1) {
       // LM on the full log from the decimated optimum (typically 1–3 iterations).
       cp = build_problem(1).first;
-      // Warm start: π has weakly seen, correlated directions whose small
-      // eigenvalues of JᵀJ the LM damping μ diag(JᵀJ) swamps at Ceres' initial
-      // radius (1e4), so LM would creep toward the nearby optimum, the radius
-      // growing ×3 per step. The decimated problem has the same JᵀJ up to the
-      // factor N/n and diag scaling, so its final radius carries over.
-      if (!summary.iterations.empty()) so.initial_trust_region_radius = summary.iterations.back().trust_region_radius;
-      ceres::Solve(so, cp.get(), &summary);
+      solve();
       result.ceres_iterations += static_cast<int>(summary.iterations.size());
     }
     result.ceres_report = summary.BriefReport();
@@ -885,6 +894,18 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod, kExtra>(
                               fit, r + kStandardCount + 6),
                           nullptr, theta_P, theta_L, extra);
+      // No body may degenerate toward a plane or a line (d → −∞, J only
+      // semi-definite: a robot file load_robot rejects): each log-diagonal stays
+      // within ln 20 of the initial guess's, i.e. each Cholesky factor ≥ 1/20 of
+      // the guess's and the second moments Σ_kk ≥ 1/400 of them.
+      constexpr double kMaxShrink = 2.995732273553991;  // ln 20
+      for (int k = 0; k < 3; ++k) {
+        cq.SetParameterLowerBound(theta_P, 1 + k, fit->d0[k] - kMaxShrink);
+        cq.SetParameterLowerBound(theta_L, 1 + k, fit->d0[3 + k] - kMaxShrink);
+      }
+      // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
+      cq.SetParameterLowerBound(theta_L, 7, 0.0);
+      cq.SetParameterUpperBound(theta_L, 7, robot.rod_length_m);
       ceres::Solver::Options so;
       so.max_num_iterations = 500;
       so.function_tolerance = 1e-16;
