@@ -1,6 +1,10 @@
 # The `pkm` command-line tool: one binary, CLI11 subcommands (apps are thin).
 find_package(CLI11 REQUIRED)
 file(GLOB PKM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pkm/*.cpp)
+# `pkm excite` / `pkm identify` (ident.cpp) need pkm::ident (PKM_BUILD_IDENT).
+if(NOT TARGET pkm_ident)
+  list(FILTER PKM_APP_SOURCES EXCLUDE REGEX "/ident\\.cpp$")
+endif()
 add_executable(pkm ${PKM_APP_SOURCES})
 target_link_libraries(pkm PRIVATE pkm::core pkm_io CLI11::CLI11)
 pkm_set_warnings(pkm)
@@ -15,3 +19,7 @@ target_link_libraries(pkm PRIVATE pkm_sim)
 target_link_libraries(pkm PRIVATE pkm_can)
 # `pkm run` (run.cpp): the control loop and the simulated plant.
 target_link_libraries(pkm PRIVATE pkm_rt pkm_sim)
+if(TARGET pkm_ident)
+  target_link_libraries(pkm PRIVATE pkm_ident)
+  target_compile_definitions(pkm PRIVATE PKM_HAVE_IDENT=1)
+endif()

@@ -41,6 +41,10 @@ Command add_ici_command(CLI::App& pkm);
 Command add_sim_command(CLI::App& pkm);
 Command add_drive_sim_command(CLI::App& pkm);
 Command add_run_command(CLI::App& pkm);
+#ifdef PKM_HAVE_IDENT
+Command add_excite_command(CLI::App& pkm);    ///< ident.cpp
+Command add_identify_command(CLI::App& pkm);  ///< ident.cpp
+#endif
 
 /// Text for --robot's help.
 inline constexpr const char* kRobotHelp =

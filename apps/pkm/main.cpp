@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
       pkm::app::add_sim_command(pkm),
       pkm::app::add_drive_sim_command(pkm),
       pkm::app::add_run_command(pkm)};
+#ifdef PKM_HAVE_IDENT
+  commands.push_back(pkm::app::add_excite_command(pkm));
+  commands.push_back(pkm::app::add_identify_command(pkm));
+#endif
 
   try {
     pkm.parse(argc, argv);

@@ -59,3 +59,23 @@ foreach(sub id traj ici)
 endforeach()
 pkm_cli_test(pkm_cli.id_missing_column 2 "missing columns 'alpha, dz" id --robot ${PROJECT_SOURCE_DIR}/config/robots/chen2021.yaml
   --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused_id.csv)
+
+# `pkm excite` and `pkm identify` (pkm::ident): the round trip with known truth,
+# a `pkm run` log as input, and named input errors.
+if(TARGET pkm_ident)
+  pkm_add_test(pkm_ident_app_tests SOURCES ident_cli_test.cpp LIBS pkm_io pkm_ident)
+  add_dependencies(pkm_ident_app_tests pkm)
+  target_compile_definitions(pkm_ident_app_tests PRIVATE
+    PKM_BINARY="$<TARGET_FILE:pkm>"
+    PKM_APP_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+  foreach(sub excite identify)
+    add_test(NAME pkm_cli.${sub}_help COMMAND $<TARGET_FILE:pkm> ${sub} --help)
+    set_tests_properties(pkm_cli.${sub}_help PROPERTIES LABELS "unit;cli" PASS_REGULAR_EXPRESSION "--robot")
+  endforeach()
+  pkm_cli_test(pkm_cli.identify_missing_force_columns 2 "log_without_forces.csv.*F1,F2,F3" identify
+    --robot ${PKM_APP_TEST_ROBOT} --log ${CMAKE_CURRENT_SOURCE_DIR}/data/log_without_forces.csv
+    --out ${CMAKE_CURRENT_BINARY_DIR}/unused_identified.yaml)
+  pkm_cli_test(pkm_cli.identify_unknown_friction_model 2 "unknown friction model 'stribeck'" identify
+    --robot ${PKM_APP_TEST_ROBOT} --log ${CMAKE_CURRENT_SOURCE_DIR}/data/log_without_forces.csv
+    --out ${CMAKE_CURRENT_BINARY_DIR}/unused_identified.yaml --friction stribeck)
+endif()

@@ -1,0 +1,278 @@
+/// \file ident.cpp
+/// `pkm excite`: an optimised excitation trajectory to record for
+/// identification; `pkm identify`: inertial and friction parameters from a
+/// motion log, written as a robot file (docs/identification.md). Both are thin
+/// over pkm::ident (STYLE.md §15).
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "commands.hpp"
+#include "pkm/ident/excitation.hpp"
+#include "pkm/ident/identify.hpp"
+#include "pkm/ident/motion_data.hpp"
+#include "pkm/io/csv.hpp"
+#include "pkm/io/plot.hpp"
+#include "pkm/io/robot_writer.hpp"
+
+namespace pkm::app {
+
+namespace {
+
+struct ExciteOptions {
+  std::string robot;
+  double duration_s{0};
+  std::string out;
+  double rate_hz{1000};
+  double period_s{10};
+  int harmonics{5};
+  int iterations{400};
+  std::uint64_t seed{1};
+};
+
+struct IdentifyOptions {
+  std::string robot;
+  std::string log;
+  std::string out;
+  std::string friction{"load"};
+  std::string validate;
+  std::string plot;
+  bool huber{false};
+  double cutoff_hz{20};
+};
+
+const prs3::Parameters<double>& prs3_robot(const io::RobotDescription& robot, const std::string& command) {
+  if (robot.mechanism != io::Mechanism::kPrs3) {
+    throw UsageError(robot.source_path + " is a " + mechanism_name(robot.mechanism) + ": " + command +
+                     " supports prs3 robots only");
+  }
+  return robot.prs3;
+}
+
+/// A log read as identify reads it: forces (τ converted with the file's
+/// screw lead and efficiency when the log has torques only, Huang 2025 eq. (56)).
+struct LoadedLog {
+  ident::MotionLog log;
+  std::vector<ident::TaskSample> motion;
+  std::vector<Vec3<double>> force_N;
+};
+
+LoadedLog load_log(const std::string& path, const prs3::Parameters<double>& robot,
+                   const ident::FilterOptions& filter) {
+  LoadedLog out;
+  out.log = ident::read_motion_log(io::read_csv(path), robot, filter);
+  out.motion = ident::compute_task_motion(prs3::Model<double>(robot), out.log);
+  out.force_N = out.log.F;
+  if (out.force_N.empty()) {
+    const double gain = 2 * std::numbers::pi * robot.actuator.efficiency / robot.actuator.screw_lead_m;
+    for (const Vec3<double>& tau : out.log.tau) out.force_N.push_back(gain * tau);
+  }
+  return out;
+}
+
+std::string format(const char* fmt, double v) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, fmt, v);
+  return buffer;
+}
+
+void print_estimate(const ident::ParameterEstimate& e) {
+  const double rel = e.relative_sigma();
+  std::printf("  %-52s %13.6g %13.6g %11s %8s  %s\n", e.name.c_str(), e.initial, e.value,
+              std::isfinite(e.sigma) ? format("%.3g", e.sigma).c_str() : "-",
+              std::isfinite(rel) && std::isfinite(e.sigma) ? format("%.2f%%", 100 * rel).c_str() : "-",
+              e.identifiable ? "yes" : "no");
+}
+
+void draw_force_plot(const LoadedLog& data, const std::vector<Vec3<double>>& predicted, const std::string& what,
+                     const std::string& png) {
+  io::CsvTable t;
+  t.source = png;
+  t.columns = {"t", "F1", "F1_model", "F2", "F2_model", "F3", "F3_model"};
+  for (std::size_t r = 0; r < predicted.size(); ++r) {
+    t.rows.push_back({data.log.t[r], data.force_N[r][0], predicted[r][0], data.force_N[r][1], predicted[r][1],
+                      data.force_N[r][2], predicted[r][2]});
+  }
+  io::LinePlot p;
+  p.title = "drive forces on " + what + ": measured and predicted by the identified robot (N)";
+  p.x_column = "t";
+  p.x_label = "t [s]";
+  p.y_label = "F [N]";
+  p.y_columns = {"F1", "F1_model", "F2", "F2_model", "F3", "F3_model"};
+  const io::PlotResult r = io::plot_lines(t, p, png);
+  if (r.rendered) {
+    std::printf("plot: %s\n", png.c_str());
+  } else {
+    std::cerr << "pkm identify: warning: plot not drawn: " << r.message << "\n";
+  }
+}
+
+}  // namespace
+
+Command add_excite_command(CLI::App& pkm) {
+  auto options = std::make_shared<ExciteOptions>();
+  CLI::App* excite = pkm.add_subcommand(
+      "excite", "Optimised excitation trajectory for identification (Fourier series, prs3)");
+  excite->add_option("--robot", options->robot, kRobotHelp)->required();
+  excite->add_option("--duration", options->duration_s, "duration T in s (rows t = 0 .. T)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  excite->add_option("--out", options->out, "output trajectory CSV (stdout when -)")->required();
+  excite->add_option("--rate", options->rate_hz, "sample rate in Hz (default 1000)")->check(CLI::PositiveNumber);
+  excite->add_option("--period", options->period_s, "period of the Fourier series in s (default 10)")
+      ->check(CLI::PositiveNumber);
+  excite->add_option("--harmonics", options->harmonics, "harmonics per coordinate (default 5)")
+      ->check(CLI::Range(1, 20));
+  excite->add_option("--iterations", options->iterations, "optimiser steps, (1+1)-ES (default 400)")
+      ->check(CLI::Range(0, 100000));
+  excite->add_option("--seed", options->seed, "optimiser seed (default 1)");
+  excite->footer(
+      "q = (z, alpha, beta) = q0 + sum_k a_k/(k w) sin(k w t) - b_k/(k w) cos(k w t) around the\n"
+      "central pose (Swevers 1997), coefficients optimised for the condition number of the\n"
+      "column-scaled base regressor plus slider Coulomb and viscous columns, inside the workspace\n"
+      "(check_pose) and |F| <= force_max (docs/identification.md §5).\n"
+      "Columns t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta,h1..h3,dh1..dh3,ddh1..ddh3:\n"
+      "input for `pkm id --in` and a `pkm run` trajectory {type: csv, file: TRAJ.csv}.\n"
+      "Exit 0 in the workspace, 1 the force or workspace check failed, 2 bad input.");
+  return {excite, [options]() {
+            const io::RobotDescription robot = load_robot_argument(options->robot);
+            const prs3::Model<double> model(prs3_robot(robot, "pkm excite"));
+            ident::ExcitationOptions o;
+            o.period_s = options->period_s;
+            o.harmonics = options->harmonics;
+            o.iterations = options->iterations;
+            o.seed = options->seed;
+            const ident::BaseParameters base = ident::compute_base_parameters(model);
+            const ident::ExcitationResult r = ident::optimise_excitation(model, base, o);
+            const io::CsvTable table =
+                ident::sample_trajectory(model, r.trajectory, options->duration_s, options->rate_hz);
+            write_table(table, options->out);
+            std::FILE* info = options->out == "-" ? stderr : stdout;
+            std::fprintf(info, "excitation for %s: %d harmonics, period %.4g s, %zu rows at %.6g Hz\n",
+                         robot.name.c_str(), o.harmonics, o.period_s, table.row_count(), options->rate_hz);
+            std::fprintf(info, "condition number (column-scaled base regressor + Coulomb + viscous): %.4g\n",
+                         r.condition_number);
+            std::fprintf(info, "workspace check (%d samples of one period, check_pose and |F| <= %.6g N): %s\n",
+                         4 * o.evaluation_samples, model.parameters().limits.force_max_N,
+                         r.in_workspace ? "inside" : "FAILED");
+            const std::vector<double>& row0 = table.rows.front();
+            std::fprintf(info, "start pose for a run file: initial_pose: {z: %.9g, alpha: %.9g, beta: %.9g}\n",
+                         row0[1], row0[2], row0[3]);
+            if (!r.in_workspace) {
+              std::cerr << "pkm excite: the trajectory leaves the workspace or exceeds force_max over one period\n";
+              return kExitRowsFailed;
+            }
+            return kExitOk;
+          }};
+}
+
+Command add_identify_command(CLI::App& pkm) {
+  auto options = std::make_shared<IdentifyOptions>();
+  CLI::App* identify = pkm.add_subcommand(
+      "identify", "Identify inertial and friction parameters from a motion log; writes a robot file (prs3)");
+  identify->add_option("--robot", options->robot, std::string(kRobotHelp) + "; geometry and initial guess")
+      ->required();
+  identify->add_option("--log", options->log, "motion log CSV (columns below; a pkm run log as-is)")->required();
+  identify->add_option("--out", options->out, "identified robot file (YAML)")->required();
+  identify->add_option("--friction", options->friction,
+                       "friction model: none | viscous (slider Coulomb + viscous) | load (+ mu |reaction| at "
+                       "P, R, S; default) | static (+ slider static level, Stribeck)");
+  identify->add_option("--validate", options->validate, "held-out log: force RMS against the noise floor");
+  identify->add_option("--plot", options->plot,
+                       "measured vs predicted forces (.png/.svg; on the --validate log when given)");
+  identify->add_flag("--huber", options->huber, "Huber loss on the normalised residuals (outliers in real logs)");
+  identify->add_option("--cutoff", options->cutoff_hz,
+                       "low-pass -3 dB frequency in Hz for derivatives the log lacks (default 20)")
+      ->check(CLI::PositiveNumber);
+  identify->footer(
+      "Log columns: t, h1,h2,h3 (m) or enc1,enc2,enc3 (counts), F1,F2,F3 (N) or tau1,tau2,tau3\n"
+      "(N.m), optional dh1..dh3, ddh1..ddh3; other columns are ignored. Missing derivatives:\n"
+      "zero-phase 4th-order Butterworth and central differences (docs/identification.md §4).\n"
+      "Stage 1 linear WLS on the base parameters, stage 2 Ceres on the full model; sigma from\n"
+      "the covariance; 'identifiable' = sigma/|value| <= 30 %. The output keeps the robot's\n"
+      "geometry and payload; use it as --robot anywhere (pkm id --friction on).\n"
+      "Exit 0 identified, 1 Ceres did not converge, 2 bad input.");
+  return {identify, [options]() {
+            const auto t0 = std::chrono::steady_clock::now();
+            const io::RobotDescription robot = load_robot_argument(options->robot);
+            const prs3::Parameters<double>& guess = prs3_robot(robot, "pkm identify");
+            ident::IdentificationOptions o;
+            try {
+              o.friction = ident::parse_friction_model(options->friction);
+            } catch (const std::invalid_argument& e) {
+              throw UsageError(std::string("--friction: ") + e.what());
+            }
+            o.huber = options->huber;
+            ident::FilterOptions filter;
+            filter.cutoff_hz = options->cutoff_hz;
+            const LoadedLog data = load_log(options->log, guess, filter);
+            std::optional<LoadedLog> held_out;
+            if (!options->validate.empty()) held_out = load_log(options->validate, guess, filter);
+            const ident::IdentificationResult r =
+                ident::identify(guess, data.motion, data.log.F, data.log.tau, o);
+
+            std::printf("identification of %s from %s: %d samples, friction model %s%s\n", robot.name.c_str(),
+                        options->log.c_str(), r.samples, ident::to_string(o.friction),
+                        data.log.derivatives_filtered
+                            ? format(", derivatives filtered (Butterworth 4, %.3g Hz, zero phase)",
+                                     filter.cutoff_hz).c_str()
+                            : "");
+            std::printf("condition number (column-scaled stage-1 regressor): %.4g\n", r.condition_number);
+            std::printf("  %-52s %13s %13s %11s %8s  %s\n", "base parameter", "initial", "identified", "sigma",
+                        "sigma/|v|", "identifiable");
+            for (const ident::ParameterEstimate& e : r.base_estimates) print_estimate(e);
+            if (!r.friction_estimates.empty()) {
+              std::printf("  %-52s %13s %13s %11s %8s  %s\n", "friction", "initial", "identified", "sigma",
+                          "sigma/|v|", "identifiable");
+              for (const ident::ParameterEstimate& e : r.friction_estimates) print_estimate(e);
+            }
+            if (!r.not_identifiable.empty()) {
+              std::printf("not identifiable:\n");
+              for (const std::string& s : r.not_identifiable) std::printf("  %s\n", s.c_str());
+            }
+            std::printf("noise sigma per axis (N): %.4g %.4g %.4g; residual RMS (N): %.4g %.4g %.4g\n",
+                        r.noise_sigma_N[0], r.noise_sigma_N[1], r.noise_sigma_N[2], r.rms_residual_N[0],
+                        r.rms_residual_N[1], r.rms_residual_N[2]);
+            std::printf("Ceres: %d iterations, %s (%s)\n", r.ceres_iterations, r.converged ? "converged" : "NOT converged",
+                        r.ceres_report.c_str());
+            std::printf("physically consistent bodies: %s (miss %.3g sigma)\n", r.physically_consistent ? "yes" : "no",
+                        r.consistency_miss_sigma);
+
+            std::ostringstream comment;
+            comment << "identified by pkm identify from " << options->log << " (" << r.samples
+                    << " samples, friction model " << ident::to_string(o.friction) << ")\n"
+                    << "initial guess and geometry: " << robot.source_path;
+            io::save_robot(r.parameters, options->out, comment.str());
+            std::printf("robot file: %s\n", options->out.c_str());
+
+            std::vector<Vec3<double>> predicted;
+            const LoadedLog& shown = held_out ? *held_out : data;
+            const Vec3<double> rms = ident::prediction_rms(r.parameters, shown.motion, shown.force_N, &predicted);
+            if (held_out) {
+              std::printf("held-out %s: force RMS (N) %.4g %.4g %.4g = %.3f %.3f %.3f x the noise floor\n",
+                          options->validate.c_str(), rms[0], rms[1], rms[2], rms[0] / r.noise_sigma_N[0],
+                          rms[1] / r.noise_sigma_N[1], rms[2] / r.noise_sigma_N[2]);
+            }
+            if (!options->plot.empty()) {
+              draw_force_plot(shown, predicted, held_out ? options->validate : options->log, options->plot);
+            }
+            const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::printf("runtime: stage 1 %.2f s, stage 2 %.2f s, covariance %.2f s, identify %.2f s, command %.2f s\n",
+                        r.stage1_seconds, r.stage2_seconds, r.covariance_seconds, r.total_seconds, total);
+            if (!r.converged) {
+              std::cerr << "pkm identify: Ceres did not converge: " << r.ceres_report << "\n";
+              return kExitRowsFailed;
+            }
+            return kExitOk;
+          }};
+}
+
+}  // namespace pkm::app
