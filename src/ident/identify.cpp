@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -884,7 +885,9 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       fit->beta = sb.cwiseInverse().cwiseProduct(beta_hat);
       fit->P = Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks;
       fit->P = 1e-3 * fit->P * S.cwiseInverse().asDiagonal();
-      fit->pi0 = pi_init;
+      // The directions K does not see are pulled to stage 2's π, which load-
+      // dependent friction does see (weakly), not to the initial guess.
+      fit->pi0 = Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(pi_hat);
       fit->rank = r;
       for (int k = 0; k < 3; ++k) {
         fit->d0[k] = theta_P[1 + k];
@@ -894,16 +897,19 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod, kExtra>(
                               fit, r + kStandardCount + 6),
                           nullptr, theta_P, theta_L, extra);
-      // No body may degenerate toward a plane or a line (d → −∞, J only
-      // semi-definite: a robot file load_robot rejects): each log-diagonal stays
-      // within ln 20 of the initial guess's, i.e. each Cholesky factor ≥ 1/20 of
-      // the guess's and the second moments Σ_kk ≥ 1/400 of them.
-      constexpr double kMaxShrink = 2.995732273553991;  // ln 20
+      // No body may degenerate into a plane or a line (d → −∞, J only
+      // semi-definite: a robot file load_robot rejects, parameter_check.hpp):
+      // each log-diagonal stays within ln 1000 of the initial guess's, i.e. each
+      // Cholesky factor ≥ 1e-3 of the guess's and Σ_kk ≥ 1e-6 of it. (A tighter
+      // floor, 1/400, biased the huang2025 30 s fit: held-out RMS 1.55× noise.)
+      constexpr double kMaxShrink = 6.907755278982137;  // ln 1000
       for (int k = 0; k < 3; ++k) {
         cq.SetParameterLowerBound(theta_P, 1 + k, fit->d0[k] - kMaxShrink);
         cq.SetParameterLowerBound(theta_L, 1 + k, fit->d0[3 + k] - kMaxShrink);
       }
-      // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
+      // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L);
+      // Ceres refuses an infeasible start, so the start is moved inside.
+      theta_L[7] = std::clamp(theta_L[7], 0.0, robot.rod_length_m);
       cq.SetParameterLowerBound(theta_L, 7, 0.0);
       cq.SetParameterUpperBound(theta_L, 7, robot.rod_length_m);
       ceres::Solver::Options so;
@@ -913,6 +919,9 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       so.parameter_tolerance = 1e-16;
       ceres::Solver::Summary summary;
       ceres::Solve(so, &cq, &summary);
+      if (summary.termination_type == ceres::FAILURE) {
+        throw std::runtime_error("identify: the physically consistent fit failed: " + summary.message);
+      }
       double pi_c[kStandardCount];
       inertial_from_blocks(theta_P, theta_L, extra, pi_c);
       // Accept when it reproduces β̂ to a tenth of its σ; else keep π(β̂) and say so.
