@@ -16,7 +16,7 @@ option(PKM_BUILD_BENCHMARKS "Build pkm_benchmarks (Google Benchmark)" ON)
 option(PKM_BUILD_APPS "Build the pkm command-line tool" ON)
 option(PKM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
 option(PKM_CORE_ONLY "Build only the Eigen-only core (firmware check)" OFF)
-option(PKM_BUILD_IDENT "Build pkm::ident, parameter identification (work in progress, docs/identification.md)" OFF)
+option(PKM_BUILD_IDENT "Build pkm::ident, parameter identification (docs/identification.md; needs Ceres)" ON)
 option(PKM_FIRMWARE_CHECK "Build pkm_core_firmware_check (all core headers, -fno-exceptions -fno-rtti)" OFF)
 
 include(GNUInstallDirs)

@@ -90,7 +90,7 @@ list(APPEND PKM_EXPORT_TARGETS pkm_can)
 
 # pkm::ident — identification of inertial, friction and drive-gain parameters
 # from logged motion (Ceres: autodiff, Levenberg–Marquardt, covariance).
-# Work in progress (docs/identification.md): off by default, -DPKM_BUILD_IDENT=ON.
+# docs/identification.md; on by default, -DPKM_BUILD_IDENT=OFF drops it (and pkm excite/identify).
 if(PKM_BUILD_IDENT)
 add_library(pkm_ident
   io/robot_writer.cpp
