@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "pkm/core/friction.hpp"
+#include "pkm/core/scalar.hpp"
 #include "pkm/ident/regressor.hpp"
 #include "pkm/prs3/joint_reactions.hpp"
 
@@ -38,6 +39,30 @@ RegressorRows<Scalar> compute_frictionless_rows(const SampleRegressor& s, const 
   return y;
 }
 
+/// friction_force(f, v, f_n) (core/friction.hpp) at a velocity known from the
+/// data: σ(v) and the Stribeck factor are evaluated in double (v, the
+/// smoothing and the Stribeck velocities are data or chosen constants, never
+/// identified, docs/identification.md §3); the coefficients and f_n stay
+/// Scalar, so a Jet carries only their derivatives. Same value as friction_force.
+template <class Scalar>
+Scalar friction_force_at_velocity(const JointFriction<Scalar>& f, double v, const Scalar& f_n) {
+  if (f.law == FrictionLaw::kNone) return Scalar(0);
+  const double sigma = f.smooth ? std::tanh(v / value_of(f.smoothing_velocity_m_s))
+                                : (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+  const Scalar f_c = f.coulomb_N + f.mu * f_n;
+  Scalar level = f_c;
+  if (f.law == FrictionLaw::kCoulombViscousStatic) {
+    const Scalar f_s = f.coulomb_N + f.mu_static * f_n;
+    const double x = v / value_of(f.stribeck_velocity_m_s);
+    level = f_c + (f_s - f_c) * std::exp(-(x * x));
+  }
+  Scalar out = level * sigma;
+  if (f.law == FrictionLaw::kCoulombViscous || f.law == FrictionLaw::kCoulombViscousStatic) {
+    out += f.viscous_Ns_per_m * v;
+  }
+  return out;
+}
+
 /// True when the R or S joint has friction (the fixed point is needed).
 template <class Scalar>
 bool has_passive_friction(const prs3::FrictionParameters<Scalar>& friction) {
@@ -57,18 +82,22 @@ CoupleChange<Scalar> compute_friction_couple_step(const SampleRegressor& s, cons
   for (int i = 0; i < 3; ++i) {
     const Vec3<Scalar> f_S = y.template segment<3>(kRowS + 3 * i) + df.template segment<3>(3 * i);
     const Vec3<Scalar> f_R = y.template segment<3>(kRowR + 3 * i) + df.template segment<3>(3 * i);
-    // R joint (Chen 2021 eq. (52)): τ_R = −r f(r ω_t, |f_R|) about tᵢ.
+    // R joint (Chen 2021 eq. (52)): τ_R = −r f(r ω_t, |f_R|) about tᵢ. The
+    // rates and the radii (chosen, not identified) are double.
     Scalar tau_R(0);
     if (fr.law != FrictionLaw::kNone) {
-      tau_R = -fr.radius_m * friction_force(fr, fr.radius_m * Scalar(s.hinge_rate[i]), prs3::detail::safe_norm(f_R));
+      const double r_R = value_of(fr.radius_m);
+      tau_R = -r_R * friction_force_at_velocity(fr, r_R * s.hinge_rate[i], prs3::detail::safe_norm(f_R));
     }
     // S joint (eq. (51)): couple −r f(r|ω_rel|, |f_S|) ω_rel/|ω_rel| on the platform.
     Vec3<Scalar> m_S = Vec3<Scalar>::Zero();
     if (fs.law != FrictionLaw::kNone) {
-      const Vec3<Scalar> w_rel = s.w_rel_W[i].template cast<Scalar>();
-      const Scalar w_norm = prs3::detail::safe_norm(w_rel);
-      const Scalar torque = fs.radius_m * friction_force(fs, fs.radius_m * w_norm, prs3::detail::safe_norm(f_S));
-      m_S = -(torque / w_norm) * w_rel;
+      const Vec3<double>& w_rel = s.w_rel_W[i];
+      const double w_norm = prs3::detail::safe_norm(w_rel);
+      const double r_S = value_of(fs.radius_m);
+      const Scalar torque = r_S * friction_force_at_velocity(fs, r_S * w_norm, prs3::detail::safe_norm(f_S));
+      const Scalar scale = -torque / w_norm;
+      for (int k = 0; k < 3; ++k) m_S[k] = scale * w_rel[k];
     }
     // Right-hand side of the reaction system (joint_reactions.hpp): the
     // platform moment row gets −m_S, the hinge row tᵢ·m_S − τ_R.
@@ -91,7 +120,7 @@ Vec3<Scalar> compute_forces_from_reactions(const SampleRegressor& s, const Regre
     for (int i = 0; i < 3; ++i) {
       const Vec3<Scalar> f_P(y[kRowP + 2 * i] + df[3 * i], y[kRowP + 2 * i + 1] + df[3 * i + 1], Scalar(0));
       // Chen 2021 eq. (40): the drive also overcomes the guide friction.
-      F[i] += friction_force(fp, Scalar(s.hd[i]), prs3::detail::safe_norm(f_P));
+      F[i] += friction_force_at_velocity(fp, s.hd[i], prs3::detail::safe_norm(f_P));
     }
   }
   return F;
