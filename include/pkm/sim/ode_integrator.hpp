@@ -7,7 +7,8 @@
 /// closures hold by construction (inverse kinematics in the right-hand side).
 /// M, C q̇, G, J_h depend on the state only, so the terms evaluated at the end
 /// of a step serve the state output and the next step's first stage (with the
-/// loads of that time): three new evaluations per step, not four plus one.
+/// loads of that time): four evaluations per step (stages 2–4 and the end
+/// point), where the output used to add its own kinematics.
 /// Allocation-free after construction; never throws in advance().
 
 #include "pkm/core/types.hpp"
