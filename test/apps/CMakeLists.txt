@@ -81,6 +81,7 @@ pkm_cli_test(pkm_cli.run_bad_plant 2 "--plant must be ida, ode or can" run --con
 # a `pkm run` log as input, and named input errors.
 if(TARGET pkm_ident)
   pkm_add_test(pkm_ident_app_tests SOURCES ident_cli_test.cpp LIBS pkm_io pkm_ident)
+  target_include_directories(pkm_ident_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../ident)
   add_dependencies(pkm_ident_app_tests pkm)
   target_compile_definitions(pkm_ident_app_tests PRIVATE
     PKM_BINARY="$<TARGET_FILE:pkm>"

@@ -55,6 +55,7 @@
 #include "pkm/rt/prs3_loop.hpp"
 #include "pkm/rt/session.hpp"
 #include "pkm/sim/plant.hpp"
+#include "run_pkm.hpp"
 #include "test_data.hpp"
 
 extern char** environ;
@@ -74,39 +75,13 @@ fs::path work_dir(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct RunResult {
-  int exit_code{-1};
-  std::string out, err;
-  double seconds{0};
-};
+using test::RunResult;
+using test::shell_quote;
+using test::slurp;
 
 /// Runs `pkm args...` to completion (killed after 60 s), stdout/stderr to files in `dir`.
 RunResult pkm(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = "timeout 60 " + shell_quote(PKM_BINARY);
-  for (const std::string& a : args) {
-    command += ' ';
-    command += shell_quote(a);
-  }
-  command += " >" + shell_quote((dir / "stdout.txt").string()) + " 2>" + shell_quote((dir / "stderr.txt").string());
-  const auto t0 = Clock::now();
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "stdout.txt");
-  r.err = slurp(dir / "stderr.txt");
-  return r;
+  return test::run_binary(PKM_BINARY, args, dir, "timeout 60 ");
 }
 
 /// `pkm drive-sim` in the background on 127.0.0.1, port 0 (any free one): the

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pkm/io/csv.hpp"
+#include "run_pkm.hpp"
 #include "test_data.hpp"
 
 namespace pkm::io {
@@ -24,21 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code{-1};
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test::RunResult;
+using test::shell_quote;
+using test::slurp;
 
 class Cli : public ::testing::Test {
  protected:
@@ -52,18 +41,7 @@ class Cli : public ::testing::Test {
 
   /// Runs `prefix pkm args...` (prefix: e.g. an environment change).
   RunResult pkm(const std::vector<std::string>& args, const std::string& prefix = "") const {
-    std::string command = prefix + shell_quote(PKM_BINARY);
-    for (const std::string& a : args) {
-      command += ' ';  // (not " " + ...: a GCC 12 -Wrestrict false positive)
-      command += shell_quote(a);
-    }
-    command += " >" + shell_quote(path("stdout.txt")) + " 2>" + shell_quote(path("stderr.txt"));
-    const int status = std::system(command.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = slurp(path("stdout.txt"));
-    run.err = slurp(path("stderr.txt"));
-    return run;
+    return test::run_binary(PKM_BINARY, args, dir_, prefix);
   }
 
   /// A poses file with columns id,z,alpha,beta.

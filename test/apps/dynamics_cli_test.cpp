@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pkm/io/csv.hpp"
+#include "run_pkm.hpp"
 #include "test_data.hpp"
 
 namespace pkm::io {
@@ -23,21 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code{-1};
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test::RunResult;
+using test::shell_quote;
+using test::slurp;
 
 class DynamicsCli : public ::testing::Test {
  protected:
@@ -50,18 +39,7 @@ class DynamicsCli : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   RunResult pkm(const std::vector<std::string>& args) const {
-    std::string command = shell_quote(PKM_BINARY);
-    for (const std::string& a : args) {
-      command += ' ';
-      command += shell_quote(a);
-    }
-    command += " >" + shell_quote(path("stdout.txt")) + " 2>" + shell_quote(path("stderr.txt"));
-    const int status = std::system(command.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = slurp(path("stdout.txt"));
-    run.err = slurp(path("stderr.txt"));
-    return run;
+    return test::run_binary(PKM_BINARY, args, dir_);
   }
 
   /// `pkm traj --kind KIND --duration T --rate HZ --out NAME`, checked.

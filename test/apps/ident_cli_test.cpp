@@ -21,6 +21,8 @@
 #include "pkm/io/plot.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/io/robot_writer.hpp"
+#include "ident_fixtures.hpp"
+#include "run_pkm.hpp"
 #include "test_data.hpp"
 
 namespace pkm::io {
@@ -28,47 +30,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code{-1};
-  std::string out, err;
-};
+using test::RunResult;
+using test::shell_quote;
+using test::slurp;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// huang2025 with every identified quantity non-trivial (COM offset, products
-/// of inertia, rotor inertia, load-dependent friction at P, R, S); the same
-/// truth as test/ident/ident_fixtures.hpp.
-prs3::Parameters<double> truth_robot() {
-  prs3::Parameters<double> p = load_robot(test::source_path("config/robots/huang2025.yaml")).prs3;
-  p.platform.com_B_m = Vec3<double>(0.004, -0.003, 0.012);
-  p.platform.inertia_com_B(0, 1) = p.platform.inertia_com_B(1, 0) = 0.0012;
-  p.platform.inertia_com_B(0, 2) = p.platform.inertia_com_B(2, 0) = -0.0008;
-  p.actuator.rotor_inertia_kgm2 = 2e-6;
-  prs3::FrictionParameters<double>& f = p.friction;
-  f.prismatic = {};
-  f.prismatic.law = FrictionLaw::kCoulombViscous;
-  f.prismatic.coulomb_N = 4.0;
-  f.prismatic.viscous_Ns_per_m = 25.0;
-  f.prismatic.mu = 0.05;
-  f.prismatic.smoothing_velocity_m_s = 1e-3;
-  f.revolute = {};
-  f.revolute.law = FrictionLaw::kCoulomb;
-  f.revolute.mu = 0.05;
-  f.revolute.radius_m = 0.010;
-  f.revolute.smoothing_velocity_m_s = 1e-3;
-  f.spherical = f.revolute;
-  f.spherical.radius_m = 0.0125;
-  return p;
-}
+/// huang2025 with every identified quantity non-trivial: the truth of the
+/// library's identification tests (test/ident/ident_fixtures.hpp).
+prs3::Parameters<double> truth_robot() { return ident::test::truth_robot("huang2025"); }
 
 /// The truth with each identified value off by a fixed factor in [0.85, 1.15]
 /// (what a CAD model and a data sheet would give).
@@ -106,15 +74,7 @@ class IdentCli : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   RunResult pkm(const std::vector<std::string>& args) const {
-    std::string command = shell_quote(PKM_BINARY);
-    for (const std::string& a : args) command += ' ' + shell_quote(a);
-    command += " >" + shell_quote(path("stdout.txt")) + " 2>" + shell_quote(path("stderr.txt"));
-    const int status = std::system(command.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = slurp(path("stdout.txt"));
-    run.err = slurp(path("stderr.txt"));
-    return run;
+    return test::run_binary(PKM_BINARY, args, dir_);
   }
 
   /// `pkm excite` then `pkm id` with the truth: the trajectory with true forces.
