@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "allocation_counter.hpp"
@@ -29,8 +30,10 @@ TEST(SpscRing, ConcurrentProducerConsumerLosesNothingButDrops) {
   constexpr std::uint64_t kN = 200000;
   std::uint64_t received = 0, expected_next = 0;
   bool ordered = true;
+  std::atomic<bool> consumer_running{false};
   std::thread consumer([&] {
     CycleRecord r;
+    consumer_running.store(true, std::memory_order_release);
     while (received + ring.drops() < kN || ring.size() > 0) {
       if (ring.pop(r)) {
         ordered = ordered && r.cycle >= expected_next;
@@ -39,6 +42,9 @@ TEST(SpscRing, ConcurrentProducerConsumerLosesNothingButDrops) {
       }
     }
   });
+  // The counter is process-wide: start it once the consumer runs, so the
+  // thread's own start-up (glibc, sanitizer bookkeeping) is not in the window.
+  while (!consumer_running.load(std::memory_order_acquire)) std::this_thread::yield();
   test::AllocationCounter counter;
   CycleRecord r;
   for (std::uint64_t k = 0; k < kN; ++k) {
