@@ -31,7 +31,12 @@ void OdeIntegrator::acceleration_from_terms(double t, const prs3::DynamicsData<d
   // Huang 2025 eq. (28)–(29), as prs3::compute_forward_dynamics.
   const Vec3<double> rhs =
       terms.vel.J_h_q.transpose() * F + prs3::generalized_wrench(terms, loads.wrench) - terms.C_qd - terms.G;
-  qdd = terms.M.llt().solve(rhs);
+  // M is 3×3 symmetric positive definite (a sum of Gram matrices with the
+  // platform's inertia ≻ 0): Eigen's closed-form 3×3 inverse (cofactors / det)
+  // is cheaper than a Cholesky factor-and-solve here (≈25 ns per evaluation,
+  // BM_Prs3PlantStepOde1ms). A singular M gives a non-finite q̈, which advance()
+  // reports as kNonFinite.
+  qdd.noalias() = terms.M.inverse() * rhs;
 }
 
 KinematicsStatus OdeIntegrator::acceleration(double t, const Vec3<double>& q, const Vec3<double>& qd,

@@ -79,10 +79,12 @@ void compute_motion_rates(const Model<Scalar>& model, const Configuration<Scalar
   for (int i = 0; i < 3; ++i) {
     const Vec3<Scalar>& r = config.r_PB_W[i];
     const Vec3<Scalar>& d = config.d_AB_W[i];
+    const Vec3<Scalar>& t = model.hinge_axis(i);
     const Vec3<Scalar> B_d = vel.J_B_q[i] * qd;
     Vec3<Scalar> d_d = B_d;
     d_d[2] -= rates.hd[i];
-    rates.w_rod[i] = vel.J_wrod_q[i] * qd;
+    const Scalar theta_d = vel.J_theta_q.row(i).dot(qd);
+    rates.w_rod[i] = (s * theta_d) * t;  // ω_L ∥ t (velocity_kinematics.hpp)
     rates.v_rod[i] = vel.J_vrod_q[i] * qd;
     // B̈ = a_P + ω̇ × r + ω × (ω × r)
     rates.Bdd_bias[i] = a_P_bias + wd_bias.cross(r) + w_x_w_x_r[i];
@@ -90,11 +92,12 @@ void compute_motion_rates(const Model<Scalar>& model, const Configuration<Scalar
     rates.hdd_bias[i] = (d.dot(rates.Bdd_bias[i]) + d_d.squaredNorm()) / d[2];
     Vec3<Scalar> d_dd_bias = rates.Bdd_bias[i];
     d_dd_bias[2] -= rates.hdd_bias[i];
-    // ω̇_L = d × d̈ / l²  (ω_L keeps the fixed direction tᵢ; Wang 2016 eq. (14))
-    rates.wd_rod_bias[i] = inv_l2 * d.cross(d_dd_bias);
+    // ω̇_L = d × d̈ / l²  (ω_L keeps the fixed direction tᵢ; Wang 2016 eq. (14)):
+    // θ̈ = s t·(d × d̈)/l² = s (t × d)·d̈ / l², ω̇_L = s θ̈ t.
+    rates.theta_dd_bias[i] = (s * inv_l2) * t.cross(d).dot(d_dd_bias);
+    rates.wd_rod_bias[i] = (s * rates.theta_dd_bias[i]) * t;
     rates.vd_rod_bias[i] = k_com * rates.Bdd_bias[i];
     rates.vd_rod_bias[i][2] += (Scalar(1) - k_com) * rates.hdd_bias[i];
-    rates.theta_dd_bias[i] = s * model.hinge_axis(i).dot(rates.wd_rod_bias[i]);
   }
 }
 

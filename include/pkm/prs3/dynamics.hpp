@@ -47,8 +47,6 @@ struct DynamicsData {
   Mat3<Scalar> M{Mat3<Scalar>::Zero()};   ///< task-space inertia, kg / kg·m / kg·m²
   Vec3<Scalar> C_qd{Vec3<Scalar>::Zero()};  ///< Coriolis/centrifugal generalised force C(q, q̇) q̇
   Vec3<Scalar> G{Vec3<Scalar>::Zero()};   ///< gravity generalised force
-  /// World-frame rotational inertia of the platform body (about its COM).
-  Mat3<Scalar> I_platform_W{Mat3<Scalar>::Zero()};
   Vec3<Scalar> r_PC_W{Vec3<Scalar>::Zero()};  ///< platform COM − P, world
 };
 
@@ -86,7 +84,6 @@ KinematicsStatus compute_dynamics_terms(const Model<Scalar>& model, const Vec3<S
   // Platform (+ payload): v_C = v_P + ω × r_PC.
   const RigidBodyInertia<Scalar>& body = model.platform_body();
   data.r_PC_W = c.R_WP * body.com_B_m;
-  data.I_platform_W = c.R_WP * body.inertia_com_B * c.R_WP.transpose();
   const Vec3<Scalar> w = r.V.template tail<3>();
   const Vec3<Scalar> wd_bias = r.Vd_bias.template tail<3>();
   Mat3<Scalar> J_vC;
@@ -95,12 +92,16 @@ KinematicsStatus compute_dynamics_terms(const Model<Scalar>& model, const Vec3<S
   }
   const Vec3<Scalar> aC_bias =
       r.Vd_bias.template head<3>() + wd_bias.cross(data.r_PC_W) + w.cross(w.cross(data.r_PC_W));
-  const auto J_w = v.J_V_q.template bottomRows<3>();
-  const Vec3<Scalar> Iw = data.I_platform_W * w;
+  // Rotational terms in platform axes (I_B constant there): with ω_B = R_WPᵀ ω,
+  // J_ωᵀ(I_W ω̇ + ω × I_W ω) = J_ωBᵀ(I_B ω̇_B + ω_B × I_B ω_B), J_ωB = R_WPᵀ J_ω.
+  const Mat3<Scalar> J_wB = c.R_WP.transpose() * v.J_V_q.template bottomRows<3>();
+  const Vec3<Scalar> w_B = c.R_WP.transpose() * w;
+  const Vec3<Scalar> wd_bias_B = c.R_WP.transpose() * wd_bias;
+  const Mat3<Scalar>& I_B = body.inertia_com_B;
   M.noalias() = body.mass_kg * (J_vC.transpose() * J_vC);
-  M.noalias() += J_w.transpose() * (data.I_platform_W * J_w);
+  M.noalias() += J_wB.transpose() * (I_B * J_wB);
   Cqd.noalias() = body.mass_kg * (J_vC.transpose() * aC_bias);
-  Cqd.noalias() += J_w.transpose() * (data.I_platform_W * wd_bias + w.cross(Iw));
+  Cqd.noalias() += J_wB.transpose() * (I_B * wd_bias_B + w_B.cross(I_B * w_B));
   G.noalias() = -body.mass_kg * (J_vC.transpose() * g);
 
   // Rods: rotation about their hinges, COM anywhere along the rod.

@@ -80,7 +80,8 @@ KinematicsStatus compute_joint_reactions(const Model<Scalar>& model, const Vec3<
   // Platform, Chen 2021 eq. (36)–(37): Σ f_S = m (a_C − g) − f_ext;
   // Σ (B − C) × f_S + Σ m_S = I ω̇ + ω × I ω − n_ext − (P − C) × f_ext.
   const Vec3<Scalar> platform_force = body.mass_kg * (a_C - g) - wrench.force_W_N;
-  const Vec3<Scalar> platform_moment = data.I_platform_W * wd + w.cross(data.I_platform_W * w) -
+  const Mat3<Scalar> I_platform_W = c.R_WP * body.inertia_com_B * c.R_WP.transpose();
+  const Vec3<Scalar> platform_moment = I_platform_W * wd + w.cross(I_platform_W * w) -
                                        wrench.couple_W_Nm + data.r_PC_W.cross(wrench.force_W_N);
   Mat9 A = Mat9::Zero();
   // Per rod: H_L − (A − C_L) × m_L (a_L − g), the part of the rod's moment

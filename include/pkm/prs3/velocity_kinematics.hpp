@@ -118,19 +118,20 @@ KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
   for (int i = 0; i < 3; ++i) {
     const Vec3<Scalar>& r = config.r_PB_W[i];
     const Vec3<Scalar>& d = config.d_AB_W[i];
-    Mat3<Scalar> J_d_q;
+    const Vec3<Scalar>& t = model.hinge_axis(i);
+    // ω_L = d × ḋ / l² (ω_L ⊥ d, Wang 2016 eq. (11)); d and ḋ lie in the plane
+    // ⊥ t, so ω_L = (t·ω_L) t with t·(d × ḋ) = (t × d)·ḋ, and θ̇ = s t·ω_L.
+    const Vec3<Scalar> theta_gradient = (s * inv_l2) * t.cross(d);  // ∂θ̇/∂ḋ
     for (int k = 0; k < 3; ++k) {
       // Ḃ = v_P + ω × r
       vel.J_B_q[i].col(k) = J_v.col(k) + J_w.col(k).cross(r);
-      // ḋ = Ḃ − ḣ e_z; ω_L = d × ḋ / l² (ω_L ⊥ d, Wang 2016 eq. (11))
-      J_d_q.col(k) = vel.J_B_q[i].col(k);
-      J_d_q(2, k) -= vel.J_h_q(i, k);
-      vel.J_wrod_q[i].col(k) = inv_l2 * d.cross(J_d_q.col(k));
     }
+    // ḋ = Ḃ − ḣ e_z
+    vel.J_theta_q.row(i) = theta_gradient.transpose() * vel.J_B_q[i] - theta_gradient[2] * vel.J_h_q.row(i);
+    vel.J_wrod_q[i] = s * (t * vel.J_theta_q.row(i));
     // COM at A + k d: v_L = (1 − k) ḣ e_z + k Ḃ (Wang 2016 eq. (12) with k = ½)
     vel.J_vrod_q[i] = k_com * vel.J_B_q[i];
     vel.J_vrod_q[i].row(2) += (Scalar(1) - k_com) * vel.J_h_q.row(i);
-    vel.J_theta_q.row(i) = s * (model.hinge_axis(i).transpose() * vel.J_wrod_q[i]);
   }
   return KinematicsStatus::kOk;
 }
