@@ -96,6 +96,14 @@ void lockstep_cycle(benchmark::State& state, sim::Method method) {
   }
   // A failed plant step returns at once: a benchmark that counted those would lie.
   state.counters["plant_failures"] = static_cast<double>(failures);
+  if (method == sim::Method::kIda) {  // IDA's work per cycle (counters since construction, warm-up included)
+    const sim::IdaStats st = plant.ida_stats();
+    const double n = static_cast<double>(state.iterations());
+    state.counters["steps_per_cycle"] = static_cast<double>(st.steps) / n;
+    state.counters["residuals_per_cycle"] = static_cast<double>(st.residual_evaluations) / n;
+    state.counters["jacobians_per_cycle"] = static_cast<double>(st.jacobian_evaluations) / n;
+    state.counters["error_test_failures_per_cycle"] = static_cast<double>(st.error_test_failures) / n;
+  }
   if (failures > 0) state.SkipWithError("the plant failed during the benchmark");
 }
 void BM_LockstepCycleIda(benchmark::State& state) { lockstep_cycle(state, sim::Method::kIda); }
