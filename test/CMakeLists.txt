@@ -28,8 +28,9 @@ endfunction()
 
 # PKM_TEST_AREAS: which areas to build (all by default). The sanitizer stage
 # of scripts/test.sh builds the ones that handle raw memory, threads, sockets
-# and C libraries (README.md, scripts/test.sh).
-set(PKM_ALL_TEST_AREAS prs3 control delta io apps sim can rt timing ident)
+# and C libraries (README.md, scripts/test.sh). `sim_math` has no directory of
+# its own: the header-only DAE math tests in test/sim.
+set(PKM_ALL_TEST_AREAS prs3 control delta io apps sim sim_math can rt timing ident)
 set(PKM_TEST_AREAS "${PKM_ALL_TEST_AREAS}" CACHE STRING "Test areas to build (subset of: ${PKM_ALL_TEST_AREAS})")
 foreach(area IN LISTS PKM_TEST_AREAS)
   if(NOT area IN_LIST PKM_ALL_TEST_AREAS)
