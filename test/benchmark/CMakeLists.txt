@@ -16,3 +16,12 @@ endif()
 if(TARGET pkm_rt)
   target_link_libraries(pkm_benchmarks PRIVATE pkm_rt)
 endif()
+# `ctest -L timing`: every target in targets.csv, median of 3 repetitions,
+# within 1.5× of the target (scripts/check-benchmark-targets.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME benchmark_targets
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-benchmark-targets.py
+                   $<TARGET_FILE:pkm_benchmarks> ${CMAKE_CURRENT_SOURCE_DIR}/targets.csv --margin 1.5)
+  set_tests_properties(benchmark_targets PROPERTIES LABELS timing TIMEOUT 300)
+endif()
