@@ -533,27 +533,8 @@ bool reinit_from(IdaIntegrator::Impl& m, double t, const ConsistentState& cs, bo
 /// E the rows e_{3+i}ᵀ of the stuck sliders (identity rows f_i = 0 otherwise).
 KinematicsStatus consistent_state_with_modes(IdaIntegrator::Impl& m, double t, const Vec3<double>& q,
                                              const Vec3<double>& qd_in, ConsistentState& out, Vec3<double>& f_stuck) {
-  prs3::Configuration<double> config;
-  KinematicsStatus st = prs3::compute_inverse_kinematics(m.model, q, config);
-  if (st != KinematicsStatus::kOk) return st;
-  Mat3<double> J_h_q;
-  st = prs3::compute_slider_jacobian(m.model, config, J_h_q);
-  if (st != KinematicsStatus::kOk) return st;
-  Vec3<double> hd = J_h_q * qd_in;
-  Vec3<double> qd = qd_in;
-  bool any_stuck = false;
-  for (int i = 0; i < 3; ++i) {
-    if (m.modes.sign[i] == 0) {
-      hd[i] = 0.0;
-      any_stuck = true;
-    }
-  }
-  if (any_stuck) qd = J_h_q.partialPivLu().solve(hd);
-  out.s << q, config.h_m;
-  out.v << qd, hd;
-  st = compute_redundant_configuration(m.model, out.s, m.data);
-  if (st != KinematicsStatus::kOk) return st;
-  st = compute_redundant_velocity(m.model, out.v, m.data);
+  const std::array<bool, 3> stuck{m.modes.sign[0] == 0, m.modes.sign[1] == 0, m.modes.sign[2] == 0};
+  const KinematicsStatus st = compute_redundant_start(m.model, q, qd_in, stuck, m.data, out);
   if (st != KinematicsStatus::kOk) return st;
   Vec6<double> r0;
   const Mat6<double> M = redundant_mass_matrix(m.model, out.v, m.loads_at(t), FrictionSwitch{}, m.data, r0);

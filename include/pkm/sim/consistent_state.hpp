@@ -6,6 +6,8 @@
 ///   [M Φ_sᵀ; Φ_s 0] [v̇₀; λ₀] = [Q − c; −Φ̇_s v₀],  μ₀ = 0, ṡ₀ = v₀.
 /// Allocation-free (fixed-size 9×9 LU).
 
+#include <array>
+
 #include <Eigen/LU>
 
 #include "pkm/core/status.hpp"
@@ -55,6 +57,34 @@ struct ConsistentState {
   Vec3<double> lambda{Vec3<double>::Zero()};
 };
 
+/// The redundant coordinates of the pose q with task rates q̇: s = (q, h(q)),
+/// v = (q̇, J_h q̇), and `data` at (s, v). A slider marked in `at_rest` gets
+/// ḣᵢ = 0 instead, q̇ re-solved from the slider rates (q̇ = J_h⁻¹ ḣ, the other
+/// sliders' rates kept). Returns the IK / velocity-kinematics status on failure.
+inline KinematicsStatus compute_redundant_start(const prs3::Model<double>& model, const Vec3<double>& q,
+                                                const Vec3<double>& qd, const std::array<bool, 3>& at_rest,
+                                                RedundantData<double>& data, ConsistentState& out) {
+  prs3::Configuration<double> config;
+  KinematicsStatus st = prs3::compute_inverse_kinematics(model, q, config);
+  if (st != KinematicsStatus::kOk) return st;
+  Mat3<double> J_h_q;
+  st = prs3::compute_slider_jacobian(model, config, J_h_q);
+  if (st != KinematicsStatus::kOk) return st;
+  Vec3<double> hd = J_h_q * qd;
+  Vec3<double> qd_out = qd;
+  if (at_rest[0] || at_rest[1] || at_rest[2]) {
+    for (int i = 0; i < 3; ++i) {
+      if (at_rest[i]) hd[i] = 0.0;
+    }
+    qd_out = J_h_q.partialPivLu().solve(hd);
+  }
+  out.s << q, config.h_m;
+  out.v << qd_out, hd;
+  st = compute_redundant_configuration(model, out.s, data);
+  if (st != KinematicsStatus::kOk) return st;
+  return compute_redundant_velocity(model, out.v, data);
+}
+
 /// Consistent (s, v, v̇, λ) for the start pose q₀ and rates q̇₀ (any admissible
 /// start). Returns the IK / velocity-kinematics status on failure, and
 /// kConstraintSingular when the KKT matrix is singular.
@@ -62,17 +92,7 @@ inline KinematicsStatus compute_consistent_state(const prs3::Model<double>& mode
                                                  const Vec3<double>& qd0, const AppliedLoads<double>& loads,
                                                  FrictionSwitch friction, RedundantData<double>& data,
                                                  ConsistentState& out) {
-  prs3::Configuration<double> config;
-  KinematicsStatus st = prs3::compute_inverse_kinematics(model, q0, config);
-  if (st != KinematicsStatus::kOk) return st;
-  Mat3<double> J_h_q;
-  st = prs3::compute_slider_jacobian(model, config, J_h_q);
-  if (st != KinematicsStatus::kOk) return st;
-  out.s << q0, config.h_m;
-  out.v << qd0, J_h_q * qd0;
-  st = compute_redundant_configuration(model, out.s, data);
-  if (st != KinematicsStatus::kOk) return st;
-  st = compute_redundant_velocity(model, out.v, data);
+  const KinematicsStatus st = compute_redundant_start(model, q0, qd0, {false, false, false}, data, out);
   if (st != KinematicsStatus::kOk) return st;
   Vec6<double> r0;
   const Mat6<double> M = redundant_mass_matrix(model, out.v, loads, friction, data, r0);
