@@ -180,7 +180,9 @@ class ForceResidual final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const Problem& p = *problem_;
-    const double* pi = parameters[0];
+    const double* block = parameters[0];
+    double pi[kStandardCount];
+    p.inertial(block, pi);
     double values[kFrictionCount];
     friction_coefficients(p, parameters[1], values);
     const prs3::FrictionParameters<double> friction = friction_from_values(p.structure, values);
@@ -206,7 +208,8 @@ class ForceResidual final : public ceres::CostFunction {
         residuals[row] = (meas - F[i]) * w;
         if (!derivatives) continue;
         if (jacobians[0]) {
-          for (int k = 0; k < kStandardCount; ++k) jacobians[0][row * kStandardCount + static_cast<std::size_t>(k)] = -w * dF(i, k);
+          double* jrow = jacobians[0] + row * kStandardCount;
+          for (int k = 0; k < kStandardCount; ++k) jrow[k] = -w * dF(i, k);
         }
         if (jacobians[1]) {
           for (int k = 0; k < kFrictionCount; ++k) {
@@ -227,12 +230,54 @@ class ForceResidual final : public ceres::CostFunction {
   double weight_;
 };
 
+/// The plane h_x = c_b m of the rod's (m, h_x) in π (the rod COM held at c_b):
+/// π ⊕ δ = π + B δ with B the identity but for the tangent m-direction,
+/// which moves (m, h_x) by (1, c_b). Exact (the plane is linear).
+class RodComOnBound final : public ceres::Manifold {
+ public:
+  explicit RodComOnBound(double c_b) : c_b_(c_b) {}
+  int AmbientSize() const override { return kStandardCount; }
+  int TangentSize() const override { return kStandardCount - 1; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    for (int k = 0; k < kStandardCount; ++k) x_plus_delta[k] = x[k] + (k < kRodOffset + 1 ? delta[k] : 0.0);
+    x_plus_delta[kRodOffset + 1] += c_b_ * delta[kRodOffset];
+    for (int k = kRodOffset + 2; k < kStandardCount; ++k) x_plus_delta[k] += delta[k - 1];
+    return true;
+  }
+  bool PlusJacobian(const double* /*x*/, double* jacobian) const override {
+    Eigen::Map<Eigen::Matrix<double, kStandardCount, kStandardCount - 1, Eigen::RowMajor>> B(jacobian);
+    B.setZero();
+    for (int k = 0; k <= kRodOffset; ++k) B(k, k) = 1.0;
+    B(kRodOffset + 1, kRodOffset) = c_b_;
+    for (int k = kRodOffset + 2; k < kStandardCount; ++k) B(k, k - 1) = 1.0;
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    for (int k = 0; k <= kRodOffset; ++k) y_minus_x[k] = y[k] - x[k];
+    for (int k = kRodOffset + 2; k < kStandardCount; ++k) y_minus_x[k - 1] = y[k] - x[k];
+    return true;
+  }
+  bool MinusJacobian(const double* /*x*/, double* jacobian) const override {
+    Eigen::Map<Eigen::Matrix<double, kStandardCount - 1, kStandardCount, Eigen::RowMajor>> D(jacobian);
+    D.setZero();
+    for (int k = 0; k <= kRodOffset; ++k) D(k, k) = 1.0;
+    for (int k = kRodOffset + 2; k < kStandardCount; ++k) D(k - 1, k) = 1.0;
+    return true;
+  }
+
+ private:
+  double c_b_;
+};
+
 /// w P_N S⁻¹ (π − π₀): the unseen directions stay near the initial guess.
 struct NullSpacePrior {
   Eigen::MatrixXd P;
   Eigen::Matrix<double, kStandardCount, 1> pi0;
+  const Problem* problem{nullptr};
   template <class T>
-  bool operator()(const T* pi, T* r) const {
+  bool operator()(const T* block, T* r) const {
+    T pi[kStandardCount];
+    problem->inertial(block, pi);
     for (int i = 0; i < kStandardCount; ++i) {
       T acc(0);
       for (int k = 0; k < kStandardCount; ++k) {
@@ -288,6 +333,34 @@ void make_consistent(Mat3<double>& I_c) {
   const Eigen::SelfAdjointEigenSolver<Mat3<double>> eig(sigma);
   const double margin = 1e-3 * std::max(I_c.trace(), 1e-12);
   if (eig.eigenvalues()[0] < margin) I_c += 2.0 * (margin - eig.eigenvalues()[0]) * Mat3<double>::Identity();
+}
+
+/// A body π (m, h, I_O; 10 values) moved onto the consistent set with the
+/// least change of its second moments: the COM second-moment matrix
+/// Σ_C = ½ tr(I_C) 1 − I_C (Wensing et al. 2018 eq. (6): J ≻ 0 ⇔ m > 0,
+/// Σ_C ≻ 0) has its eigenvalues raised to ≥ `floor` (m², per kg), m and h kept.
+/// The start of the consistent fit from stage 2's π (so LM starts next to it,
+/// not from the guess, where it found a far local minimum).
+void clip_to_consistent(const double* pi, double floor, double* out) {
+  for (int k = 0; k < 10; ++k) out[k] = pi[k];
+  const double m = pi[0];
+  if (!(m > 0)) return;
+  const Vec3<double> h(pi[1], pi[2], pi[3]);
+  Mat3<double> I_O;
+  I_O << pi[4], pi[7], pi[8], pi[7], pi[5], pi[9], pi[8], pi[9], pi[6];
+  // Σ_O = ½ tr(I_O) 1 − I_O = ∫ r rᵀ dm;  Σ_C = Σ_O − h hᵀ / m (parallel axes).
+  const Mat3<double> sigma_C = 0.5 * I_O.trace() * Mat3<double>::Identity() - I_O - h * h.transpose() / m;
+  const Eigen::SelfAdjointEigenSolver<Mat3<double>> eig(sigma_C);
+  const Mat3<double> clipped = eig.eigenvectors() * (eig.eigenvalues().cwiseMax(floor * m)).asDiagonal() *
+                               eig.eigenvectors().transpose();
+  const Mat3<double> sigma_O = clipped + h * h.transpose() / m;
+  const Mat3<double> I_new = sigma_O.trace() * Mat3<double>::Identity() - sigma_O;  // I = tr(Σ) 1 − Σ
+  out[4] = I_new(0, 0);
+  out[5] = I_new(1, 1);
+  out[6] = I_new(2, 2);
+  out[7] = I_new(0, 1);
+  out[8] = I_new(0, 2);
+  out[9] = I_new(1, 2);
 }
 
 std::vector<SampleRegressor> compute_regressors(const prs3::Model<double>& model,
@@ -641,6 +714,18 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant));
     }
   };
+  // The rod-COM bound 0 ≤ c_x = h_x/m ≤ l (the robot file's requirement,
+  // parameter_check.hpp; every valid file, the truth too, satisfies it) by an
+  // active set: the fit runs free; if it ends outside, π is put on the violated
+  // side, h_x = c_b m (c_b = l or 0), and the fit re-run on that plane
+  // (RodComOnBound) — the optimum on the feasible set when the cost is near-
+  // quadratic there (KKT: the bound stays active iff the free optimum lies
+  // beyond it). (Ceres' own box bounds do not apply: the bound is on a ratio,
+  // and with (u = l m − h_x, h_x) as box-bounded unknowns LM wandered far off.)
+  std::optional<double> rod_com_bound;
+  auto hold_rod_com = [&](ceres::Problem& cp) {
+    if (rod_com_bound) cp.SetManifold(beta_block, new RodComOnBound(*rod_com_bound));
+  };
   // The least-squares problem on every `stride`-th sample (residual blocks of
   // samples_per_block samples).
   auto build_problem = [&](std::size_t stride) {
@@ -659,9 +744,11 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     auto* prior = new NullSpacePrior;
     prior->P = prior_P;
     prior->pi0 = pi_init;
+    prior->problem = &problem;
     cp->AddResidualBlock(new ceres::AutoDiffCostFunction<NullSpacePrior, kStandardCount, kStandardCount>(prior),
                          nullptr, beta_block);
     hold_friction(*cp);
+    hold_rod_com(*cp);
     if (!gain_identifiable) cp->SetParameterBlockConstant(eta_g);
     return std::make_pair(std::move(cp), samples.size());
   };
@@ -784,6 +871,26 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       solve();
       result.ceres_iterations += static_cast<int>(summary.iterations.size());
     }
+    // The rod-COM bound (hold_rod_com), checked on the full-log optimum (the
+    // decimated one does not pin the rod/slider split: −2.65 m on huang2025's
+    // 30 s log, 0.36 m on the full log): a violated side is held at the bound
+    // and the full log re-fitted on it.
+    {
+      const double c_x = beta_block[kRodOffset + 1] / beta_block[kRodOffset];
+      if (c_x > robot.rod_length_m || c_x < 0) {
+        rod_com_bound = c_x > robot.rod_length_m ? robot.rod_length_m : 0.0;
+        beta_block[kRodOffset + 1] = *rod_com_bound * beta_block[kRodOffset];
+        std::ostringstream why;
+        why.precision(3);
+        why << "rod.com: the free fit put the rod COM at " << c_x << " m, off the rod [0, " << robot.rod_length_m
+            << "] (the rod/slider mass split is seen only through friction); fitted on the bound c_x = "
+            << *rod_com_bound << " m";
+        result.not_identifiable.push_back(why.str());
+        hold_rod_com(*cp);
+        solve();
+        result.ceres_iterations += static_cast<int>(summary.iterations.size());
+      }
+    }
     result.ceres_report = summary.BriefReport();
     result.converged = summary.termination_type == ceres::CONVERGENCE;
     result.noise_sigma_N = problem.inv_sigma.cwiseInverse();
@@ -795,7 +902,9 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   double f_hat[kFrictionCount];
   friction_coefficients(problem, eta_f, f_hat);
   const double eff_hat = std::exp(eta_g[0]);
-  const Eigen::VectorXd beta_hat = base.K * Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(beta_block);
+  double pi_stage2[kStandardCount];
+  problem.inertial(beta_block, pi_stage2);
+  const Eigen::VectorXd beta_hat = base.K * Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(pi_stage2);
   Eigen::MatrixXd cov_beta = result.base_covariance;
   if (options.nonlinear) {
     const Clock::time_point t3 = Clock::now();
@@ -875,52 +984,125 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     extra[0] = std::log(pi_init[kSliderIndex]);
     extra[1] = pi_init[kRotorIndex];
     if (ok_P && ok_L) {
-      auto* fit = new ConsistentFit;
+      // Log-diagonal floors and pulls from the initial guess (below), the start
+      // from stage 2's π clipped onto the consistent set (clip_to_consistent)
+      // when that is consistent (and the guess). Floor: 1e-6 of the guess's
+      // smallest COM second moment per kg.
+      double d_guess[6];
+      bool have_stage2_start = false;
+      double theta_P2[kThetaPlatform], theta_L2[kThetaRod], extra2[kExtra];
+      for (int k = 0; k < 3; ++k) {
+        d_guess[k] = theta_P[1 + k];
+        d_guess[3 + k] = theta_L[1 + k];
+      }
+      {
+        double P_start[10], L_start[10], thP[10], thL[10];
+        const double rod_hat[10] = {pi_hat[10], pi_hat[11], 0, 0, pi_hat[12], pi_hat[13],
+                                    pi_hat[14], pi_hat[15], pi_hat[16], pi_hat[17]};
+        auto smallest_moment = [](const double* body) {
+          const Vec3<double> h(body[1], body[2], body[3]);
+          Mat3<double> I_O;
+          I_O << body[4], body[7], body[8], body[7], body[5], body[9], body[8], body[9], body[6];
+          const Mat3<double> sc = 0.5 * I_O.trace() * Mat3<double>::Identity() - I_O - h * h.transpose() / body[0];
+          return Eigen::SelfAdjointEigenSolver<Mat3<double>>(sc).eigenvalues()[0] / body[0];
+        };
+        // Masses the free fit left ≤ 0 (the split is weakly seen) start at a
+        // tenth of the guess's; the fit moves them.
+        double P_hat[10], L_hat[10];
+        std::copy(pi_hat, pi_hat + 10, P_hat);
+        std::copy(rod_hat, rod_hat + 10, L_hat);
+        P_hat[0] = std::max(P_hat[0], 0.1 * pi_init[kPlatformOffset]);
+        L_hat[0] = std::max(L_hat[0], 0.1 * pi_init[kRodOffset]);
+        clip_to_consistent(P_hat, 1e-6 * smallest_moment(pi_init.data()), P_start);
+        clip_to_consistent(L_hat, 1e-6 * smallest_moment(rod10), L_start);
+        L_start[1] = std::clamp(L_start[1], 0.0, robot.rod_length_m * L_start[0]);
+        if (log_cholesky_from_standard(P_start, thP) &&
+            log_cholesky_from_standard(L_start, thL)) {
+          have_stage2_start = true;
+          for (int k = 0; k < kThetaPlatform; ++k) theta_P2[k] = thP[k];
+          for (int k = 0; k < kThetaRod; ++k) theta_L2[k] = thL[k];
+          extra2[0] = std::log(std::max(pi_hat[kSliderIndex], 0.1 * pi_init[kSliderIndex]));
+          extra2[1] = pi_hat[kRotorIndex];
+        }
+      }
+      auto fit = std::make_unique<ConsistentFit>();
       Eigen::VectorXd sb(r);
       for (int b = 0; b < r; ++b) {
         const double sd = cov_beta.rows() == r ? std::sqrt(std::max(cov_beta(b, b), 0.0)) : 0.0;
         sb[b] = std::max(sd, 1e-9 * std::max(std::abs(beta_hat[b]), 1e-12));
       }
-      fit->A = sb.cwiseInverse().asDiagonal() * base.K;
-      fit->beta = sb.cwiseInverse().cwiseProduct(beta_hat);
+      // Misfit in the data's metric: A = C_β^{-1/2} K, b = C_β^{-1/2} β̂, so
+      // ‖A π − b‖² = (Kπ − β̂)ᵀ C_β⁻¹ (Kπ − β̂) ≈ the rise of the force χ² the
+      // consistent point costs (Gauss–Newton: C_β = (JᵀJ)⁻¹ in β; Wensing et
+      // al. 2018 §III, the likelihood view of consistent identification).
+      // Per-β σ alone (a diagonal metric) ignores the strong correlations of
+      // the weakly seen β and let the fit miss them by ~18 σ along directions
+      // the forces see (huang2025 30 s: held-out 1.55× noise).
+      // Computed on the correlation matrix (diag 1) with an eigenvalue floor
+      // 1e-6 (so the metric stretches no direction by more than 10³ over the
+      // per-β σ: at 1e-12, chen2021's near-collinear β drove LM to NaN).
+      Eigen::MatrixXd whiten = sb.cwiseInverse().asDiagonal();
+      if (cov_beta.rows() == r) {
+        const Eigen::MatrixXd corr = sb.cwiseInverse().asDiagonal() * cov_beta * sb.cwiseInverse().asDiagonal();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(corr);
+        const double floor = 1e-6 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+        const Eigen::VectorXd inv_sqrt = eig.eigenvalues().cwiseMax(floor).cwiseSqrt().cwiseInverse();
+        whiten = inv_sqrt.asDiagonal() * eig.eigenvectors().transpose() * sb.cwiseInverse().asDiagonal();
+      }
+      fit->A = whiten * base.K;
+      fit->beta = whiten * beta_hat;
       fit->P = Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks;
       fit->P = 1e-3 * fit->P * S.cwiseInverse().asDiagonal();
       // The directions K does not see are pulled to stage 2's π, which load-
       // dependent friction does see (weakly), not to the initial guess.
       fit->pi0 = Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(pi_hat);
       fit->rank = r;
-      for (int k = 0; k < 3; ++k) {
-        fit->d0[k] = theta_P[1 + k];
-        fit->d0[3 + k] = theta_L[1 + k];
-      }
-      ceres::Problem cq;
-      cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod, kExtra>(
-                              fit, r + kStandardCount + 6),
-                          nullptr, theta_P, theta_L, extra);
-      // No body may degenerate into a plane or a line (d → −∞, J only
-      // semi-definite: a robot file load_robot rejects, parameter_check.hpp):
-      // each log-diagonal stays within ln 1000 of the initial guess's, i.e. each
-      // Cholesky factor ≥ 1e-3 of the guess's and Σ_kk ≥ 1e-6 of it. (A tighter
-      // floor, 1/400, biased the huang2025 30 s fit: held-out RMS 1.55× noise.)
-      constexpr double kMaxShrink = 6.907755278982137;  // ln 1000
-      for (int k = 0; k < 3; ++k) {
-        cq.SetParameterLowerBound(theta_P, 1 + k, fit->d0[k] - kMaxShrink);
-        cq.SetParameterLowerBound(theta_L, 1 + k, fit->d0[3 + k] - kMaxShrink);
-      }
-      // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L);
-      // Ceres refuses an infeasible start, so the start is moved inside.
-      theta_L[7] = std::clamp(theta_L[7], 0.0, robot.rod_length_m);
-      cq.SetParameterLowerBound(theta_L, 7, 0.0);
-      cq.SetParameterUpperBound(theta_L, 7, robot.rod_length_m);
-      ceres::Solver::Options so;
-      so.max_num_iterations = 500;
-      so.function_tolerance = 1e-16;
-      so.gradient_tolerance = 1e-20;
-      so.parameter_tolerance = 1e-16;
-      ceres::Solver::Summary summary;
-      ceres::Solve(so, &cq, &summary);
-      if (summary.termination_type == ceres::FAILURE) {
-        throw std::runtime_error("identify: the physically consistent fit failed: " + summary.message);
+      for (int k = 0; k < 6; ++k) fit->d0[k] = d_guess[k];
+      // The fit from one start (θ moved inside the floors and the COM bound:
+      // Ceres refuses an infeasible start); returns the final cost.
+      auto fit_from = [&](double* thP, double* thL, double* ex) {
+        constexpr double kStartShrink = 6.9;  // just inside ln 1000, below
+        for (int k = 0; k < 3; ++k) {
+          thP[1 + k] = std::max(thP[1 + k], d_guess[k] - kStartShrink);
+          thL[1 + k] = std::max(thL[1 + k], d_guess[3 + k] - kStartShrink);
+        }
+        thL[7] = std::clamp(thL[7], 0.0, robot.rod_length_m);
+        ceres::Problem cq;
+        cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod,
+                                                            kExtra>(new ConsistentFit(*fit), r + kStandardCount + 6),
+                            nullptr, thP, thL, ex);
+        // No body may degenerate into a plane or a line (d → −∞, J only
+        // semi-definite: a robot file load_robot rejects, parameter_check.hpp):
+        // each log-diagonal stays within ln 1000 of the initial guess's, i.e. each
+        // Cholesky factor ≥ 1e-3 of the guess's and Σ_kk ≥ 1e-6 of it.
+        constexpr double kMaxShrink = 6.907755278982137;  // ln 1000
+        for (int k = 0; k < 3; ++k) {
+          cq.SetParameterLowerBound(thP, 1 + k, d_guess[k] - kMaxShrink);
+          cq.SetParameterLowerBound(thL, 1 + k, d_guess[3 + k] - kMaxShrink);
+        }
+        // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
+        cq.SetParameterLowerBound(thL, 7, 0.0);
+        cq.SetParameterUpperBound(thL, 7, robot.rod_length_m);
+        ceres::Solver::Options so;
+        so.max_num_iterations = 500;
+        so.function_tolerance = 1e-16;
+        so.gradient_tolerance = 1e-20;
+        so.parameter_tolerance = 1e-16;
+        ceres::Solver::Summary summary;
+        ceres::Solve(so, &cq, &summary);
+        if (summary.termination_type == ceres::FAILURE) {
+          throw std::runtime_error("identify: the physically consistent fit failed: " + summary.message);
+        }
+        return std::isfinite(summary.final_cost) ? summary.final_cost : std::numeric_limits<double>::infinity();
+      };
+      // The problem is not convex in θ: fit from the guess and from stage 2's
+      // clipped π, keep the lower cost.
+      const double cost_guess = fit_from(theta_P, theta_L, extra);
+      const double cost_stage2 = have_stage2_start ? fit_from(theta_P2, theta_L2, extra2) : INFINITY;
+      if (have_stage2_start && cost_stage2 < cost_guess) {
+        std::copy(theta_P2, theta_P2 + kThetaPlatform, theta_P);
+        std::copy(theta_L2, theta_L2 + kThetaRod, theta_L);
+        std::copy(extra2, extra2 + kExtra, extra);
       }
       double pi_c[kStandardCount];
       inertial_from_blocks(theta_P, theta_L, extra, pi_c);

@@ -10,6 +10,7 @@ namespace {
 TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
   for (const char* name : {"huang2025", "chen2021"}) {
     SCOPED_TRACE(name);
+    if (std::getenv("PKM_DEBUG_ROBOT") && std::string(std::getenv("PKM_DEBUG_ROBOT")) != name) continue;
     const prs3::Parameters<double> truth = test::truth_robot(name);
     std::mt19937_64 rng(1);
     const prs3::Parameters<double> guess = test::perturbed(truth, rng);
@@ -19,6 +20,8 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
                 "%d LM iterations\n",
                 name, r.samples, r.condition_number, r.stage1_seconds, r.stage2_seconds, r.covariance_seconds,
                 r.total_seconds, r.ceres_iterations);
+    std::printf("  %s\n  consistency miss %.3g sigma\n", r.ceres_report.c_str(), r.consistency_miss_sigma);
+    for (const std::string& why : r.not_identifiable) std::printf("  not identifiable: %s\n", why.c_str());
     EXPECT_LE(r.total_seconds, 5.0);
     EXPECT_TRUE(r.converged);
     const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
