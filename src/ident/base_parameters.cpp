@@ -70,7 +70,15 @@ BaseParameters compute_base_parameters(const prs3::Model<double>& model, const B
     if (n <= 1e-9 * largest) Y.col(k).setZero();
     scale[k] = n > 1e-9 * largest ? n : 1.0;
   }
-  const Eigen::MatrixXd Ys = Y * scale.cwiseInverse().asDiagonal();
+  // Entries rounded to 1e-11 of the largest: columns that tie in exact
+  // arithmetic (e.g. a mass and a first moment a constant length apart) then
+  // tie exactly, so the pivoting picks by column order, not by the round-off
+  // of how the regressor was evaluated.
+  Eigen::MatrixXd Ys = Y * scale.cwiseInverse().asDiagonal();
+  {
+    const double quantum = 1e-11 * std::max(Ys.cwiseAbs().maxCoeff(), 1e-300);
+    Ys = (Ys / quantum).array().round().matrix() * quantum;
+  }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ys);
   const Eigen::MatrixXd R = qr.matrixR().topRows(kStandardCount).triangularView<Eigen::Upper>();
   const double r00 = std::abs(R(0, 0));
