@@ -116,26 +116,38 @@ void friction_coefficients(const Problem& p, const T* eta, T* values) {
 /// Derivatives carried by the Jacobian pass: π (kStandardCount), then the
 /// friction coefficient values (kFrictionNames order).
 constexpr int kJetSize = kStandardCount + kFrictionCount;
-using ForceJet = ceres::Jet<double, kJetSize>;
-/// Fixed-point steps that carry derivatives, started from the converged double
-/// iterate (piggyback differentiation of a contraction, Griewank & Walther 2008
-/// §15.3): the derivative error falls like κᵏ with κ ≈ μ r / l ≈ 10⁻³
-/// (friction_model.hpp), so 2 steps leave ~10⁻⁶ of the R/S friction part.
-constexpr int kPiggybackSteps = 2;
+
+/// Value and derivatives (coulomb, viscous, μ, μ_s, f_n) of
+/// friction_force_at_velocity for one joint: a 5-slot Jet through the same
+/// law (core/friction.hpp), so every law of the robot file is covered.
+using LawJet = ceres::Jet<double, 5>;
+LawJet friction_law_derivatives(const JointFriction<double>& f, double v, double f_n) {
+  JointFriction<LawJet> fj = f.cast<LawJet>();
+  fj.coulomb_N = LawJet(f.coulomb_N, 0);
+  fj.viscous_Ns_per_m = LawJet(f.viscous_Ns_per_m, 1);
+  fj.mu = LawJet(f.mu, 2);
+  fj.mu_static = LawJet(f.mu_static, 3);
+  return friction_force_at_velocity(fj, v, LawJet(f_n, 4));
+}
 
 /// F at π and the coefficient `values`, and dF = ∂F/∂(π, values) (3 × kJetSize).
-/// F and the reactions are affine in π (regressor.hpp), so the frictionless rows
-/// enter as Jets seeded with the regressor rows themselves (no arithmetic on
-/// derivatives); only the friction terms are evaluated on Jets.
+/// F and the reactions are affine in π (regressor.hpp): y = rows [π; 1]. The
+/// friction terms are differentiated by hand (chain rule through the norms
+/// |f_P|, |f_R|, |f_S| and the 5-slot law derivatives above). The R/S couple
+/// change df = A⁻¹ couples(y + df) is a contraction with factor κ ≈ μ r / l
+/// ≈ 10⁻³ (friction_model.hpp); its derivative is taken as one step from zero,
+/// ∂df ≈ A⁻¹ ∂couples(y + df)/∂y · ∂y (piggyback differentiation, Griewank &
+/// Walther 2008 §15.3, first iterate): the neglected part is κ times the R/S
+/// friction's own (small) derivative. F itself is the converged fixed point.
 void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
-                                    const prs3::FrictionParameters<double>& structure, const double* values,
+                                    const prs3::FrictionParameters<double>& /*structure*/, const double* /*values*/,
                                     const prs3::FrictionParameters<double>& friction, Vec3<double>& F,
                                     Eigen::Matrix<double, 3, kJetSize>& dF) {
   const RegressorRows<double> y = compute_frictionless_rows(s, pi);
+  dF.leftCols<kStandardCount>() = s.rows.block<3, kStandardCount>(kRowF, 0);
+  dF.rightCols<kFrictionCount>().setZero();
   if (!friction.any()) {
     F = y.segment<3>(kRowF);
-    dF.leftCols<kStandardCount>() = s.rows.block<3, kStandardCount>(kRowF, 0);
-    dF.rightCols<kFrictionCount>().setZero();
     return;
   }
   const bool passive = has_passive_friction(friction);
@@ -146,21 +158,62 @@ void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
     }
   }
   F = compute_forces_from_reactions(s, y, df, friction);  // the same value as compute_model_forces
-  RegressorRows<ForceJet> yj;
-  for (int r = 0; r < kRegressorRows; ++r) {
-    yj[r].a = y[r];
-    yj[r].v.head<kStandardCount>() = s.rows.row(r).head<kStandardCount>().transpose();
-    yj[r].v.tail<kFrictionCount>().setZero();
-  }
-  ForceJet vj[kFrictionCount];
-  for (int k = 0; k < kFrictionCount; ++k) vj[k] = ForceJet(values[k], kStandardCount + k);
-  const prs3::FrictionParameters<ForceJet> fj = friction_from_values(structure, vj);
-  CoupleChange<ForceJet> dfj = df.cast<ForceJet>();
+  // ∂df (9 × kJetSize): A⁻¹ ∂couples.
+  Eigen::Matrix<double, 9, kJetSize> ddf = Eigen::Matrix<double, 9, kJetSize>::Zero();
   if (passive) {
-    for (int step = 0; step < kPiggybackSteps; ++step) dfj = compute_friction_couple_step(s, yj, dfj, fj);
+    Eigen::Matrix<double, 6, kJetSize> dc = Eigen::Matrix<double, 6, kJetSize>::Zero();
+    const JointFriction<double>& fr = friction.revolute;
+    const JointFriction<double>& fs = friction.spherical;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3<double> f_S = y.segment<3>(kRowS + 3 * i) + df.segment<3>(3 * i);
+      const Vec3<double> f_R = y.segment<3>(kRowR + 3 * i) + df.segment<3>(3 * i);
+      Eigen::Matrix<double, 1, kJetSize> d_tau_R = Eigen::Matrix<double, 1, kJetSize>::Zero();
+      if (fr.law != FrictionLaw::kNone) {
+        // τ_R = −r f(r ω_t, |f_R|) (Chen 2021 eq. (52)).
+        const double r_R = fr.radius_m;
+        const double n = prs3::detail::safe_norm(f_R);
+        const LawJet law = friction_law_derivatives(fr, r_R * s.hinge_rate[i], n);
+        // ∂|f_R|/∂π = (f_R/|f_R|)ᵀ Y_R,i.
+        const Vec3<double> u = n > 0 ? Vec3<double>(f_R / n) : Vec3<double>::Zero();
+        d_tau_R.head<kStandardCount>() = -r_R * law.v[4] * (u.transpose() * s.rows.block<3, kStandardCount>(kRowR + 3 * i, 0));
+        d_tau_R[kStandardCount + 4] = -r_R * law.v[2];  // revolute.mu
+      }
+      Eigen::Matrix<double, 3, kJetSize> d_m_S = Eigen::Matrix<double, 3, kJetSize>::Zero();
+      if (fs.law != FrictionLaw::kNone) {
+        // m_S = −r f(r|ω_rel|, |f_S|) ω_rel/|ω_rel| (eq. (51)).
+        const Vec3<double>& w_rel = s.w_rel_W[i];
+        const double w_norm = prs3::detail::safe_norm(w_rel);
+        const double r_S = fs.radius_m;
+        const double n = prs3::detail::safe_norm(f_S);
+        const LawJet law = friction_law_derivatives(fs, r_S * w_norm, n);
+        const Vec3<double> dir = -r_S * w_rel / w_norm;  // ∂m_S/∂(law value)
+        const Vec3<double> u = n > 0 ? Vec3<double>(f_S / n) : Vec3<double>::Zero();
+        const Eigen::Matrix<double, 1, kStandardCount> dn = u.transpose() * s.rows.block<3, kStandardCount>(kRowS + 3 * i, 0);
+        d_m_S.leftCols<kStandardCount>() = (dir * law.v[4]) * dn;
+        d_m_S.col(kStandardCount + 5) = dir * law.v[2];  // spherical.mu
+      }
+      // couples: head −= m_S; [3 + i] = tᵢ·m_S − τ_R (compute_friction_couple_step).
+      dc.topRows<3>() -= d_m_S;
+      dc.row(3 + i) = s.hinge_axis_W[i].transpose() * d_m_S - d_tau_R;
+    }
+    ddf = s.couple_response * dc;
+    for (int i = 0; i < 3; ++i) dF.row(i) += ddf.row(3 * i + 2);  // F = … + f_R,z of the couple change
   }
-  const Vec3<ForceJet> Fj = compute_forces_from_reactions(s, yj, dfj, fj);
-  for (int i = 0; i < 3; ++i) dF.row(i) = Fj[i].v.transpose();
+  const JointFriction<double>& fp = friction.prismatic;
+  if (fp.law != FrictionLaw::kNone) {
+    for (int i = 0; i < 3; ++i) {
+      // Chen 2021 eq. (40): + f(ḣ, |f_P|), f_P = (y_P + df)_xy.
+      const Eigen::Vector2d f_P(y[kRowP + 2 * i] + df[3 * i], y[kRowP + 2 * i + 1] + df[3 * i + 1]);
+      const double n = f_P.norm();
+      const LawJet law = friction_law_derivatives(fp, s.hd[i], n);
+      const Eigen::Vector2d u = n > 0 ? Eigen::Vector2d(f_P / n) : Eigen::Vector2d::Zero();
+      Eigen::Matrix<double, 1, kJetSize> dn = Eigen::Matrix<double, 1, kJetSize>::Zero();
+      dn.head<kStandardCount>() = u.transpose() * s.rows.block<2, kStandardCount>(kRowP + 2 * i, 0);
+      dn += u[0] * ddf.row(3 * i) + u[1] * ddf.row(3 * i + 1);
+      dF.row(i) += law.v[4] * dn;
+      for (int k = 0; k < 4; ++k) dF(i, kStandardCount + k) += law.v[k];  // coulomb, viscous, μ, μ_s
+    }
+  }
 }
 
 /// Residuals (measured − model)/σ_j of the samples `samples` (a block of the
