@@ -10,7 +10,6 @@ namespace {
 TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
   for (const char* name : {"huang2025", "chen2021"}) {
     SCOPED_TRACE(name);
-    if (std::getenv("PKM_DEBUG_ROBOT") && std::string(std::getenv("PKM_DEBUG_ROBOT")) != name) continue;
     const prs3::Parameters<double> truth = test::truth_robot(name);
     std::mt19937_64 rng(1);
     const prs3::Parameters<double> guess = test::perturbed(truth, rng);
@@ -48,6 +47,9 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
       if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") {
         EXPECT_LE(rel, 0.03) << e.name;
       } else if (e.name == "prismatic.mu") {
+        // Issue #7: within 5 %, no "or not identifiable" clause — a μ held at
+        // the guess (which is within ±15 %, maybe within 5 %) does not count.
+        EXPECT_TRUE(e.identifiable) << e.name;
         EXPECT_LE(rel, 0.05) << e.name;
       } else {
         EXPECT_TRUE(rel <= 0.25 || !e.identifiable) << e.name;
