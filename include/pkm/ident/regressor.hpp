@@ -7,15 +7,17 @@
 ///   F = Y_F π + c_F,   f_P = Y_P π + c_P,   f_R = Y_R π + c_R,   f_S = Y_S π + c_S
 ///
 /// (frictionless reactions), computed as the Jacobian ∂(·)/∂π with
-/// ceres::Jet through the Scalar-templated Newton–Euler reactions
-/// (pkm::prs3::compute_joint_reactions, Chen 2021 eq. (36)–(42)). The
-/// dynamics are linear in π, so the Jacobian is exact at any π₀ with m > 0.
+/// ceres::Jet through the Newton–Euler balances of
+/// pkm::prs3::compute_joint_reactions (Chen 2021 eq. (36)–(42)), written in π
+/// (moments about P and A) on kinematics computed once in double
+/// (docs/identification.md §1). The dynamics are linear in π, so the Jacobian
+/// is exact at any π₀ with m > 0.
 /// Friction is added on top by compute_model_forces (friction_model.hpp),
 /// which needs how the R and S friction couples change the reactions: the
 /// columns of A⁻¹ of the reaction system for couple loads (they depend on the
 /// geometry only, not on π).
 ///
-/// Setup-time (allocates nothing, but is ~20× a double inverse dynamics).
+/// Setup-time (allocates nothing; a few times a double inverse dynamics).
 
 #include <Eigen/Core>
 
