@@ -19,6 +19,8 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
                 "%d LM iterations\n",
                 name, r.samples, r.condition_number, r.stage1_seconds, r.stage2_seconds, r.covariance_seconds,
                 r.total_seconds, r.ceres_iterations);
+    std::printf("  %s\n  consistency miss %.3g sigma\n", r.ceres_report.c_str(), r.consistency_miss_sigma);
+    for (const std::string& why : r.not_identifiable) std::printf("  not identifiable: %s\n", why.c_str());
     EXPECT_LE(r.total_seconds, 5.0);
     EXPECT_TRUE(r.converged);
     const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
@@ -45,6 +47,9 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
       if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") {
         EXPECT_LE(rel, 0.03) << e.name;
       } else if (e.name == "prismatic.mu") {
+        // Issue #7: within 5 %, no "or not identifiable" clause — a μ held at
+        // the guess (which is within ±15 %, maybe within 5 %) does not count.
+        EXPECT_TRUE(e.identifiable) << e.name;
         EXPECT_LE(rel, 0.05) << e.name;
       } else {
         EXPECT_TRUE(rel <= 0.25 || !e.identifiable) << e.name;
