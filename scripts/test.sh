@@ -63,11 +63,10 @@ if wanted ci; then
   stage ci
   cmake --preset ci -B "$ci_dir"
   cmake --build "$ci_dir" -j"$jobs"
-  # Everything but the `package` label (stage 4 runs that check itself) and
-  # `ident-budget` (an open target, test/ident/CMakeLists.txt), one
+  # Everything but the `package` label (stage 4 runs that check itself), one
   # test at a time (some tests use fixed scratch paths); then the timing tests,
   # alone.
-  ctest --test-dir "$ci_dir" --output-on-failure --no-tests=error -LE 'timing|package|ident-budget'
+  ctest --test-dir "$ci_dir" --output-on-failure --no-tests=error -LE 'timing|package'
   timing_tests=$(ctest --test-dir "$ci_dir" -N -L timing)
   if [[ $timing_tests =~ Total\ Tests:\ [1-9] ]]; then
     ctest --test-dir "$ci_dir" --output-on-failure -L timing

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "pkm/ident/excitation.hpp"
@@ -40,7 +41,8 @@ struct ExciteOptions {
 
 struct IdentifyOptions {
   std::string robot;
-  std::string log;
+  std::vector<std::string> log;
+  std::vector<double> payload_kg;  ///< one per log (empty: the robot file's payload for every log)
   std::string out;
   std::string friction{"load"};
   std::string validate;
@@ -180,7 +182,14 @@ Command add_identify_command(CLI::App& pkm) {
       "identify", "Identify inertial and friction parameters from a motion log; writes a robot file (prs3)");
   identify->add_option("--robot", options->robot, std::string(kRobotHelp) + "; geometry and initial guess")
       ->required();
-  identify->add_option("--log", options->log, "motion log CSV (columns below; a pkm run log as-is)")->required();
+  identify->add_option("--log", options->log,
+                       "motion log CSV (columns below; a pkm run log as-is); repeat for several logs of the "
+                       "same machine")
+      ->required();
+  identify->add_option("--payload", options->payload_kg,
+                       "payload mass in kg carried in each log, in --log order (KG[,KG...]; replaces payload.mass "
+                       "of the robot file, at payload.com; default: the file's payload in every log)")
+      ->delimiter(',');
   identify->add_option("--out", options->out, "identified robot file (YAML)")->required();
   identify->add_option("--friction", options->friction,
                        "friction model: none | viscous (slider Coulomb + viscous) | load (+ mu |reaction| at "
@@ -199,6 +208,9 @@ Command add_identify_command(CLI::App& pkm) {
       "Stage 1 linear WLS on the base parameters, stage 2 Ceres on the full model; sigma from\n"
       "the covariance; 'identifiable' = sigma/|value| <= 30 %. The output keeps the robot's\n"
       "geometry and payload; use it as --robot anywhere (pkm id --friction on).\n"
+      "Two logs with different payloads (--log A.csv --log B.csv --payload 0,30) separate the\n"
+      "load-dependent slider friction from the Coulomb level when the guide load hardly varies\n"
+      "along one motion, and identify the drive gain (screw efficiency) from torque logs.\n"
       "Exit 0 identified, 1 Ceres did not converge, 2 bad input.");
   return {identify, [options]() {
             const auto t0 = std::chrono::steady_clock::now();
@@ -213,18 +225,40 @@ Command add_identify_command(CLI::App& pkm) {
             o.huber = options->huber;
             ident::FilterOptions filter;
             filter.cutoff_hz = options->cutoff_hz;
-            const LoadedLog data = load_log(options->log, guess, filter);
+            if (!options->payload_kg.empty() && options->payload_kg.size() != options->log.size()) {
+              throw UsageError("--payload: " + std::to_string(options->payload_kg.size()) + " masses for " +
+                               std::to_string(options->log.size()) + " logs (give one per --log)");
+            }
+            for (double m : options->payload_kg) {
+              if (!(std::isfinite(m) && m >= 0)) throw UsageError("--payload: each mass must be finite and >= 0 kg");
+            }
+            std::vector<LoadedLog> logs;
+            std::vector<ident::Experiment> experiments;
+            std::string sources;
+            bool filtered = false;
+            for (std::size_t k = 0; k < options->log.size(); ++k) {
+              logs.push_back(load_log(options->log[k], guess, filter));
+              ident::Experiment e;
+              e.motion = logs.back().motion;
+              e.force_N = logs.back().log.F;
+              e.tau_Nm = logs.back().log.tau;
+              e.payload = guess.payload;
+              if (!options->payload_kg.empty()) e.payload.mass_kg = options->payload_kg[k];
+              experiments.push_back(std::move(e));
+              filtered = filtered || logs.back().log.derivatives_filtered;
+              sources += (k ? ", " : "") + options->log[k];
+              if (options->log.size() > 1) sources += format(" (payload %.6g kg)", experiments.back().payload.mass_kg);
+            }
             std::optional<LoadedLog> held_out;
             if (!options->validate.empty()) held_out = load_log(options->validate, guess, filter);
-            const ident::IdentificationResult r =
-                ident::identify(guess, data.motion, data.log.F, data.log.tau, o);
+            const ident::IdentificationResult r = ident::identify(guess, experiments, o);
+            const LoadedLog& data = logs.front();
 
             std::printf("identification of %s from %s: %d samples, friction model %s%s\n", robot.name.c_str(),
-                        options->log.c_str(), r.samples, ident::to_string(o.friction),
-                        data.log.derivatives_filtered
-                            ? format(", derivatives filtered (Butterworth 4, %.3g Hz, zero phase)",
-                                     filter.cutoff_hz).c_str()
-                            : "");
+                        sources.c_str(), r.samples, ident::to_string(o.friction),
+                        filtered ? format(", derivatives filtered (Butterworth 4, %.3g Hz, zero phase)",
+                                          filter.cutoff_hz).c_str()
+                                 : "");
             std::printf("condition number (column-scaled stage-1 regressor): %.4g\n", r.condition_number);
             std::printf("  %-52s %13s %13s %11s %8s  %s\n", "base parameter", "initial", "identified", "sigma",
                         "sigma/|v|", "identifiable");
@@ -234,6 +268,7 @@ Command add_identify_command(CLI::App& pkm) {
                           "sigma/|v|", "identifiable");
               for (const ident::ParameterEstimate& e : r.friction_estimates) print_estimate(e);
             }
+            if (r.efficiency) print_estimate(*r.efficiency);
             if (!r.not_identifiable.empty()) {
               std::printf("not identifiable:\n");
               for (const std::string& s : r.not_identifiable) std::printf("  %s\n", s.c_str());
@@ -247,7 +282,7 @@ Command add_identify_command(CLI::App& pkm) {
                         r.consistency_miss_sigma);
 
             std::ostringstream comment;
-            comment << "identified by pkm identify from " << options->log << " (" << r.samples
+            comment << "identified by pkm identify from " << sources << " (" << r.samples
                     << " samples, friction model " << ident::to_string(o.friction) << ")\n"
                     << "initial guess and geometry: " << robot.source_path;
             io::save_robot(r.parameters, options->out, comment.str());
@@ -262,7 +297,7 @@ Command add_identify_command(CLI::App& pkm) {
                           rms[1] / r.noise_sigma_N[1], rms[2] / r.noise_sigma_N[2]);
             }
             if (!options->plot.empty()) {
-              draw_force_plot(shown, predicted, held_out ? options->validate : options->log, options->plot);
+              draw_force_plot(shown, predicted, held_out ? options->validate : options->log.front(), options->plot);
             }
             const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             std::printf("runtime: stage 1 %.2f s, stage 2 %.2f s, covariance %.2f s, identify %.2f s, command %.2f s\n",

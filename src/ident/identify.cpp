@@ -78,6 +78,7 @@ struct Problem {
   const std::vector<Vec3<double>>* measured{nullptr};  ///< F or τ
   bool torque{false};
   double gain_per_efficiency{0};   ///< 2π / lead: F = (2π/lead) η τ
+  double gain_reference{0};        ///< g₀ = (2π/lead) η of the robot file: τ residuals in force units
   prs3::FrictionParameters<double> structure{};
   std::array<bool, kFrictionCount> free{};
   std::array<double, kFrictionCount> fixed{};
@@ -257,21 +258,27 @@ class ForceResidual final : public ceres::CostFunction {
       for (int i = 0; i < 3; ++i) {
         const std::size_t row = 3 * n + static_cast<std::size_t>(i);
         const double w = weight_ * p.inv_sigma[i];
-        const double meas = p.torque ? m[i] * gain : m[i];
-        residuals[row] = (meas - F[i]) * w;
+        // τ logs: the model predicts τ = F/g and the noise is τ's, so the
+        // residual is g₀ (τ − F/g) (force units at the reference gain g₀).
+        // (g τ − F, with g multiplying the noise, would pull g low by the
+        // noise power: errors in variables.)
+        const double s = p.torque ? p.gain_reference / gain : 1.0;
+        const double meas = p.torque ? m[i] * p.gain_reference : m[i];
+        residuals[row] = (meas - s * F[i]) * w;
         if (!derivatives) continue;
         if (jacobians[0]) {
           double* jrow = jacobians[0] + row * kStandardCount;
-          for (int k = 0; k < kStandardCount; ++k) jrow[k] = -w * dF(i, k);
+          for (int k = 0; k < kStandardCount; ++k) jrow[k] = -w * s * dF(i, k);
         }
         if (jacobians[1]) {
           for (int k = 0; k < kFrictionCount; ++k) {
             // ∂c/∂η = c for c = exp(η); a held coefficient does not depend on η.
             jacobians[1][row * kFrictionCount + static_cast<std::size_t>(k)] =
-                p.free[static_cast<std::size_t>(k)] ? -w * dF(i, kStandardCount + k) * values[k] : 0.0;
+                p.free[static_cast<std::size_t>(k)] ? -w * s * dF(i, kStandardCount + k) * values[k] : 0.0;
           }
         }
-        if (jacobians[2]) jacobians[2][row] = p.torque ? w * meas : 0.0;
+        // ∂(−s F)/∂η_g = s F for g = g_lead exp(η_g).
+        if (jacobians[2]) jacobians[2][row] = p.torque ? w * s * F[i] : 0.0;
       }
     }
     return true;
@@ -416,9 +423,10 @@ void clip_to_consistent(const double* pi, double floor, double* out) {
   out[9] = I_new(1, 2);
 }
 
-std::vector<SampleRegressor> compute_regressors(const prs3::Model<double>& model,
-                                                const std::vector<TaskSample>& motion, int threads) {
-  std::vector<SampleRegressor> out(motion.size());
+/// The regressor of every sample of `motion` into out[offset …] (sized by the caller).
+void compute_regressors(const prs3::Model<double>& model, const std::vector<TaskSample>& motion, int threads,
+                        std::vector<SampleRegressor>& all, std::size_t offset) {
+  SampleRegressor* out = all.data() + offset;
   std::vector<int> bad(static_cast<std::size_t>(std::max(threads, 1)), -1);
   auto work = [&](int tid, std::size_t a, std::size_t b) {
     for (std::size_t k = a; k < b; ++k) {
@@ -439,10 +447,9 @@ std::vector<SampleRegressor> compute_regressors(const prs3::Model<double>& model
   for (std::thread& t : pool) t.join();
   for (int k : bad) {
     if (k >= 0) {
-      throw std::runtime_error("identify: sample " + std::to_string(k) + " is at a singular or unreachable pose");
+      throw std::runtime_error("sample " + std::to_string(k) + " is at a singular or unreachable pose");
     }
   }
-  return out;
 }
 
 double smooth_sign(const JointFriction<double>& f, double v) {
@@ -508,8 +515,20 @@ prs3::FrictionParameters<double> friction_structure(const prs3::FrictionParamete
   return f;
 }
 
+namespace {
+bool same_payload(const RigidBodyInertia<double>& a, const RigidBodyInertia<double>& b) {
+  return a.mass_kg == b.mass_kg && a.com_B_m == b.com_B_m && a.inertia_com_B == b.inertia_com_B;
+}
+
+}  // namespace
+
 IdentificationResult identify(const prs3::Parameters<double>& robot_in, const std::vector<TaskSample>& motion,
                               const std::vector<Vec3<double>>& force_N, const std::vector<Vec3<double>>& tau_Nm,
+                              const IdentificationOptions& options) {
+  return identify(robot_in, std::vector<Experiment>{{motion, force_N, tau_Nm, robot_in.payload}}, options);
+}
+
+IdentificationResult identify(const prs3::Parameters<double>& robot_in, const std::vector<Experiment>& experiments,
                               const IdentificationOptions& options) {
   // The initial guess must be physically consistent for log-Cholesky.
   prs3::Parameters<double> robot = robot_in;
@@ -520,30 +539,67 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     throw std::invalid_argument(
         "identify: the initial platform, rod and slider masses and the rod COM distance must be > 0");
   }
+  if (experiments.empty()) throw std::invalid_argument("identify: no log given");
   const Clock::time_point t_start = Clock::now();
-  const bool torque = force_N.empty();
-  const std::vector<Vec3<double>>& measured = torque ? tau_Nm : force_N;
-  if (measured.size() != motion.size() || motion.size() < 20) {
+  const bool torque = experiments.front().force_N.empty();
+  // The logs one after another: each sample's regressor carries its log's
+  // payload in the constant column (regressor.hpp), everything after this
+  // works on the concatenation.
+  std::vector<Vec3<double>> measured;
+  std::vector<SampleRegressor> regressors;
+  {
+    std::size_t total = 0;
+    for (const Experiment& x : experiments) total += x.motion.size();
+    regressors.reserve(total);
+    measured.reserve(total);
+  }
+  bool payloads_differ = false;
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    const Experiment& x = experiments[e];
+    const std::string which = experiments.size() > 1 ? "identify: log " + std::to_string(e + 1) + ": " : "identify: ";
+    if (x.force_N.empty() != torque) {
+      throw std::invalid_argument(which + (torque ? "has forces where log 1 has torques"
+                                                  : "has torques where log 1 has forces") +
+                                  ": every log must measure the same quantity");
+    }
+    const std::vector<Vec3<double>>& m = torque ? x.tau_Nm : x.force_N;
+    if (m.size() != x.motion.size()) {
+      throw std::invalid_argument(which + std::to_string(x.motion.size()) + " samples but " +
+                                  std::to_string(m.size()) + " force (or torque) triples");
+    }
+    if (!(x.payload.mass_kg >= 0) || !std::isfinite(x.payload.mass_kg)) {
+      throw std::invalid_argument(which + "payload mass must be finite and >= 0 kg");
+    }
+    payloads_differ = payloads_differ || !same_payload(x.payload, experiments.front().payload);
+    prs3::Parameters<double> carried = robot_in;
+    carried.payload = x.payload;
+    const std::size_t offset = regressors.size();
+    regressors.resize(offset + x.motion.size());
+    try {
+      compute_regressors(prs3::Model<double>(carried), x.motion, options.num_threads, regressors, offset);
+    } catch (const std::runtime_error& error) {
+      throw std::runtime_error(which + error.what());
+    }
+    measured.insert(measured.end(), m.begin(), m.end());
+  }
+  if (regressors.size() < 20) {
     throw std::invalid_argument("identify: need ≥ 20 samples with one force (or torque) triple each, got " +
-                                std::to_string(motion.size()) + " samples and " +
-                                std::to_string(measured.size()) + " measurements");
+                                std::to_string(regressors.size()));
   }
   IdentificationResult result;
-  result.samples = static_cast<int>(motion.size());
-  const std::size_t N = motion.size();
-  const prs3::Model<double> model(robot_in);
-  result.base = compute_base_parameters(model, options.base);
+  result.samples = static_cast<int>(regressors.size());
+  const std::size_t N = regressors.size();
+  result.base = compute_base_parameters(prs3::Model<double>(robot_in), options.base);
   const BaseParameters& base = result.base;
   const int r = base.rank;
 
-  const std::vector<SampleRegressor> regressors = compute_regressors(model, motion, options.num_threads);
   const prs3::FrictionParameters<double> structure = friction_structure(robot.friction, options.friction);
   const std::array<bool, kFrictionCount> fmask = friction_mask(options.friction, robot.friction);
   const double lead_gain = 2 * std::numbers::pi / robot.actuator.screw_lead_m;
-  // With one log the payload is indistinguishable from the platform (the
+  // With one payload the payload is indistinguishable from the platform (the
   // platform's π absorbs it), so F = g τ scales with g: the drive gain needs a
-  // second log with a known added payload (Gautier & Briot 2014) — not done here.
-  const bool gain_identifiable = false;
+  // second log with a known, different payload (Gautier & Briot 2014).
+  const bool gain_identifiable = torque && options.identify_drive_gain && payloads_differ;
 
   // ---- Stage 1: linear IDIM-WLS -------------------------------------------------
   // Columns: β (r), slider Coulomb σ(ḣ), viscous ḣ, μ_P |f_P(π₀)| σ(ḣ), then −τ (gain).
@@ -678,7 +734,9 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
         if (k == 2 && fcols.front() == 0) {
           const Eigen::VectorXd a = W.col(r), b = W.col(c);
           why << "; its column |f_P| σ(ḣ) has correlation " << std::setprecision(6) << a.dot(b) / (a.norm() * b.norm())
-              << " with the Coulomb column σ(ḣ): the slider load hardly varies along this motion";
+              << " with the Coulomb column σ(ḣ): the slider load hardly varies along "
+              << (experiments.size() > 1 ? "these motions" : "this motion")
+              << "; a second log with a known, different payload separates them";
         }
         why << "); held at the robot file's value";
         stage1_reason[static_cast<std::size_t>(k)] = why.str();
@@ -719,6 +777,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   problem.measured = &measured;
   problem.torque = torque;
   problem.gain_per_efficiency = lead_gain;
+  problem.gain_reference = lead_gain * robot.actuator.efficiency;
   problem.structure = structure;
   problem.free = fmask;
   problem.fixed = friction_values(structure);
@@ -1180,8 +1239,8 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
 
   if (torque && options.identify_drive_gain && !gain_identifiable) {
     result.not_identifiable.push_back(
-        "actuator.efficiency: the drive gain scales every parameter; it needs a second log with a known added "
-        "payload (held at the robot file's value)");
+        "actuator.efficiency: the drive gain scales every parameter; it needs a second log with a known, "
+        "different payload (held at the robot file's value)");
   }
   {
     const Vec3<double> ss = residual_ss();

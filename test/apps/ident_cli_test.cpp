@@ -202,6 +202,29 @@ TEST_F(IdentCli, RunLogWithAnExcitationTrajectoryIsAcceptedAsIs) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
 }
 
+TEST_F(IdentCli, TwoLogsWithDifferentPayloadsIdentifyTheSliderMu) {
+  // One excitation recorded twice: empty, and with 5 kg (pkm id --payload).
+  const std::string empty = simulate("empty", "3", "4");
+  RunResult run = pkm({"id", "--robot", path("truth.yaml"), "--friction", "on", "--payload", "5", "--in",
+                       path("empty_traj.csv"), "--out", path("loaded_true.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  add_noise(empty, path("empty_log.csv"), 5);
+  add_noise(path("loaded_true.csv"), path("loaded_log.csv"), 6);
+  run = pkm({"identify", "--robot", path("guess.yaml"), "--log", path("empty_log.csv"), "--log",
+             path("loaded_log.csv"), "--payload", "0,5", "--out", path("identified.yaml")});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("loaded_log.csv (payload 5 kg)"), std::string::npos) << run.out;
+  const prs3::Parameters<double> p = load_robot(path("identified.yaml")).prs3;
+  EXPECT_NEAR(p.friction.prismatic.mu / truth_.friction.prismatic.mu, 1.0, 0.05);
+  EXPECT_EQ(p.payload.mass_kg, truth_.payload.mass_kg);  // the robot file's payload, not a log's
+  // A payload list that does not match the logs is a usage error.
+  run = pkm({"identify", "--robot", path("guess.yaml"), "--log", path("empty_log.csv"), "--log",
+             path("loaded_log.csv"), "--payload", "5", "--out", path("x.yaml")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--payload: 1 masses for 2 logs"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(path("x.yaml")));
+}
+
 TEST_F(IdentCli, BadInputIsNamed) {
   {
     std::ofstream f(path("no_forces.csv"));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <numbers>
 
 #include "ident_fixtures.hpp"
 #include "pkm/ident/identify.hpp"
@@ -181,6 +182,83 @@ TEST(DriveGain, TorqueLogsUseTheFileGainAndFlagItNotIdentifiable) {
   // τ converted with the file's gain (0.92): the forces are predicted as from F logs.
   const Vec3<double> rms = prediction_rms(r.parameters, d.motion, d.F);
   for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / d.sigma[i], 1.05);
+}
+
+
+/// Two logs of one excitation, the second with a known payload, as torques
+/// (F / g with the truth's gain g = 2π η / lead) or forces.
+std::vector<Experiment> two_payload_logs(const prs3::Parameters<double>& truth, double payload_kg, double noise,
+                                         bool torques) {
+  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
+  prs3::Parameters<double> loaded = truth;
+  loaded.payload.mass_kg = payload_kg;
+  const test::Data d[2] = {test::simulate(truth, traj, kDuration, kRate, noise, 31),
+                           test::simulate(loaded, traj, kDuration, kRate, noise, 32)};
+  const double gain = 2 * std::numbers::pi * truth.actuator.efficiency / truth.actuator.screw_lead_m;
+  std::vector<Experiment> logs(2);
+  for (int e = 0; e < 2; ++e) {
+    logs[e].motion = d[e].motion;
+    const std::vector<Vec3<double>>& F = noise > 0 ? d[e].F : d[e].F_true;
+    if (torques) {
+      for (const Vec3<double>& f : F) logs[e].tau_Nm.push_back(f / gain);
+    } else {
+      logs[e].force_N = F;
+    }
+  }
+  logs[1].payload = loaded.payload;
+  return logs;
+}
+
+TEST(TwoPayloads, NoiseFreeTorqueLogsGiveBackEveryParameterAndTheDriveGain) {
+  prs3::Parameters<double> truth = test::truth_robot("chen2021");
+  truth.actuator.efficiency = 0.92;
+  std::mt19937_64 rng(23);
+  prs3::Parameters<double> guess = test::perturbed(truth, rng);
+  guess.actuator.efficiency = 0.85;
+  const IdentificationResult r = identify(guess, two_payload_logs(truth, 30.0, 0.0, true));
+  ASSERT_TRUE(r.efficiency.has_value());
+  EXPECT_TRUE(r.efficiency->identifiable);
+  EXPECT_NEAR(r.efficiency->value / 0.92, 1.0, 1e-6);
+  const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
+  for (int b = 0; b < r.base.rank; ++b) {
+    const double scale = std::max(std::abs(beta[b]), 1e-3 * beta.cwiseAbs().maxCoeff());
+    EXPECT_LE(std::abs(r.base_estimates[b].value - beta[b]) / scale, 1e-6) << r.base.names[b];
+  }
+  for (const ParameterEstimate& e : r.friction_estimates) {
+    EXPECT_NEAR(e.value / friction_truth(truth, e.name), 1.0, 1e-6) << e.name;
+  }
+  EXPECT_NEAR(r.parameters.actuator.efficiency, 0.92, 1e-6);
+  EXPECT_EQ(r.parameters.payload.mass_kg, truth.payload.mass_kg);  // the robot file's, not the second log's
+}
+
+TEST(TwoPayloads, NoisyTorqueLogsIdentifyTheDriveGainWithinItsSigma) {
+  prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  truth.actuator.efficiency = 0.92;
+  std::mt19937_64 rng(29);
+  prs3::Parameters<double> guess = test::perturbed(truth, rng);
+  guess.actuator.efficiency = 0.85;
+  const IdentificationResult r = identify(guess, two_payload_logs(truth, 5.0, 0.01, true));
+  ASSERT_TRUE(r.efficiency.has_value());
+  std::printf("efficiency %.6f sigma %.3g (truth 0.92)\n", r.efficiency->value, r.efficiency->sigma);
+  EXPECT_LE(std::abs(r.efficiency->value - 0.92), 3 * r.efficiency->sigma);
+  EXPECT_LE(std::abs(r.efficiency->value / 0.92 - 1), 0.005);
+  for (const std::string& s : r.not_identifiable) EXPECT_EQ(s.find("efficiency"), std::string::npos) << s;
+}
+
+TEST(TwoPayloads, LogsMustMeasureTheSameQuantity) {
+  const prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  std::vector<Experiment> logs = two_payload_logs(truth, 5.0, 0.0, false);
+  logs[1].tau_Nm = logs[1].force_N;
+  logs[1].force_N.clear();
+  try {
+    (void)identify(truth, logs);
+    FAIL() << "mixed force and torque logs were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("log 2"), std::string::npos) << e.what();
+  }
+  logs = two_payload_logs(truth, 5.0, 0.0, false);
+  logs[0].force_N.pop_back();
+  EXPECT_THROW((void)identify(truth, logs), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,11 @@
-// Runtime budget and the full-length accuracy gates (ctest -L timing):
-// identification of a 30 s log at 1 kHz ≤ 5 s on this machine.
+// Runtime budget and the full-length accuracy gates of issue #7 (ctest -L
+// timing): identification of 30 s at 1 kHz ≤ 5 s on this machine. The 30 s
+// are two 15 s logs of one excitation, the second carrying a known payload:
+// on a single log the slider-guide load hardly varies (chen2021: 2.7 ± 0.1 N,
+// the heavy sliders ride on near-vertical rods), so μ_P |f_P| is collinear
+// with the Coulomb level and μ_P is not identifiable from any motion in the
+// workspace (docs/results/identification.md); the payload changes the guide
+// load and separates them (Gautier & Briot 2014).
 #include <gtest/gtest.h>
 
 #include "ident_fixtures.hpp"
@@ -7,17 +13,34 @@
 namespace pkm::ident {
 namespace {
 
+/// The known payload of the second log: chen2021 the paper's 30 kg at the
+/// platform centre; huang2025 5 kg (≈ its platform), inside force_max.
+double second_log_payload_kg(const std::string& name) { return name == "chen2021" ? 30.0 : 5.0; }
+
 TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
   for (const char* name : {"huang2025", "chen2021"}) {
     SCOPED_TRACE(name);
     const prs3::Parameters<double> truth = test::truth_robot(name);
     std::mt19937_64 rng(1);
     const prs3::Parameters<double> guess = test::perturbed(truth, rng);
-    const test::Data d = test::simulate(truth, test::excitation(truth, 3, 100), 30.0, 1000.0, 0.01, 3);
-    const IdentificationResult r = identify(guess, d.motion, d.F, {});
-    std::printf("%s 30 s log: %d samples, cond %.1f, stage 1 %.2f s, stage 2 %.2f s, covariance %.2f s, total %.2f s, "
+    const FourierTrajectory excitation = test::excitation(truth, 3, 100);
+    prs3::Parameters<double> loaded = truth;
+    loaded.payload.mass_kg = second_log_payload_kg(name);
+    const test::Data d = test::simulate(truth, excitation, 15.0, 1000.0, 0.01, 3);
+    const test::Data dl = test::simulate(loaded, excitation, 15.0, 1000.0, 0.01, 5);
+    double peak = 0;
+    for (const Vec3<double>& F : dl.F_true) peak = std::max(peak, F.cwiseAbs().maxCoeff());
+    EXPECT_LE(peak, truth.limits.force_max_N);
+    std::vector<Experiment> logs(2);
+    logs[0].motion = d.motion;
+    logs[0].force_N = d.F;
+    logs[1].motion = dl.motion;
+    logs[1].force_N = dl.F;
+    logs[1].payload = loaded.payload;
+    const IdentificationResult r = identify(guess, logs, {});
+    std::printf("%s 2 x 15 s logs (payload 0 and %.0f kg): %d samples, cond %.1f, stage 1 %.2f s, stage 2 %.2f s, covariance %.2f s, total %.2f s, "
                 "%d LM iterations\n",
-                name, r.samples, r.condition_number, r.stage1_seconds, r.stage2_seconds, r.covariance_seconds,
+                name, loaded.payload.mass_kg, r.samples, r.condition_number, r.stage1_seconds, r.stage2_seconds, r.covariance_seconds,
                 r.total_seconds, r.ceres_iterations);
     std::printf("  %s\n  consistency miss %.3g sigma\n", r.ceres_report.c_str(), r.consistency_miss_sigma);
     for (const std::string& why : r.not_identifiable) std::printf("  not identifiable: %s\n", why.c_str());

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "pkm/core/rigid_body.hpp"
 #include "pkm/ident/base_parameters.hpp"
 #include "pkm/ident/motion_data.hpp"
 #include "pkm/ident/regressor.hpp"
@@ -99,8 +100,28 @@ struct IdentificationResult {
   Eigen::MatrixXd base_covariance;
 };
 
-/// Identifies from (q, q̇, q̈) and measured F (or τ when `tau` is non-empty).
-/// `robot` gives the geometry, payload, friction laws and the initial guess.
+/// One recorded motion: its task-space samples, the measured drive forces F
+/// (or motor torques τ) per sample, and the payload the platform carried
+/// (known, rigidly fixed to it, frame P). Logs of one machine with different
+/// payloads separate what a single log cannot (Gautier & Briot 2014): the
+/// load-dependent guide friction μ_P from the constant Coulomb level when the
+/// guide load hardly varies along a motion (docs/identification.md §7), and
+/// the drive gain from the inertial parameters.
+struct Experiment {
+  std::vector<TaskSample> motion;
+  std::vector<Vec3<double>> force_N;  ///< one per sample; empty when tau_Nm is given
+  std::vector<Vec3<double>> tau_Nm;   ///< one per sample; used when force_N is empty
+  RigidBodyInertia<double> payload{};
+};
+
+/// Identifies one machine from one or more experiments (all with forces, or
+/// all with torques). `robot` gives the geometry, friction laws and the
+/// initial guess; its payload is what the identified robot carries.
+IdentificationResult identify(const prs3::Parameters<double>& robot, const std::vector<Experiment>& experiments,
+                              const IdentificationOptions& options = {});
+
+/// One log whose payload is the robot file's: identify(robot, {{motion, F, τ,
+/// robot.payload}}, options). Measured F, or τ when `force_N` is empty.
 IdentificationResult identify(const prs3::Parameters<double>& robot, const std::vector<TaskSample>& motion,
                               const std::vector<Vec3<double>>& force_N, const std::vector<Vec3<double>>& tau_Nm,
                               const IdentificationOptions& options = {});
