@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <numbers>
 
 #include "ident_fixtures.hpp"
@@ -57,18 +58,23 @@ TEST_P(NoiseFree, RecoversEveryBaseAndFrictionParameter) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, NoiseFree, ::testing::Values("huang2025", "chen2021"));
 
-TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
-  const prs3::Parameters<double> truth = test::truth_robot("huang2025");
-  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
-  const FourierTrajectory held_out_traj = test::excitation(truth, 17, 10, 0.7, kDuration);
+/// Issue #7's repeated-noise gates over kRuns seeded runs: `logs(run)` gives
+/// run `run`'s experiments (fresh noise), the guess is ±15 % (seed 100 + run).
+/// Well-excited base parameters within 2 % and 3σ (≥ 95 %), the spread over
+/// runs against the reported σ, slider Coulomb/viscous within 3 %, R and S μ
+/// within 25 % or not identifiable, held-out force RMS ≤ 1.05 × noise,
+/// consistent bodies. μ_P: within 5 % when `mu_p_within_5_percent`, else
+/// within 3σ (a 2 s single log pins it to ~4 %).
+void check_noisy_runs(const prs3::Parameters<double>& truth,
+                      const std::function<std::vector<Experiment>(int)>& logs, const FourierTrajectory& held_out_traj,
+                      double held_out_s, bool mu_p_within_5_percent) {
   constexpr int kRuns = 10;
   std::vector<IdentificationResult> runs;
   int checks_3sigma = 0, within_3sigma = 0;
   for (int run = 0; run < kRuns; ++run) {
     std::mt19937_64 rng(100 + run);
     const prs3::Parameters<double> guess = test::perturbed(truth, rng);
-    const test::Data d = test::simulate(truth, traj, kDuration, kRate, 0.01, 1000 + run);
-    IdentificationResult r = identify(guess, d.motion, d.F, {});
+    IdentificationResult r = identify(guess, logs(run));
     std::printf("run %d: %s cond %.1f\n", run, r.ceres_report.c_str(), r.condition_number);
     SCOPED_TRACE("run " + std::to_string(run));
     const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
@@ -88,9 +94,13 @@ TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
       if (e.name == "prismatic.coulomb" || e.name == "prismatic.viscous") {
         EXPECT_LE(rel, 0.03) << e.name;
       } else if (e.name == "prismatic.mu") {
-        // A 2 s log pins μ_P to ~4 % (1σ); the 5 % gate is checked on the 30 s
-        // log (identify_timing_test.cpp). Here: the error against its σ.
-        EXPECT_LE(std::abs(e.value - friction_truth(truth, e.name)), 3 * e.sigma) << e.name;
+        std::printf("  prismatic.mu %.6g sigma %.3g (%+.2f %%)\n", e.value, e.sigma, 100 * (e.value / friction_truth(truth, e.name) - 1));
+        if (mu_p_within_5_percent) {
+          EXPECT_TRUE(e.identifiable) << e.name;
+          EXPECT_LE(rel, 0.05) << e.name;
+        } else {
+          EXPECT_LE(std::abs(e.value - friction_truth(truth, e.name)), 3 * e.sigma) << e.name;
+        }
       } else {
         // Anchors G8: within 25 % when %σ < 10 %; flagged when %σ > 30 %.
         if (e.identifiable && e.relative_sigma() < 0.10) {
@@ -103,7 +113,7 @@ TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
     }
     // Held-out motion: force RMS against the noise floor, predicted by
     // compute_joint_reactions with the identified robot (what `pkm id --friction on` uses).
-    const test::Data h = test::simulate(truth, held_out_traj, kDuration, kRate, 0.01, 5000 + run);
+    const test::Data h = test::simulate(truth, held_out_traj, held_out_s, kRate, 0.01, 5000 + run);
     const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
     for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.05) << "axis " << i;
     EXPECT_EQ(physical_consistency_problem(r.parameters, 200), "");
@@ -132,9 +142,37 @@ TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
     ++pooled;
   }
   const double ratio = std::sqrt(ratio_sum / pooled);
+  std::printf("spread / reported sigma (pooled over %d base parameters): %.3f\n", pooled, ratio);
   EXPECT_GE(ratio, 0.67);
   EXPECT_LE(ratio, 1.5);
-  RecordProperty("spread_over_sigma", std::to_string(ratio));
+  ::testing::Test::RecordProperty("spread_over_sigma", std::to_string(ratio));
+}
+
+TEST(NoisyMonteCarlo, AccuracyCalibratedSigmaAndHeldOutForces) {
+  const prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
+  auto logs = [&](int run) {
+    const test::Data d = test::simulate(truth, traj, kDuration, kRate, 0.01, 1000 + run);
+    return std::vector<Experiment>{{d.motion, d.F, {}, truth.payload}};
+  };
+  check_noisy_runs(truth, logs, test::excitation(truth, 17, 10, 0.7, kDuration), kDuration, false);
+}
+
+// chen2021, whose μ_P one log cannot separate from the Coulomb level
+// (docs/identification.md §7): each run an empty and a 30 kg log of one 4 s
+// excitation; every gate of the issue including μ_P within 5 %.
+TEST(NoisyMonteCarlo, TwoPayloadLogsPinTheSliderMuOnChen2021) {
+  constexpr double kLog = 4.0;
+  const prs3::Parameters<double> truth = test::truth_robot("chen2021");
+  prs3::Parameters<double> loaded = truth;
+  loaded.payload.mass_kg = 30.0;
+  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kLog);
+  auto logs = [&](int run) {
+    const test::Data d = test::simulate(truth, traj, kLog, kRate, 0.01, 2000 + run);
+    const test::Data dl = test::simulate(loaded, traj, kLog, kRate, 0.01, 3000 + run);
+    return std::vector<Experiment>{{d.motion, d.F, {}, truth.payload}, {dl.motion, dl.F, {}, loaded.payload}};
+  };
+  check_noisy_runs(truth, logs, test::excitation(truth, 17, 10, 0.7, kLog), kLog, true);
 }
 
 TEST(FilteredVelocities, PositionsOnlyLog) {
