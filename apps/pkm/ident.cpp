@@ -45,6 +45,7 @@ struct IdentifyOptions {
   std::vector<double> payload_kg;  ///< one per log (empty: the robot file's payload for every log)
   std::string out;
   std::string friction{"load"};
+  std::string smoothing{"data"};
   std::string validate;
   std::string plot;
   bool huber{false};
@@ -194,6 +195,10 @@ Command add_identify_command(CLI::App& pkm) {
   identify->add_option("--friction", options->friction,
                        "friction model: none | viscous (slider Coulomb + viscous) | load (+ mu |reaction| at "
                        "P, R, S; default) | static (+ slider static level, Stribeck)");
+  identify->add_option("--smoothing-velocity", options->smoothing,
+                       "where v_eps of the slider friction's tanh(dh/v_eps) comes from: data (chosen by the "
+                       "stage-1 residual; default) | file (the robot file's)")
+      ->check(CLI::IsMember({"data", "file"}));
   identify->add_option("--validate", options->validate, "held-out log: force RMS against the noise floor");
   identify->add_option("--plot", options->plot,
                        "measured vs predicted forces (.png/.svg; on the --validate log when given)");
@@ -223,6 +228,8 @@ Command add_identify_command(CLI::App& pkm) {
               throw UsageError(std::string("--friction: ") + e.what());
             }
             o.huber = options->huber;
+            o.smoothing_velocity = options->smoothing == "file" ? ident::SmoothingVelocitySource::kFromRobotFile
+                                                                : ident::SmoothingVelocitySource::kFromData;
             ident::FilterOptions filter;
             filter.cutoff_hz = options->cutoff_hz;
             if (!options->payload_kg.empty() && options->payload_kg.size() != options->log.size()) {
@@ -260,6 +267,12 @@ Command add_identify_command(CLI::App& pkm) {
                                           filter.cutoff_hz).c_str()
                                  : "");
             std::printf("condition number (column-scaled stage-1 regressor): %.4g\n", r.condition_number);
+            std::printf("slider friction tanh(dh/v_eps): v_eps = %.4g m/s (%s; robot file %.4g m/s)\n",
+                        r.smoothing_velocity_m_s,
+                        o.smoothing_velocity == ident::SmoothingVelocitySource::kFromRobotFile ? "the robot file's"
+                        : r.smoothing_velocity_resolved                                        ? "chosen from the data"
+                                                                        : "from the data, at the end of its range",
+                        guess.friction.prismatic.smoothing_velocity_m_s);
             std::printf("  %-52s %13s %13s %11s %8s  %s\n", "base parameter", "initial", "identified", "sigma",
                         "sigma/|v|", "identifiable");
             for (const ident::ParameterEstimate& e : r.base_estimates) print_estimate(e);

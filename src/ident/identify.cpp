@@ -41,10 +41,12 @@ constexpr int kExtra = 2;     // log m_s, m_rotor
 constexpr int kGain = 1;      // log η
 
 /// Which friction coefficients a model identifies (kFrictionNames order).
-std::array<bool, kFrictionCount> friction_mask(FrictionModel model, const prs3::FrictionParameters<double>& f) {
+std::array<bool, kFrictionCount> friction_mask(FrictionModel model, const prs3::FrictionParameters<double>& f,
+                                               SmoothingVelocitySource smoothing = SmoothingVelocitySource::kFromRobotFile) {
   std::array<bool, kFrictionCount> m{};
   if (model == FrictionModel::kNone) return m;
   m[0] = m[1] = true;
+  m[6] = smoothing == SmoothingVelocitySource::kFromData && f.prismatic.smooth;
   if (model == FrictionModel::kLoad || model == FrictionModel::kStatic) {
     m[2] = true;
     m[4] = f.revolute.radius_m > 0;
@@ -56,7 +58,7 @@ std::array<bool, kFrictionCount> friction_mask(FrictionModel model, const prs3::
 
 std::array<double, kFrictionCount> friction_values(const prs3::FrictionParameters<double>& f) {
   return {f.prismatic.coulomb_N, f.prismatic.viscous_Ns_per_m, f.prismatic.mu, f.prismatic.mu_static,
-          f.revolute.mu,         f.spherical.mu};
+          f.revolute.mu,         f.spherical.mu,                f.prismatic.smoothing_velocity_m_s};
 }
 
 template <class T>
@@ -69,6 +71,7 @@ prs3::FrictionParameters<T> friction_from_values(const prs3::FrictionParameters<
   f.prismatic.mu_static = values[3];
   f.revolute.mu = values[4];
   f.spherical.mu = values[5];
+  f.prismatic.smoothing_velocity_m_s = values[6];
   return f;
 }
 
@@ -118,16 +121,17 @@ void friction_coefficients(const Problem& p, const T* eta, T* values) {
 /// friction coefficient values (kFrictionNames order).
 constexpr int kJetSize = kStandardCount + kFrictionCount;
 
-/// Value and derivatives (coulomb, viscous, μ, μ_s, f_n) of
-/// friction_force_at_velocity for one joint: a 5-slot Jet through the same
+/// Value and derivatives (coulomb, viscous, μ, μ_s, f_n, v_ε) of
+/// friction_force_at_velocity for one joint: a 6-slot Jet through the same
 /// law (core/friction.hpp), so every law of the robot file is covered.
-using LawJet = ceres::Jet<double, 5>;
+using LawJet = ceres::Jet<double, 6>;
 LawJet friction_law_derivatives(const JointFriction<double>& f, double v, double f_n) {
   JointFriction<LawJet> fj = f.cast<LawJet>();
   fj.coulomb_N = LawJet(f.coulomb_N, 0);
   fj.viscous_Ns_per_m = LawJet(f.viscous_Ns_per_m, 1);
   fj.mu = LawJet(f.mu, 2);
   fj.mu_static = LawJet(f.mu_static, 3);
+  fj.smoothing_velocity_m_s = LawJet(f.smoothing_velocity_m_s, 5);
   return friction_force_at_velocity(fj, v, LawJet(f_n, 4));
 }
 
@@ -213,6 +217,7 @@ void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
       dn += u[0] * ddf.row(3 * i) + u[1] * ddf.row(3 * i + 1);
       dF.row(i) += law.v[4] * dn;
       for (int k = 0; k < 4; ++k) dF(i, kStandardCount + k) += law.v[k];  // coulomb, viscous, μ, μ_s
+      dF(i, kStandardCount + 6) += law.v[5];                                // v_ε
     }
   }
 }
@@ -516,6 +521,103 @@ prs3::FrictionParameters<double> friction_structure(const prs3::FrictionParamete
 }
 
 namespace {
+
+constexpr double kSmoothingVelocityMin = 1e-5;  // m/s: searched range of v_ε
+constexpr double kSmoothingVelocityMax = 1e-1;
+
+struct SmoothingVelocityFit {
+  double velocity_m_s{0};
+  bool resolved{false};  ///< the minimum lies inside the searched range
+};
+
+/// v_ε of the slider's tanh(ḣ/v_ε) from the data: the OLS residual of the
+/// stage-1 model y ≈ W x, with the `switching` columns (Coulomb, then μ_P
+/// when present) rebuilt as tanh(ḣ/v_ε) and |f_P| tanh(ḣ/v_ε), minimised
+/// over log v_ε — a grid of 4 points per decade on [1e-5, 1e-1] m/s, then
+/// golden section on the best bracket to 2 % (stage 2 refines v_ε with the
+/// full model). The columns that do not depend on v_ε
+/// enter once, through their Gram matrix: each v_ε costs 3N (q + 2) m
+/// multiply-adds (m ≤ 2 switching columns). A real guide's friction is
+/// nearly discontinuous; a v_ε too large smears it over the reversals and
+/// biases every coefficient seen there (docs/identification.md §3).
+SmoothingVelocityFit fit_smoothing_velocity(const Eigen::MatrixXd& W, const Eigen::VectorXd& y,
+                                            const std::vector<Eigen::Index>& switching,
+                                            const Eigen::VectorXd& rate, const Eigen::VectorXd& load) {
+  const Eigen::Index n = W.rows(), m = static_cast<Eigen::Index>(switching.size());
+  std::vector<Eigen::Index> fixed;
+  for (Eigen::Index k = 0; k < W.cols(); ++k) {
+    if (std::find(switching.begin(), switching.end(), k) == switching.end()) fixed.push_back(k);
+  }
+  const Eigen::Index q = static_cast<Eigen::Index>(fixed.size());
+  Eigen::MatrixXd F(n, q);
+  for (Eigen::Index k = 0; k < q; ++k) {
+    const double nrm = W.col(fixed[static_cast<std::size_t>(k)]).norm();
+    F.col(k) = W.col(fixed[static_cast<std::size_t>(k)]) / (nrm > 0 ? nrm : 1.0);
+  }
+  const Eigen::MatrixXd G = F.transpose() * F;
+  const Eigen::VectorXd h = F.transpose() * y;
+  const double yy = y.squaredNorm();
+  Eigen::MatrixXd V(n, m);
+  auto rss = [&](double log_v) {
+    const double v = std::exp(log_v);
+    for (Eigen::Index row = 0; row < n; ++row) {
+      const double sg = std::tanh(rate[row] / v);
+      V(row, 0) = sg;
+      if (m > 1) V(row, 1) = load[row] * sg;
+    }
+    for (Eigen::Index k = 0; k < m; ++k) {
+      const double nrm = V.col(k).norm();
+      if (nrm > 0) V.col(k) /= nrm;
+    }
+    Eigen::MatrixXd A(q + m, q + m);
+    A.topLeftCorner(q, q) = G;
+    A.topRightCorner(q, m) = F.transpose() * V;
+    A.bottomLeftCorner(m, q) = A.topRightCorner(q, m).transpose();
+    A.bottomRightCorner(m, m) = V.transpose() * V;
+    Eigen::VectorXd b(q + m);
+    b.head(q) = h;
+    b.tail(m) = V.transpose() * y;
+    const Eigen::VectorXd x = A.ldlt().solve(b);
+    return yy - b.dot(x);
+  };
+  const double lo = std::log(kSmoothingVelocityMin), hi = std::log(kSmoothingVelocityMax);
+  constexpr int kGrid = 17;  // 4 per decade over 4 decades
+  std::array<double, kGrid> cost{};
+  int best = 0;
+  for (int k = 0; k < kGrid; ++k) {
+    cost[static_cast<std::size_t>(k)] = rss(lo + (hi - lo) * k / (kGrid - 1));
+    if (cost[static_cast<std::size_t>(k)] < cost[static_cast<std::size_t>(best)]) best = k;
+  }
+  SmoothingVelocityFit fit;
+  fit.resolved = best > 0 && best < kGrid - 1;
+  if (!fit.resolved) {
+    fit.velocity_m_s = std::exp(lo + (hi - lo) * best / (kGrid - 1));
+    return fit;
+  }
+  // Golden section on [grid(best − 1), grid(best + 1)] to 0.02 in log v_ε.
+  double a = lo + (hi - lo) * (best - 1) / (kGrid - 1), b = lo + (hi - lo) * (best + 1) / (kGrid - 1);
+  const double ratio = (std::sqrt(5.0) - 1) / 2;
+  double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
+  double f1 = rss(x1), f2 = rss(x2);
+  while (b - a > 0.02) {
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - ratio * (b - a);
+      f1 = rss(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + ratio * (b - a);
+      f2 = rss(x2);
+    }
+  }
+  fit.velocity_m_s = std::exp(0.5 * (a + b));
+  return fit;
+}
+
 bool same_payload(const RigidBodyInertia<double>& a, const RigidBodyInertia<double>& b) {
   return a.mass_kg == b.mass_kg && a.com_B_m == b.com_B_m && a.inertia_com_B == b.inertia_com_B;
 }
@@ -593,8 +695,8 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   const BaseParameters& base = result.base;
   const int r = base.rank;
 
-  const prs3::FrictionParameters<double> structure = friction_structure(robot.friction, options.friction);
-  const std::array<bool, kFrictionCount> fmask = friction_mask(options.friction, robot.friction);
+  prs3::FrictionParameters<double> structure = friction_structure(robot.friction, options.friction);
+  const std::array<bool, kFrictionCount> fmask = friction_mask(options.friction, robot.friction, options.smoothing_velocity);
   const double lead_gain = 2 * std::numbers::pi / robot.actuator.screw_lead_m;
   // With one payload the payload is indistinguishable from the platform (the
   // platform's π absorbs it), so F = g τ scales with g: the drive gain needs a
@@ -611,12 +713,15 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   const int p1 = r + static_cast<int>(fcols.size()) + (gain_identifiable ? 1 : 0);
   Eigen::MatrixXd W(3 * N, p1);
   Eigen::VectorXd y(3 * N);
+  Eigen::VectorXd slider_rate(3 * N), guide_load(3 * N);  // ḣᵢ and |f_P(π₀)| per row
   for (std::size_t s = 0; s < N; ++s) {
     const SampleRegressor& g = regressors[s];
     for (int i = 0; i < 3; ++i) {
       const Eigen::Index row = static_cast<Eigen::Index>(3 * s + i);
       for (int b = 0; b < r; ++b) W(row, b) = g.rows(kRowF + i, base.base_index[b]);
       const double sg = smooth_sign(structure.prismatic, g.hd[i]);
+      slider_rate[row] = g.hd[i];
+      guide_load[row] = 0;
       int c = r;
       for (int k : fcols) {
         if (k == 0) W(row, c++) = sg;
@@ -624,7 +729,8 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
         if (k == 2) {
           const double fx = g.rows.row(kRowP + 2 * i).head<kStandardCount>().dot(pi_nominal) + g.rows(kRowP + 2 * i, kStandardCount);
           const double fy = g.rows.row(kRowP + 2 * i + 1).head<kStandardCount>().dot(pi_nominal) + g.rows(kRowP + 2 * i + 1, kStandardCount);
-          W(row, c++) = std::hypot(fx, fy) * sg;
+          guide_load[row] = std::hypot(fx, fy);
+          W(row, c++) = guide_load[row] * sg;
         }
       }
       const double meas = measured[s][i];
@@ -634,6 +740,34 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       } else {
         y[row] = (torque ? meas * lead_gain * robot.actuator.efficiency : meas) - g.rows(kRowF + i, kStandardCount);
       }
+    }
+  }
+  // The slider's v_ε of tanh(ḣ/v_ε), chosen from the data (§3): the Coulomb
+  // and μ_P columns rebuilt with the v_ε that minimises stage 1's residual.
+  result.smoothing_velocity_m_s = structure.prismatic.smoothing_velocity_m_s;
+  if (options.smoothing_velocity == SmoothingVelocitySource::kFromData && fmask[0] && structure.prismatic.smooth) {
+    std::vector<Eigen::Index> switching;  // the columns built on tanh(ḣ/v_ε)
+    Eigen::Index c = r;
+    for (int k : fcols) {
+      if (k == 0 || k == 2) switching.push_back(c);
+      ++c;
+    }
+    const SmoothingVelocityFit fit = fit_smoothing_velocity(W, y, switching, slider_rate, guide_load);
+    structure.prismatic.smoothing_velocity_m_s = fit.velocity_m_s;
+    result.smoothing_velocity_m_s = fit.velocity_m_s;
+    result.smoothing_velocity_resolved = fit.resolved;
+    for (Eigen::Index row = 0; row < W.rows(); ++row) {
+      const double sg = std::tanh(slider_rate[row] / fit.velocity_m_s);
+      W(row, switching[0]) = sg;
+      if (switching.size() > 1) W(row, switching[1]) = guide_load[row] * sg;
+    }
+    if (!fit.resolved) {
+      std::ostringstream why;
+      why.precision(3);
+      why << "prismatic.smoothing_velocity: the data do not resolve v_ε of tanh(ḣ/v_ε) (best " << fit.velocity_m_s
+          << " m/s, at the end of the searched " << kSmoothingVelocityMin << "–" << kSmoothingVelocityMax
+          << " m/s); used as found";
+      result.not_identifiable.push_back(why.str());
     }
   }
   Eigen::VectorXd col_scale(p1);
@@ -961,11 +1095,14 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
           const bool collapsed = std::exp(eta_f[k]) < 1e-3 * f_init[static_cast<std::size_t>(k)];
           if (sd_eta > 0.3 || collapsed) {
             problem.free[static_cast<std::size_t>(k)] = false;
-            problem.fixed[static_cast<std::size_t>(k)] = friction_values(robot_in.friction)[static_cast<std::size_t>(k)];
+            // v_ε stays at stage 1's choice from the data; a coefficient at the file's value.
+            const bool smoothing = k == 6;
+            problem.fixed[static_cast<std::size_t>(k)] =
+                smoothing ? f_init[6] : friction_values(robot_in.friction)[static_cast<std::size_t>(k)];
             result.not_identifiable.push_back(std::string(kFrictionNames[k]) +
                                               ": not identifiable from this motion (σ/value " +
-                                              std::to_string(collapsed ? INFINITY : sd_eta) +
-                                              " > 0.3); held at the robot file's value");
+                                              std::to_string(collapsed ? INFINITY : sd_eta) + " > 0.3); held at " +
+                                              (smoothing ? "stage 1's choice" : "the robot file's value"));
             dropped[static_cast<std::size_t>(k)] = true;
             changed = true;
           }
@@ -1057,6 +1194,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
         if (kk == k) e.stage1 = x1[c];
         ++c;
       }
+      if (k == 6) e.stage1 = f_init[6];  // v_ε: stage 1's choice from the data
       e.value = f_hat[k];
       // exp(η): σ_value = value σ_η (delta method).
       const int ci = kStandardCount + k;
@@ -1107,6 +1245,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
         d_guess[k] = theta_P[1 + k];
         d_guess[3 + k] = theta_L[1 + k];
       }
+      const double alpha_guess[2] = {theta_P[0], theta_L[0]};  // ½ log m of the guess
       {
         double P_start[10], L_start[10], thP[10], thL[10];
         const double rod_hat[10] = {pi_hat[10], pi_hat[11], 0, 0, pi_hat[12], pi_hat[13],
@@ -1179,6 +1318,9 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
           thL[1 + k] = std::max(thL[1 + k], d_guess[3 + k] - kStartShrink);
         }
         thL[7] = std::clamp(thL[7], 0.0, robot.rod_length_m);
+        thP[0] = std::max(thP[0], alpha_guess[0] + 0.5 * std::log(0.1) + 1e-9);
+        thL[0] = std::max(thL[0], alpha_guess[1] + 0.5 * std::log(0.1) + 1e-9);
+        ex[0] = std::max(ex[0], std::log(pi_init[kSliderIndex]) + std::log(0.1) + 1e-9);
         ceres::Problem cq;
         cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod,
                                                             kExtra>(new ConsistentFit(*fit), r + kStandardCount + 6),
@@ -1192,6 +1334,14 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
           cq.SetParameterLowerBound(thP, 1 + k, d_guess[k] - kMaxShrink);
           cq.SetParameterLowerBound(thL, 1 + k, d_guess[3 + k] - kMaxShrink);
         }
+        // No body lighter than a tenth of its guess (m = exp(2α); the slider's
+        // exp(extra₀)): the masses are split only through friction, and on
+        // chen2021 one seed's fit otherwise slid the platform and rod masses to
+        // ~1e-9 kg, a COM 80 m away and a pseudo-inertia lost to round-off.
+        const double kMinMassLog = std::log(0.1);
+        cq.SetParameterLowerBound(thP, 0, alpha_guess[0] + 0.5 * kMinMassLog);
+        cq.SetParameterLowerBound(thL, 0, alpha_guess[1] + 0.5 * kMinMassLog);
+        cq.SetParameterLowerBound(ex, 0, std::log(pi_init[kSliderIndex]) + kMinMassLog);
         // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
         cq.SetParameterLowerBound(thL, 7, 0.0);
         cq.SetParameterUpperBound(thL, 7, robot.rod_length_m);
@@ -1229,6 +1379,7 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
   result.parameters = robot;
   apply_standard_parameters(pi_hat, result.parameters);
   result.parameters.friction = friction_from_values(structure, f_hat);
+  result.smoothing_velocity_m_s = result.parameters.friction.prismatic.smoothing_velocity_m_s;
   if (gain_identifiable) result.parameters.actuator.efficiency = eff_hat;
 
   // Identifiability by relative σ (essential parameters: %σ ≤ 30 %).

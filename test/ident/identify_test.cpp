@@ -23,6 +23,7 @@ double friction_truth(const prs3::Parameters<double>& p, const std::string& name
   if (name == "prismatic.mu") return f.prismatic.mu;
   if (name == "revolute.mu") return f.revolute.mu;
   if (name == "spherical.mu") return f.spherical.mu;
+  if (name == "prismatic.smoothing_velocity") return f.prismatic.smoothing_velocity_m_s;
   return NAN;
 }
 
@@ -43,7 +44,7 @@ TEST_P(NoiseFree, RecoversEveryBaseAndFrictionParameter) {
     const double scale = std::max(std::abs(beta[b]), 1e-3 * beta.cwiseAbs().maxCoeff());
     EXPECT_LE(std::abs(r.base_estimates[b].value - beta[b]) / scale, 1e-6) << r.base.names[b];
   }
-  ASSERT_EQ(r.friction_estimates.size(), 5u);
+  ASSERT_EQ(r.friction_estimates.size(), 6u);  // slider Coulomb, viscous, μ; R, S μ; v_ε
   for (const ParameterEstimate& e : r.friction_estimates) {
     EXPECT_NEAR(e.value / friction_truth(truth, e.name), 1.0, 1e-6) << e.name;
   }
@@ -75,7 +76,8 @@ void check_noisy_runs(const prs3::Parameters<double>& truth,
     std::mt19937_64 rng(100 + run);
     const prs3::Parameters<double> guess = test::perturbed(truth, rng);
     IdentificationResult r = identify(guess, logs(run));
-    std::printf("run %d: %s cond %.1f\n", run, r.ceres_report.c_str(), r.condition_number);
+    std::printf("run %d: %s cond %.1f, v_eps %.4g m/s, consistent %d (miss %.3g sigma)\n", run, r.ceres_report.c_str(),
+                r.condition_number, r.smoothing_velocity_m_s, int(r.physically_consistent), r.consistency_miss_sigma);
     SCOPED_TRACE("run " + std::to_string(run));
     const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
     for (int b = 0; b < r.base.rank; ++b) {
@@ -117,6 +119,14 @@ void check_noisy_runs(const prs3::Parameters<double>& truth,
     const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
     for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.05) << "axis " << i;
     EXPECT_EQ(physical_consistency_problem(r.parameters, 200), "");
+    if (std::getenv("PKM_IDENT_DUMP")) {
+      const auto& P = r.parameters.platform;
+      const auto& L = r.parameters.rod;
+      std::printf("  platform m %.6g c (%.4g %.4g %.4g) I diag (%.4g %.4g %.4g) off (%.4g %.4g %.4g); rod m %.4g c %.4g; slider %.4g\n",
+                  P.mass_kg, P.com_B_m[0], P.com_B_m[1], P.com_B_m[2], P.inertia_com_B(0, 0), P.inertia_com_B(1, 1),
+                  P.inertia_com_B(2, 2), P.inertia_com_B(0, 1), P.inertia_com_B(0, 2), P.inertia_com_B(1, 2), L.mass_kg,
+                  L.com_from_slider_m, r.parameters.slider_mass_kg);
+    }
     runs.push_back(std::move(r));
   }
   // G4: |error| ≤ 3σ in ≥ 95 % of the (run, parameter) pairs with %σ < 10 %.
@@ -297,6 +307,47 @@ TEST(TwoPayloads, LogsMustMeasureTheSameQuantity) {
   logs = two_payload_logs(truth, 5.0, 0.0, false);
   logs[0].force_N.pop_back();
   EXPECT_THROW((void)identify(truth, logs), std::invalid_argument);
+}
+
+
+// v_ε of the slider's tanh(ḣ/v_ε): a robot file 10× off (1e-2 m/s for a
+// truth of 1e-3) smears the Coulomb switch over the reversals; chosen from
+// the data (the default), v_ε and every gate come back.
+TEST(SmoothingVelocity, ChosenFromTheDataWhenTheRobotFileIsTenTimesOff) {
+  const prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  std::mt19937_64 rng(41);
+  prs3::Parameters<double> guess = test::perturbed(truth, rng);
+  guess.friction.prismatic.smoothing_velocity_m_s = 1e-2;
+  const test::Data d = test::simulate(truth, test::excitation(truth, 3, 30, 1.0, kDuration), kDuration, kRate, 0.01, 43);
+  const test::Data h = test::simulate(truth, test::excitation(truth, 17, 10, 0.7, kDuration), kDuration, kRate, 0.01, 44);
+  for (const SmoothingVelocitySource source : {SmoothingVelocitySource::kFromData, SmoothingVelocitySource::kFromRobotFile}) {
+    const bool from_data = source == SmoothingVelocitySource::kFromData;
+    SCOPED_TRACE(from_data ? "from the data" : "from the robot file");
+    IdentificationOptions o;
+    o.smoothing_velocity = source;
+    const IdentificationResult r = identify(guess, d.motion, d.F, {}, o);
+    const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
+    double coulomb = 0, viscous = 0;
+    for (const ParameterEstimate& e : r.friction_estimates) {
+      if (e.name == "prismatic.coulomb") coulomb = std::abs(e.value / truth.friction.prismatic.coulomb_N - 1);
+      if (e.name == "prismatic.viscous") viscous = std::abs(e.value / truth.friction.prismatic.viscous_Ns_per_m - 1);
+    }
+    std::printf("%s: v_eps %.4g m/s, Coulomb %.2f %%, viscous %.2f %% off, held-out %.4f %.4f %.4f\n",
+                from_data ? "data" : "file", r.smoothing_velocity_m_s, 100 * coulomb, 100 * viscous,
+                rms[0] / h.sigma[0], rms[1] / h.sigma[1], rms[2] / h.sigma[2]);
+    EXPECT_EQ(r.parameters.friction.prismatic.smoothing_velocity_m_s, r.smoothing_velocity_m_s);
+    if (from_data) {
+      EXPECT_TRUE(r.smoothing_velocity_resolved);
+      EXPECT_NEAR(std::log(r.smoothing_velocity_m_s / 1e-3), 0.0, std::log(1.5));
+      EXPECT_LE(coulomb, 0.03);
+      EXPECT_LE(viscous, 0.03);
+      for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.05) << "axis " << i;
+    } else {
+      // The check above can fail: the file's v_ε biases the fit.
+      EXPECT_EQ(r.smoothing_velocity_m_s, 1e-2);
+      EXPECT_TRUE(coulomb > 0.03 || viscous > 0.03 || (rms.array() / h.sigma.array()).maxCoeff() > 1.05);
+    }
+  }
 }
 
 }  // namespace

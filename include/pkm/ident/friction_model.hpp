@@ -40,15 +40,16 @@ RegressorRows<Scalar> compute_frictionless_rows(const SampleRegressor& s, const 
 }
 
 /// friction_force(f, v, f_n) (core/friction.hpp) at a velocity known from the
-/// data: σ(v) and the Stribeck factor are evaluated in double (v, the
-/// smoothing and the Stribeck velocities are data or chosen constants, never
-/// identified, docs/identification.md §3); the coefficients and f_n stay
-/// Scalar, so a Jet carries only their derivatives. Same value as friction_force.
+/// data: v is a double, the Stribeck factor is evaluated in double (the
+/// Stribeck velocity is a chosen constant, docs/identification.md §3); the
+/// coefficients, f_n and the smoothing velocity v_ε of σ(v) = tanh(v/v_ε)
+/// (identified for the slider) stay Scalar. Same value as friction_force.
 template <class Scalar>
 Scalar friction_force_at_velocity(const JointFriction<Scalar>& f, double v, const Scalar& f_n) {
+  using std::tanh;
   if (f.law == FrictionLaw::kNone) return Scalar(0);
-  const double sigma = f.smooth ? std::tanh(v / value_of(f.smoothing_velocity_m_s))
-                                : (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+  const Scalar sigma = f.smooth ? Scalar(tanh(v / f.smoothing_velocity_m_s))
+                                : Scalar(v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
   const Scalar f_c = f.coulomb_N + f.mu * f_n;
   Scalar level = f_c;
   if (f.law == FrictionLaw::kCoulombViscousStatic) {

@@ -38,14 +38,23 @@ enum class FrictionModel {
 FrictionModel parse_friction_model(const std::string& name);
 const char* to_string(FrictionModel model);
 
-/// Order of the friction coefficients (kFrictionCount).
-inline constexpr int kFrictionCount = 6;
+/// Order of the friction coefficients (kFrictionCount). The last is the
+/// slider's v_ε of tanh(ḣ/v_ε) (m/s), identified in stage 2 from the stage-1
+/// choice when SmoothingVelocitySource::kFromData.
+inline constexpr int kFrictionCount = 7;
 inline constexpr const char* kFrictionNames[kFrictionCount] = {
     "prismatic.coulomb", "prismatic.viscous", "prismatic.mu", "prismatic.mu_static", "revolute.mu",
-    "spherical.mu"};
+    "spherical.mu",      "prismatic.smoothing_velocity"};
+
+/// Where the slider's tanh(ḣ/v_ε) velocity scale v_ε comes from.
+enum class SmoothingVelocitySource {
+  kFromData,       ///< chosen by stage 1's residual over log v_ε (docs/identification.md §3)
+  kFromRobotFile,  ///< friction.prismatic.smoothing_velocity of the robot file
+};
 
 struct IdentificationOptions {
   FrictionModel friction{FrictionModel::kLoad};
+  SmoothingVelocitySource smoothing_velocity{SmoothingVelocitySource::kFromData};
   /// Identify the screw efficiency (drive gain F = 2π η τ / lead) from τ logs.
   /// Needs a known payload (payload.mass > 0) or it is not identifiable.
   bool identify_drive_gain{true};
@@ -84,6 +93,10 @@ struct IdentificationResult {
   std::vector<ParameterEstimate> friction_estimates;  ///< the identified coefficients
   std::optional<ParameterEstimate> efficiency;        ///< when identified
   std::vector<std::string> not_identifiable;          ///< with the reason
+  /// The slider's v_ε of tanh(ḣ/v_ε) used (and written to `parameters`).
+  double smoothing_velocity_m_s{0};
+  /// kFromData: the residual's minimum lay inside the searched 1e-5–1e-1 m/s.
+  bool smoothing_velocity_resolved{false};
   double condition_number{0};      ///< of the column-scaled stage-1 regressor
   Vec3<double> noise_sigma_N{Vec3<double>::Zero()};  ///< per-axis σ_j (final fit)
   Vec3<double> rms_residual_N{Vec3<double>::Zero()};
