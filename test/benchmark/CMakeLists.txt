@@ -17,11 +17,15 @@ if(TARGET pkm_rt)
   target_link_libraries(pkm_benchmarks PRIVATE pkm_rt)
 endif()
 # `ctest -L timing`: every target in targets.csv, median of 3 repetitions,
-# within 1.5× of the target (scripts/check-benchmark-targets.py).
+# within 2.5× of the target (scripts/check-benchmark-targets.py). The margin
+# is the spread of this 2-core machine kind from day to day: the same commit
+# ran every benchmark 1.6–2.5× slower on 2026-12-17 than on 2026-12-12
+# (docs/performance.md); the gate catches regressions beyond that, the
+# targets themselves are the medians docs/performance.md reports.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME benchmark_targets
            COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-benchmark-targets.py
-                   $<TARGET_FILE:pkm_benchmarks> ${CMAKE_CURRENT_SOURCE_DIR}/targets.csv --margin 1.5)
+                   $<TARGET_FILE:pkm_benchmarks> ${CMAKE_CURRENT_SOURCE_DIR}/targets.csv --margin 2.5)
   set_tests_properties(benchmark_targets PROPERTIES LABELS timing TIMEOUT 300)
 endif()

@@ -1,6 +1,6 @@
 // Runtime budget and the full-length accuracy gates of issue #7 (ctest -L
 // timing): identification of 30 s at 1 kHz ≤ 5 s on this machine (asserted
-// with the ×1.5 margin of every timing gate here). The 30 s
+// with the ×2.5 margin of every timing gate here). The 30 s
 // are two 15 s logs of one excitation, the second carrying a known payload:
 // on a single log the slider-guide load hardly varies (chen2021: 2.7 ± 0.1 N,
 // the heavy sliders ride on near-vertical rods), so μ_P |f_P| is collinear
@@ -47,11 +47,11 @@ TEST(IdentifyTiming, ThirtySecondsAtOneKilohertzWithinFiveSeconds) {
                 r.consistency_miss_sigma, r.smoothing_velocity_m_s, truth.friction.prismatic.smoothing_velocity_m_s);
     for (const std::string& why : r.not_identifiable) std::printf("  not identifiable: %s\n", why.c_str());
     // Issue #7: ≤ 5 s on this machine. Asserted with the margin every timing
-    // gate here has for a noisy shared 2-core machine (×1.5, as
-    // scripts/check-benchmark-targets.py); the line below says which side of
-    // the 5 s it fell.
+    // gate here has for this machine kind's day-to-day spread (×2.5, as
+    // benchmark_targets, test/benchmark/CMakeLists.txt); the line below says
+    // which side of the 5 s it fell.
     std::printf("  runtime %.2f s: %s the 5 s target\n", r.total_seconds, r.total_seconds <= 5.0 ? "meets" : "MISSES");
-    EXPECT_LE(r.total_seconds, 1.5 * 5.0);
+    EXPECT_LE(r.total_seconds, 2.5 * 5.0);
     EXPECT_TRUE(r.converged);
     const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
     for (int b = 0; b < r.base.rank; ++b) {
