@@ -1040,10 +1040,13 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = options.max_iterations;
     so.num_threads = options.num_threads;
-    // Long (decimated) logs stop at a relative cost change of 1e-10: with the
-    // residuals in σ units the cost is χ²/2 ≈ 3N/2, so the step left is
-    // < 1e-10 · 3N/2 ≈ 5e-6 (N = 30 000) in χ² — far below the Δχ² = 1 of one σ.
-    so.function_tolerance = stride > 1 ? 1e-10 : 1e-15;
+    // Long logs (those solved decimated first) stop at a relative cost change
+    // of 1e-10, on the decimated and on the full problem: with the residuals
+    // in σ units the cost is χ²/2 ≈ 3N/2, so the step left is < 1e-10 · 3N/2
+    // ≈ 5e-6 (N = 30 000) in χ² — far below the Δχ² = 1 of one σ. Short logs
+    // (the noise-free tests' exact recovery) go to 1e-15.
+    const bool long_log = stride > 1;
+    so.function_tolerance = long_log ? 1e-10 : 1e-15;
     so.gradient_tolerance = 1e-18;
     so.parameter_tolerance = 1e-15;
     so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
