@@ -96,6 +96,15 @@ int main(int argc, char** argv) {
   if (master.phase() != MasterPhase::kRunning) return 1;
   check(std::string(master.feedback(0).device_name) == "PySim CiA402 drive v1", "0x1008 read by segmented upload");
 
+  // A TPDO still in flight from start-up (the python peer answers the last
+  // enabling SYNCs late on a slow machine) would be counted as the answer to
+  // the first SYNC below and shift every later comparison by one SYNC until
+  // two TPDOs happen to arrive together (seen 2026-12-17: 33–151 of 6000
+  // comparisons one SYNC behind, from k = 0). Drain the bus for 50 ms first.
+  for (const TimeUs quiet_until = now_us() + 50'000; now_us() < quiet_until;) {
+    t->wait_readable(2);
+    while (t->receive(f, nullptr)) master.on_frame(f, now_us());
+  }
   // Lock-step cycles: target torque k → torque actual k in the TPDO of the same SYNC.
   int missing = 0, mismatched = 0;
   const TimeUs t0 = now_us();
@@ -107,7 +116,14 @@ int main(int argc, char** argv) {
       master.set_target_torque(i, pm[i]);
     }
     if (!lockstep(k)) ++missing;
-    for (int i = 0; i < 3; ++i) mismatched += master.feedback(i).torque_actual_permille != pm[i];
+    for (int i = 0; i < 3; ++i) {
+      const bool mismatch = master.feedback(i).torque_actual_permille != pm[i];
+      if (mismatch && mismatched == 0) {
+        std::printf("  first mismatch: cycle %d axis %d sent %d, torque actual %d\n", k, i, pm[i],
+                    master.feedback(i).torque_actual_permille);
+      }
+      mismatched += mismatch ? 1 : 0;
+    }
     if (master.phase() != MasterPhase::kRunning) break;
   }
   const double per_cycle_ms = (now_us() - t0) / 1000.0 / cycles;
