@@ -22,6 +22,7 @@ option(PKM_FIRMWARE_CHECK "Build pkm_core_firmware_check (all core headers, -fno
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(cmake/PkmWarnings.cmake)
+include(cmake/PkmBuildSpeed.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
