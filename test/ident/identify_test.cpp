@@ -27,6 +27,19 @@ double friction_truth(const prs3::Parameters<double>& p, const std::string& name
   return NAN;
 }
 
+// Noise-free data: every base parameter (relative to the larger of itself and
+// 1e-3 of the largest) and every friction coefficient back to 1e-6.
+void expect_exact_recovery(const IdentificationResult& r, const prs3::Parameters<double>& truth) {
+  const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
+  for (int b = 0; b < r.base.rank; ++b) {
+    const double scale = std::max(std::abs(beta[b]), 1e-3 * beta.cwiseAbs().maxCoeff());
+    EXPECT_LE(std::abs(r.base_estimates[b].value - beta[b]) / scale, 1e-6) << r.base.names[b];
+  }
+  for (const ParameterEstimate& e : r.friction_estimates) {
+    EXPECT_NEAR(e.value / friction_truth(truth, e.name), 1.0, 1e-6) << e.name;
+  }
+}
+
 class NoiseFree : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(NoiseFree, RecoversEveryBaseAndFrictionParameter) {
@@ -39,15 +52,8 @@ TEST_P(NoiseFree, RecoversEveryBaseAndFrictionParameter) {
   const IdentificationResult r = identify(guess, d.motion, d.F_true, {}, o);
   std::printf("%s: %s (%.2f s) consistent %d\n", GetParam(), r.ceres_report.c_str(), r.total_seconds, int(r.physically_consistent));
   for (const auto& s : r.not_identifiable) std::printf("  %s\n", s.c_str());
-  const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
-  for (int b = 0; b < r.base.rank; ++b) {
-    const double scale = std::max(std::abs(beta[b]), 1e-3 * beta.cwiseAbs().maxCoeff());
-    EXPECT_LE(std::abs(r.base_estimates[b].value - beta[b]) / scale, 1e-6) << r.base.names[b];
-  }
   ASSERT_EQ(r.friction_estimates.size(), 6u);  // slider Coulomb, viscous, μ; R, S μ; v_ε
-  for (const ParameterEstimate& e : r.friction_estimates) {
-    EXPECT_NEAR(e.value / friction_truth(truth, e.name), 1.0, 1e-6) << e.name;
-  }
+  expect_exact_recovery(r, truth);
   EXPECT_LT(r.rms_residual_N.maxCoeff(), 1e-6);
   EXPECT_TRUE(r.physically_consistent);
   const auto& L = r.parameters.rod;
@@ -257,35 +263,34 @@ std::vector<Experiment> two_payload_logs(const prs3::Parameters<double>& truth, 
   return logs;
 }
 
+// A drive-gain case: the truth's screw efficiency 0.92, the guess's (±15 %
+// perturbed, seeded) 0.85.
+struct GainCase {
+  prs3::Parameters<double> truth, guess;
+};
+GainCase drive_gain_case(const char* robot, std::uint64_t seed) {
+  GainCase c{test::truth_robot(robot), {}};
+  c.truth.actuator.efficiency = 0.92;
+  std::mt19937_64 rng(seed);
+  c.guess = test::perturbed(c.truth, rng);
+  c.guess.actuator.efficiency = 0.85;
+  return c;
+}
+
 TEST(TwoPayloads, NoiseFreeTorqueLogsGiveBackEveryParameterAndTheDriveGain) {
-  prs3::Parameters<double> truth = test::truth_robot("chen2021");
-  truth.actuator.efficiency = 0.92;
-  std::mt19937_64 rng(23);
-  prs3::Parameters<double> guess = test::perturbed(truth, rng);
-  guess.actuator.efficiency = 0.85;
-  const IdentificationResult r = identify(guess, two_payload_logs(truth, 30.0, 0.0, true));
+  const GainCase c = drive_gain_case("chen2021", 23);
+  const IdentificationResult r = identify(c.guess, two_payload_logs(c.truth, 30.0, 0.0, true));
   ASSERT_TRUE(r.efficiency.has_value());
   EXPECT_TRUE(r.efficiency->identifiable);
   EXPECT_NEAR(r.efficiency->value / 0.92, 1.0, 1e-6);
-  const Eigen::VectorXd beta = r.base.project(standard_parameters(truth));
-  for (int b = 0; b < r.base.rank; ++b) {
-    const double scale = std::max(std::abs(beta[b]), 1e-3 * beta.cwiseAbs().maxCoeff());
-    EXPECT_LE(std::abs(r.base_estimates[b].value - beta[b]) / scale, 1e-6) << r.base.names[b];
-  }
-  for (const ParameterEstimate& e : r.friction_estimates) {
-    EXPECT_NEAR(e.value / friction_truth(truth, e.name), 1.0, 1e-6) << e.name;
-  }
+  expect_exact_recovery(r, c.truth);
   EXPECT_NEAR(r.parameters.actuator.efficiency, 0.92, 1e-6);
-  EXPECT_EQ(r.parameters.payload.mass_kg, truth.payload.mass_kg);  // the robot file's, not the second log's
+  EXPECT_EQ(r.parameters.payload.mass_kg, c.truth.payload.mass_kg);  // the robot file's, not the second log's
 }
 
 TEST(TwoPayloads, NoisyTorqueLogsIdentifyTheDriveGainWithinItsSigma) {
-  prs3::Parameters<double> truth = test::truth_robot("huang2025");
-  truth.actuator.efficiency = 0.92;
-  std::mt19937_64 rng(29);
-  prs3::Parameters<double> guess = test::perturbed(truth, rng);
-  guess.actuator.efficiency = 0.85;
-  const IdentificationResult r = identify(guess, two_payload_logs(truth, 5.0, 0.01, true));
+  const GainCase c = drive_gain_case("huang2025", 29);
+  const IdentificationResult r = identify(c.guess, two_payload_logs(c.truth, 5.0, 0.01, true));
   ASSERT_TRUE(r.efficiency.has_value());
   std::printf("efficiency %.6f sigma %.3g (truth 0.92)\n", r.efficiency->value, r.efficiency->sigma);
   EXPECT_LE(std::abs(r.efficiency->value - 0.92), 3 * r.efficiency->sigma);
