@@ -239,27 +239,35 @@ Command add_identify_command(CLI::App& pkm) {
             for (double m : options->payload_kg) {
               if (!(std::isfinite(m) && m >= 0)) throw UsageError("--payload: each mass must be finite and >= 0 kg");
             }
-            std::vector<LoadedLog> logs;
+            // Each log's motion and measurements move into its Experiment; the
+            // first log is kept whole for the plot when there is no held-out log.
+            std::optional<LoadedLog> first_log;
             std::vector<ident::Experiment> experiments;
             std::string sources;
             bool filtered = false;
             for (std::size_t k = 0; k < options->log.size(); ++k) {
-              logs.push_back(load_log(options->log[k], guess, filter));
+              LoadedLog loaded = load_log(options->log[k], guess, filter);
+              filtered = filtered || loaded.log.derivatives_filtered;
               ident::Experiment e;
-              e.motion = logs.back().motion;
-              e.force_N = logs.back().log.F;
-              e.tau_Nm = logs.back().log.tau;
               e.payload = guess.payload;
               if (!options->payload_kg.empty()) e.payload.mass_kg = options->payload_kg[k];
+              if (k == 0 && options->validate.empty()) {
+                e.motion = loaded.motion;
+                e.force_N = loaded.log.F;
+                e.tau_Nm = loaded.log.tau;
+                first_log = std::move(loaded);
+              } else {
+                e.motion = std::move(loaded.motion);
+                e.force_N = std::move(loaded.log.F);
+                e.tau_Nm = std::move(loaded.log.tau);
+              }
               experiments.push_back(std::move(e));
-              filtered = filtered || logs.back().log.derivatives_filtered;
               sources += (k ? ", " : "") + options->log[k];
               if (options->log.size() > 1) sources += format(" (payload %.6g kg)", experiments.back().payload.mass_kg);
             }
             std::optional<LoadedLog> held_out;
             if (!options->validate.empty()) held_out = load_log(options->validate, guess, filter);
             const ident::IdentificationResult r = ident::identify(guess, experiments, o);
-            const LoadedLog& data = logs.front();
 
             std::printf("identification of %s from %s: %d samples, friction model %s%s\n", robot.name.c_str(),
                         sources.c_str(), r.samples, ident::to_string(o.friction),
@@ -302,7 +310,7 @@ Command add_identify_command(CLI::App& pkm) {
             std::printf("robot file: %s\n", options->out.c_str());
 
             std::vector<Vec3<double>> predicted;
-            const LoadedLog& shown = held_out ? *held_out : data;
+            const LoadedLog& shown = held_out ? *held_out : *first_log;
             const Vec3<double> rms = ident::prediction_rms(r.parameters, shown.motion, shown.force_N, &predicted);
             if (held_out) {
               std::printf("held-out %s: force RMS (N) %.4g %.4g %.4g = %.3f %.3f %.3f x the noise floor\n",
