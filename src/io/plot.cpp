@@ -136,9 +136,17 @@ std::string find_gnuplot() {
 
 PlotResult plot_lines(const CsvTable& table, const LinePlot& plot, const std::string& image_path) {
   const Target target = target_for(image_path, plot.width_px, plot.height_px);
+  const bool stacked = !plot.panels.empty();
+  const std::vector<PlotPanel> panels = stacked ? plot.panels : std::vector<PlotPanel>{{plot.y_columns, plot.y_label}};
+  // The data file: x, then every panel's columns in order.
   std::vector<std::string> wanted{plot.x_column};
-  wanted.insert(wanted.end(), plot.y_columns.begin(), plot.y_columns.end());
-  if (plot.y_columns.empty()) throw PlotError(image_path + ": no columns to plot");
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    if (panels[p].y_columns.empty()) {
+      throw PlotError(image_path + (stacked ? ": panel " + std::to_string(p + 1) + " has no columns to plot"
+                                            : std::string(": no columns to plot")));
+    }
+    wanted.insert(wanted.end(), panels[p].y_columns.begin(), panels[p].y_columns.end());
+  }
   std::vector<std::size_t> indices;
   try {
     indices = table.columns_of(wanted);
@@ -160,21 +168,36 @@ PlotResult plot_lines(const CsvTable& table, const LinePlot& plot, const std::st
   }
   write_file(result.data_path, data.str());
 
+  const std::string x_label = plot.x_label.empty() ? plot.x_column : plot.x_label;
   std::ostringstream script;
   script << target.terminal << "\n"
          << "set output " << quoted(image_path) << "\n"
          << "set datafile missing 'NaN'\n"
          << "set grid\nset key outside right top\n"
-         << "set title " << quoted(plot.title) << "\n"
-         << "set xlabel " << quoted(plot.x_label.empty() ? plot.x_column : plot.x_label) << "\n"
-         << "set ylabel " << quoted(plot.y_label) << "\n"
-         << "plot ";
-  for (std::size_t k = 0; k < plot.y_columns.size(); ++k) {
-    if (k > 0) script << ", \\\n     ";
-    script << quoted(result.data_path) << " using 1:" << k + 2 << " with lines lw 1.5 title "
-           << quoted(plot.y_columns[k]);
+         << "set format y '%g'\n";  // distinct tick labels for tiny ranges (an error of 1e-6 mm)
+  if (stacked) {
+    // One row per panel; the x label under the bottom one only; fixed left and
+    // right margins (characters; the right one holds the key) so every
+    // panel's time axis lines up with the others.
+    script << "set multiplot layout " << panels.size() << ",1 title " << quoted(plot.title) << "\n"
+           << "set lmargin 12\nset rmargin 24\n";
+  } else {
+    script << "set title " << quoted(plot.title) << "\n";
   }
-  script << "\n";
+  std::size_t data_column = 2;  // gnuplot counts from 1; column 1 is x
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const bool bottom = p + 1 == panels.size();
+    script << "set xlabel " << quoted(bottom ? x_label : std::string()) << "\n"
+           << "set ylabel " << quoted(panels[p].y_label) << "\n"
+           << "plot ";
+    for (std::size_t k = 0; k < panels[p].y_columns.size(); ++k, ++data_column) {
+      if (k > 0) script << ", \\\n     ";
+      script << quoted(result.data_path) << " using 1:" << data_column << " with lines lw 1.5 title "
+             << quoted(panels[p].y_columns[k]);
+    }
+    script << "\n";
+  }
+  if (stacked) script << "unset multiplot\n";
   write_file(result.script_path, script.str());
   run_gnuplot(result.script_path, image_path, result);
   return result;

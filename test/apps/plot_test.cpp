@@ -93,6 +93,46 @@ TEST(Plot, LinesOfColumns) {
   EXPECT_NE(slurp(dir / "lines.gp").find("using 1:3"), std::string::npos);
 }
 
+TEST(Plot, StackedPanelsShareTheXAxis) {
+  const fs::path dir = work_dir("panels");
+  CsvTable table;
+  table.source = "three";
+  table.columns = {"t", "a", "b", "c"};
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.01 * k;
+    table.rows.push_back({t, std::sin(6 * t), std::cos(6 * t), 450 * t * t});
+  }
+  LinePlot plot;
+  plot.title = "two panels";
+  plot.x_column = "t";
+  plot.x_label = "t [s]";
+  plot.panels = {{{"a", "b"}, "a, b [1]"}, {{"c"}, "c [mm]"}};
+  const PlotResult result = plot_lines(table, plot, (dir / "panels.png").string());
+  ASSERT_TRUE(result.rendered) << result.message;
+  EXPECT_TRUE(is_png(dir / "panels.png"));
+  EXPECT_EQ(slurp(dir / "panels.dat").rfind("# t a b c\n0 0 1 0\n", 0), 0u);
+  const std::string gp = slurp(dir / "panels.gp");
+  EXPECT_NE(gp.find("set multiplot layout 2,1 title 'two panels'"), std::string::npos) << gp;
+  // The second panel plots the data file's 4th column (c) alone, under the x label.
+  const std::size_t second = gp.find("set ylabel 'c [mm]'");
+  ASSERT_NE(second, std::string::npos) << gp;
+  EXPECT_NE(gp.find("using 1:4 with lines lw 1.5 title 'c'", second), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("using 1:4", 0), gp.find("using 1:4", second)) << gp;
+  const std::size_t x_label = gp.find("set xlabel 't [s]'");
+  ASSERT_NE(x_label, std::string::npos) << gp;
+  EXPECT_GT(x_label, gp.find("using 1:3")) << "x label only under the bottom panel";
+  EXPECT_NE(gp.find("unset multiplot"), std::string::npos);
+  plot.panels.push_back({{}, "empty"});
+  try {
+    plot_lines(table, plot, (dir / "panels.png").string());
+    FAIL() << "no error";
+  } catch (const PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("panel 3 has no columns"), std::string::npos) << e.what();
+  }
+  plot.panels = {{{"a", "d"}, "a, d"}};
+  EXPECT_THROW(plot_lines(table, plot, (dir / "panels.png").string()), PlotError);
+}
+
 TEST(Plot, BadRequestsThrow) {
   const fs::path dir = work_dir("bad");
   try {

@@ -32,16 +32,26 @@ struct PlotResult {
   std::string message;    ///< why not, when !rendered (gnuplot missing, gnuplot's stderr)
 };
 
-/// Line plot of columns of a table against one of its columns.
+/// One panel of a stacked line plot: its lines share one y axis.
+struct PlotPanel {
+  std::vector<std::string> y_columns;  ///< one line each, keyed by column name
+  std::string y_label;
+};
+
+/// Line plot of columns of a table against one of its columns: one panel
+/// (`y_columns`, `y_label`), or `panels` stacked one above the other on the
+/// same x axis (gnuplot multiplot) — for quantities of different units or
+/// scales, such as z in mm and β in degrees.
 struct LinePlot {
   std::string title;
   std::string x_column;               ///< e.g. "t"
-  std::vector<std::string> y_columns;  ///< one line each, keyed by column name
+  std::vector<std::string> y_columns;  ///< one line each, keyed by column name (unused when `panels` is set)
   std::string x_label;                ///< defaults to x_column
-  std::string y_label;
+  std::string y_label;                ///< (unused when `panels` is set)
+  std::vector<PlotPanel> panels;      ///< when non-empty: these panels, top to bottom, instead of y_columns
   double x_scale{1};                  ///< multiplies x before plotting (e.g. 180/π for degrees)
   double y_scale{1};
-  int width_px{900}, height_px{600};
+  int width_px{900}, height_px{600};  ///< the whole image, every panel included
 };
 
 /// Heat map of z over a regular x–y grid; NaN cells are drawn blank on a grey
