@@ -191,8 +191,9 @@ void draw_plots(const std::string& csv_path, const std::string& png, bool is_del
   io::CsvTable t = io::read_csv(csv_path);
   const std::array<std::string, 3> ax = is_delta ? std::array<std::string, 3>{"x", "y", "z"}
                                                  : std::array<std::string, 3>{"z", "alpha", "beta"};
-  // Display units: mm for lengths, degrees for angles.
-  std::vector<std::string> tracking, errors;
+  // Display units: mm for lengths, degrees for angles; one panel per axis
+  // (their scales differ by orders of magnitude: z moves 450 mm, β 45°).
+  std::vector<io::PlotPanel> tracking, errors;
   for (int i = 0; i < 3; ++i) {
     const bool angle = !is_delta && i > 0;
     const double s = angle ? 180 / std::numbers::pi : 1000;
@@ -205,23 +206,24 @@ void draw_plots(const std::string& csv_path, const std::string& png, bool is_del
       row[b] = row[cr] * s;
       row[e] = (row[cq] - row[cr]) * s;
     }
-    tracking.push_back(ax[i] + unit);
-    tracking.push_back(ax[i] + "_ref" + unit);
-    errors.push_back("e_" + ax[i] + unit);
+    const std::string label = ax[i] + (angle ? " [deg]" : " [mm]");
+    tracking.push_back({{ax[i] + unit, ax[i] + "_ref" + unit}, label});
+    errors.push_back({{"e_" + ax[i] + unit}, "e_" + label});
   }
   io::LinePlot p;
   const std::string what = from_truth ? "plant truth" : "estimate from the encoders";
-  p.title = "tracking (" + what + " and reference; lengths mm, angles deg)";
+  p.title = "tracking (" + what + " and reference)";
   p.x_column = "t";
   p.x_label = "t [s]";
-  p.y_columns = tracking;
+  p.panels = tracking;
+  p.height_px = 900;
   const io::PlotResult r1 = io::plot_lines(t, p, png);
   if (!r1.rendered) std::cerr << "pkm run: warning: plot not drawn: " << r1.message << "\n";
   std::string err_png = png;
   const auto dot = err_png.rfind('.');
   err_png.insert(dot == std::string::npos ? err_png.size() : dot, "-error");
-  p.title = "tracking error, " + what + " − reference (mm / deg)";
-  p.y_columns = errors;
+  p.title = "tracking error, " + what + " − reference";
+  p.panels = errors;
   const io::PlotResult r2 = io::plot_lines(t, p, err_png);
   if (!r2.rendered) std::cerr << "pkm run: warning: plot not drawn: " << r2.message << "\n";
   if (r1.rendered) std::cout << "plots: " << png << ", " << err_png << "\n";
