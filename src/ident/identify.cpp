@@ -125,14 +125,22 @@ constexpr int kJetSize = kStandardCount + kFrictionCount;
 /// friction_force_at_velocity for one joint: a 6-slot Jet through the same
 /// law (core/friction.hpp), so every law of the robot file is covered.
 using LawJet = ceres::Jet<double, 6>;
-LawJet friction_law_derivatives(const JointFriction<double>& f, double v, double f_n) {
+JointFriction<LawJet> seeded_law(const JointFriction<double>& f) {
   JointFriction<LawJet> fj = f.cast<LawJet>();
   fj.coulomb_N = LawJet(f.coulomb_N, 0);
   fj.viscous_Ns_per_m = LawJet(f.viscous_Ns_per_m, 1);
   fj.mu = LawJet(f.mu, 2);
   fj.mu_static = LawJet(f.mu_static, 3);
   fj.smoothing_velocity_m_s = LawJet(f.smoothing_velocity_m_s, 5);
-  return friction_force_at_velocity(fj, v, LawJet(f_n, 4));
+  return fj;
+}
+LawJet friction_law_derivatives(const JointFriction<double>& f, double v, double f_n) {
+  return friction_force_at_velocity(seeded_law(f), v, LawJet(f_n, 4));
+}
+/// The same with σ(v) given (an R or S joint: its v_ε is not identified, so
+/// the v_ε slot stays 0).
+LawJet friction_law_derivatives_with_sign(const JointFriction<double>& f, double v, double sigma, double f_n) {
+  return friction_force_at_velocity_with_sign(seeded_law(f), v, LawJet(f_n, 4), LawJet(sigma));
 }
 
 /// F at π and the coefficient `values`, and dF = ∂F/∂(π, values) (3 × kJetSize).
@@ -157,9 +165,11 @@ void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
   }
   const bool passive = has_passive_friction(friction);
   CoupleChange<double> df = CoupleChange<double>::Zero();
+  PassiveFrictionSigns<double> signs{Vec3<double>::Zero(), Vec3<double>::Zero()};
   if (passive) {
+    signs = compute_passive_friction_signs(s, friction);
     for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
-      df = compute_friction_couple_step(s, y, df, friction);
+      df = compute_friction_couple_step(s, y, df, friction, signs);
     }
   }
   F = compute_forces_from_reactions(s, y, df, friction);  // the same value as compute_model_forces
@@ -177,7 +187,7 @@ void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
         // τ_R = −r f(r ω_t, |f_R|) (Chen 2021 eq. (52)).
         const double r_R = fr.radius_m;
         const double n = prs3::detail::safe_norm(f_R);
-        const LawJet law = friction_law_derivatives(fr, r_R * s.hinge_rate[i], n);
+        const LawJet law = friction_law_derivatives_with_sign(fr, r_R * s.hinge_rate[i], signs.revolute[i], n);
         // ∂|f_R|/∂π = (f_R/|f_R|)ᵀ Y_R,i.
         const Vec3<double> u = n > 0 ? Vec3<double>(f_R / n) : Vec3<double>::Zero();
         d_tau_R.head<kStandardCount>() = -r_R * law.v[4] * (u.transpose() * s.rows.block<3, kStandardCount>(kRowR + 3 * i, 0));
@@ -190,7 +200,7 @@ void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
         const double w_norm = prs3::detail::safe_norm(w_rel);
         const double r_S = fs.radius_m;
         const double n = prs3::detail::safe_norm(f_S);
-        const LawJet law = friction_law_derivatives(fs, r_S * w_norm, n);
+        const LawJet law = friction_law_derivatives_with_sign(fs, r_S * w_norm, signs.spherical[i], n);
         const Vec3<double> dir = -r_S * w_rel / w_norm;  // ∂m_S/∂(law value)
         const Vec3<double> u = n > 0 ? Vec3<double>(f_S / n) : Vec3<double>::Zero();
         const Eigen::Matrix<double, 1, kStandardCount> dn = u.transpose() * s.rows.block<3, kStandardCount>(kRowS + 3 * i, 0);

@@ -39,17 +39,23 @@ RegressorRows<Scalar> compute_frictionless_rows(const SampleRegressor& s, const 
   return y;
 }
 
-/// friction_force(f, v, f_n) (core/friction.hpp) at a velocity known from the
-/// data: v is a double, the Stribeck factor is evaluated in double (the
-/// Stribeck velocity is a chosen constant, docs/identification.md §3); the
-/// coefficients, f_n and the smoothing velocity v_ε of σ(v) = tanh(v/v_ε)
-/// (identified for the slider) stay Scalar. Same value as friction_force.
+/// σ(v) of the friction law at a velocity known from the data: tanh(v/v_ε)
+/// for a smooth law, sign v for the exact one (core/friction.hpp).
 template <class Scalar>
-Scalar friction_force_at_velocity(const JointFriction<Scalar>& f, double v, const Scalar& f_n) {
+Scalar friction_sign_at_velocity(const JointFriction<Scalar>& f, double v) {
   using std::tanh;
+  return f.smooth ? Scalar(tanh(v / f.smoothing_velocity_m_s)) : Scalar(v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+}
+
+/// friction_force_at_velocity with its σ(v) = friction_sign_at_velocity(f, v)
+/// given (core's friction_force_with_sign with v from the data): a joint whose
+/// σ does not change over a computation — the R and S joints, whose rates are
+/// data and whose v_ε is not identified — computes it once instead of in
+/// every fixed-point iteration (tanh was ≈ 10 % of an identification).
+template <class Scalar>
+Scalar friction_force_at_velocity_with_sign(const JointFriction<Scalar>& f, double v, const Scalar& f_n,
+                                            const Scalar& sigma) {
   if (f.law == FrictionLaw::kNone) return Scalar(0);
-  const Scalar sigma = f.smooth ? Scalar(tanh(v / f.smoothing_velocity_m_s))
-                                : Scalar(v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
   const Scalar f_c = f.coulomb_N + f.mu * f_n;
   Scalar level = f_c;
   if (f.law == FrictionLaw::kCoulombViscousStatic) {
@@ -64,19 +70,57 @@ Scalar friction_force_at_velocity(const JointFriction<Scalar>& f, double v, cons
   return out;
 }
 
+/// friction_force(f, v, f_n) (core/friction.hpp) at a velocity known from the
+/// data: v is a double, the Stribeck factor is evaluated in double (the
+/// Stribeck velocity is a chosen constant, docs/identification.md §3); the
+/// coefficients, f_n and the smoothing velocity v_ε of σ(v) = tanh(v/v_ε)
+/// (identified for the slider) stay Scalar. Same value as friction_force.
+template <class Scalar>
+Scalar friction_force_at_velocity(const JointFriction<Scalar>& f, double v, const Scalar& f_n) {
+  if (f.law == FrictionLaw::kNone) return Scalar(0);
+  return friction_force_at_velocity_with_sign(f, v, f_n, friction_sign_at_velocity(f, v));
+}
+
 /// True when the R or S joint has friction (the fixed point is needed).
 template <class Scalar>
 bool has_passive_friction(const prs3::FrictionParameters<Scalar>& friction) {
   return friction.revolute.law != FrictionLaw::kNone || friction.spherical.law != FrictionLaw::kNone;
 }
 
+/// σ of each leg's R and S friction at one sample's joint rates (the R joint
+/// at r ω_t, the S joint at r |ω_rel|): data, fixed over the fixed point.
+template <class Scalar>
+struct PassiveFrictionSigns {
+  Vec3<Scalar> revolute;
+  Vec3<Scalar> spherical;
+};
+
+template <class Scalar>
+PassiveFrictionSigns<Scalar> compute_passive_friction_signs(const SampleRegressor& s,
+                                                            const prs3::FrictionParameters<Scalar>& friction) {
+  const JointFriction<Scalar>& fr = friction.revolute;
+  const JointFriction<Scalar>& fs = friction.spherical;
+  PassiveFrictionSigns<Scalar> out{Vec3<Scalar>::Zero(), Vec3<Scalar>::Zero()};
+  for (int i = 0; i < 3; ++i) {
+    if (fr.law != FrictionLaw::kNone) {
+      out.revolute[i] = friction_sign_at_velocity(fr, value_of(fr.radius_m) * s.hinge_rate[i]);
+    }
+    if (fs.law != FrictionLaw::kNone) {
+      out.spherical[i] = friction_sign_at_velocity(fs, value_of(fs.radius_m) * prs3::detail::safe_norm(s.w_rel_W[i]));
+    }
+  }
+  return out;
+}
+
 /// One step df ← A⁻¹ couples(y + df) of the fixed point: the R and S friction
 /// couples from the current reactions (Chen 2021 eq. (51)–(52)), and the change
-/// of f_S they cause through the reaction system (couple_response).
+/// of f_S they cause through the reaction system (couple_response). `signs`:
+/// compute_passive_friction_signs(s, friction).
 template <class Scalar>
 CoupleChange<Scalar> compute_friction_couple_step(const SampleRegressor& s, const RegressorRows<Scalar>& y,
                                                   const CoupleChange<Scalar>& df,
-                                                  const prs3::FrictionParameters<Scalar>& friction) {
+                                                  const prs3::FrictionParameters<Scalar>& friction,
+                                                  const PassiveFrictionSigns<Scalar>& signs) {
   const JointFriction<Scalar>& fr = friction.revolute;
   const JointFriction<Scalar>& fs = friction.spherical;
   Eigen::Matrix<Scalar, 6, 1> couples = Eigen::Matrix<Scalar, 6, 1>::Zero();
@@ -88,7 +132,8 @@ CoupleChange<Scalar> compute_friction_couple_step(const SampleRegressor& s, cons
     Scalar tau_R(0);
     if (fr.law != FrictionLaw::kNone) {
       const double r_R = value_of(fr.radius_m);
-      tau_R = -r_R * friction_force_at_velocity(fr, r_R * s.hinge_rate[i], prs3::detail::safe_norm(f_R));
+      tau_R = -r_R * friction_force_at_velocity_with_sign(fr, r_R * s.hinge_rate[i], prs3::detail::safe_norm(f_R),
+                                                     signs.revolute[i]);
     }
     // S joint (eq. (51)): couple −r f(r|ω_rel|, |f_S|) ω_rel/|ω_rel| on the platform.
     Vec3<Scalar> m_S = Vec3<Scalar>::Zero();
@@ -96,7 +141,8 @@ CoupleChange<Scalar> compute_friction_couple_step(const SampleRegressor& s, cons
       const Vec3<double>& w_rel = s.w_rel_W[i];
       const double w_norm = prs3::detail::safe_norm(w_rel);
       const double r_S = value_of(fs.radius_m);
-      const Scalar torque = r_S * friction_force_at_velocity(fs, r_S * w_norm, prs3::detail::safe_norm(f_S));
+      const Scalar torque = r_S * friction_force_at_velocity_with_sign(fs, r_S * w_norm, prs3::detail::safe_norm(f_S),
+                                                                   signs.spherical[i]);
       const Scalar scale = -torque / w_norm;
       for (int k = 0; k < 3; ++k) m_S[k] = scale * w_rel[k];
     }
@@ -135,8 +181,9 @@ Vec3<Scalar> compute_model_forces(const SampleRegressor& s, const Scalar* pi,
   if (!friction.any()) return y.template segment<3>(kRowF);
   CoupleChange<Scalar> df = CoupleChange<Scalar>::Zero();
   if (has_passive_friction(friction)) {
+    const PassiveFrictionSigns<Scalar> signs = compute_passive_friction_signs(s, friction);
     for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
-      df = compute_friction_couple_step(s, y, df, friction);
+      df = compute_friction_couple_step(s, y, df, friction, signs);
     }
   }
   return compute_forces_from_reactions(s, y, df, friction);
