@@ -71,15 +71,21 @@ TEST(Plot, HeatMapPngAndSvg) {
   EXPECT_NE(slurp(dir / "map.SVG").find("<svg"), std::string::npos);
 }
 
-TEST(Plot, LinesOfColumns) {
-  const fs::path dir = work_dir("lines");
+/// t on [0, 1] s, a = sin 6t, b = cos 6t, c = 450 t² (a scale apart from a, b).
+CsvTable three_curves() {
   CsvTable table;
-  table.source = "sine";
-  table.columns = {"t", "a", "b", "unused"};
+  table.source = "three curves";
+  table.columns = {"t", "a", "b", "c"};
   for (int k = 0; k <= 100; ++k) {
     const double t = 0.01 * k;
-    table.rows.push_back({t, std::sin(6 * t), std::cos(6 * t), 0});
+    table.rows.push_back({t, std::sin(6 * t), std::cos(6 * t), 450 * t * t});
   }
+  return table;
+}
+
+TEST(Plot, LinesOfColumns) {
+  const fs::path dir = work_dir("lines");
+  const CsvTable table = three_curves();  // c is not plotted
   LinePlot plot;
   plot.title = "sine";
   plot.x_column = "t";
@@ -95,13 +101,7 @@ TEST(Plot, LinesOfColumns) {
 
 TEST(Plot, StackedPanelsShareTheXAxis) {
   const fs::path dir = work_dir("panels");
-  CsvTable table;
-  table.source = "three";
-  table.columns = {"t", "a", "b", "c"};
-  for (int k = 0; k <= 100; ++k) {
-    const double t = 0.01 * k;
-    table.rows.push_back({t, std::sin(6 * t), std::cos(6 * t), 450 * t * t});
-  }
+  const CsvTable table = three_curves();
   LinePlot plot;
   plot.title = "two panels";
   plot.x_column = "t";
