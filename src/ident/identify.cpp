@@ -168,9 +168,7 @@ void compute_forces_and_derivatives(const SampleRegressor& s, const double* pi,
   PassiveFrictionSigns<double> signs{Vec3<double>::Zero(), Vec3<double>::Zero()};
   if (passive) {
     signs = compute_passive_friction_signs(s, friction);
-    for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
-      df = compute_friction_couple_step(s, y, df, friction, signs);
-    }
+    df = compute_friction_fixed_point(s, y, friction, signs);
   }
   F = compute_forces_from_reactions(s, y, df, friction);  // the same value as compute_model_forces
   // ∂df (9 × kJetSize): A⁻¹ ∂couples.

@@ -154,6 +154,19 @@ CoupleChange<Scalar> compute_friction_couple_step(const SampleRegressor& s, cons
   return s.couple_response.template cast<Scalar>() * couples;
 }
 
+/// The converged couple change df of the fixed point (kFrictionIterations
+/// steps from df = 0); `signs`: compute_passive_friction_signs(s, friction).
+template <class Scalar>
+CoupleChange<Scalar> compute_friction_fixed_point(const SampleRegressor& s, const RegressorRows<Scalar>& y,
+                                                  const prs3::FrictionParameters<Scalar>& friction,
+                                                  const PassiveFrictionSigns<Scalar>& signs) {
+  CoupleChange<Scalar> df = CoupleChange<Scalar>::Zero();
+  for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
+    df = compute_friction_couple_step(s, y, df, friction, signs);
+  }
+  return df;
+}
+
 /// F from the frictionless rows y and the converged couple change df: the
 /// rod's f_R,z plus the guide friction of the slider.
 template <class Scalar>
@@ -179,13 +192,10 @@ Vec3<Scalar> compute_model_forces(const SampleRegressor& s, const Scalar* pi,
                                   const prs3::FrictionParameters<Scalar>& friction) {
   const RegressorRows<Scalar> y = compute_frictionless_rows(s, pi);
   if (!friction.any()) return y.template segment<3>(kRowF);
-  CoupleChange<Scalar> df = CoupleChange<Scalar>::Zero();
-  if (has_passive_friction(friction)) {
-    const PassiveFrictionSigns<Scalar> signs = compute_passive_friction_signs(s, friction);
-    for (int iteration = 0; iteration < kFrictionIterations; ++iteration) {
-      df = compute_friction_couple_step(s, y, df, friction, signs);
-    }
-  }
+  const CoupleChange<Scalar> df =
+      has_passive_friction(friction)
+          ? compute_friction_fixed_point(s, y, friction, compute_passive_friction_signs(s, friction))
+          : CoupleChange<Scalar>::Zero();
   return compute_forces_from_reactions(s, y, df, friction);
 }
 
