@@ -1,7 +1,9 @@
 /// \file identify.cpp
-/// Stage 1 (linear IDIM-WLS) and stage 2 (Ceres, full model) identification.
+/// identify() and its stages (identify_stages.hpp): data, stage 1 (linear
+/// IDIM-WLS), stage 2 (Ceres, full model), covariance, consistent bodies, report.
 
 #include "pkm/ident/identify.hpp"
+#include "pkm/ident/identify_stages.hpp"
 
 #include <ceres/ceres.h>
 
@@ -86,10 +88,6 @@ struct Problem {
   std::array<bool, kFrictionCount> free{};
   std::array<double, kFrictionCount> fixed{};
   Vec3<double> inv_sigma{1, 1, 1};
-  int rank{0};
-  Eigen::Matrix<double, kStandardCount, 1> pi_init;
-  Eigen::MatrixXd M;           ///< ∂π/∂β (kStandardCount × rank)
-  Eigen::VectorXd beta_init;
   template <class T>
   void inertial(const T* block, T* pi) const {
     for (int k = 0; k < kStandardCount; ++k) pi[k] = block[k];
@@ -465,11 +463,6 @@ void compute_regressors(const prs3::Model<double>& model, const std::vector<Task
   }
 }
 
-double smooth_sign(const JointFriction<double>& f, double v) {
-  if (f.smooth) return std::tanh(v / f.smoothing_velocity_m_s);
-  return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
-}
-
 }  // namespace
 
 double ParameterEstimate::relative_sigma() const {
@@ -630,334 +623,322 @@ bool same_payload(const RigidBodyInertia<double>& a, const RigidBodyInertia<doub
   return a.mass_kg == b.mass_kg && a.com_B_m == b.com_B_m && a.inertia_com_B == b.inertia_com_B;
 }
 
-}  // namespace
-
-IdentificationResult identify(const prs3::Parameters<double>& robot_in, const std::vector<TaskSample>& motion,
-                              const std::vector<Vec3<double>>& force_N, const std::vector<Vec3<double>>& tau_Nm,
-                              const IdentificationOptions& options) {
-  return identify(robot_in, std::vector<Experiment>{{motion, force_N, tau_Nm, robot_in.payload}}, options);
+/// The drive gain per unit screw efficiency: F = (2π/lead) η τ (docs/identification.md §3, Drive gain).
+double gain_per_efficiency(const prs3::Parameters<double>& robot) {
+  return 2 * std::numbers::pi / robot.actuator.screw_lead_m;
 }
 
-IdentificationResult identify(const prs3::Parameters<double>& robot_in, const std::vector<Experiment>& experiments,
-                              const IdentificationOptions& options) {
-  // The initial guess must be physically consistent for log-Cholesky.
-  prs3::Parameters<double> robot = robot_in;
-  make_consistent(robot.platform.inertia_com_B);
-  make_consistent(robot.rod.inertia_com_L);
-  if (!(robot.platform.mass_kg > 0) || !(robot.rod.mass_kg > 0) || !(robot.slider_mass_kg > 0) ||
-      !(robot.rod.com_from_slider_m > 0)) {
-    throw std::invalid_argument(
-        "identify: the initial platform, rod and slider masses and the rod COM distance must be > 0");
-  }
-  if (experiments.empty()) throw std::invalid_argument("identify: no log given");
-  const Clock::time_point t_start = Clock::now();
-  const bool torque = experiments.front().force_N.empty();
-  // The logs one after another: each sample's regressor carries its log's
-  // payload in the constant column (regressor.hpp), everything after this
-  // works on the concatenation.
-  std::vector<Vec3<double>> measured;
-  std::vector<SampleRegressor> regressors;
-  {
-    std::size_t total = 0;
-    for (const Experiment& x : experiments) total += x.motion.size();
-    regressors.reserve(total);
-    measured.reserve(total);
-  }
-  bool payloads_differ = false;
-  for (std::size_t e = 0; e < experiments.size(); ++e) {
-    const Experiment& x = experiments[e];
-    const std::string which = experiments.size() > 1 ? "identify: log " + std::to_string(e + 1) + ": " : "identify: ";
-    if (x.force_N.empty() != torque) {
-      throw std::invalid_argument(which + (torque ? "has forces where log 1 has torques"
-                                                  : "has torques where log 1 has forces") +
-                                  ": every log must measure the same quantity");
+/// Relative units of π (docs/identification.md §3): S_k = max(|π_k|, 1e-6).
+Eigen::VectorXd relative_scale(const Eigen::Matrix<double, kStandardCount, 1>& pi) {
+  Eigen::VectorXd S(kStandardCount);
+  for (int k = 0; k < kStandardCount; ++k) S[k] = std::max(std::abs(pi[k]), 1e-6);
+  return S;
+}
+
+/// K in the relative units S of a π: K_s = K S and its pseudo-inverse
+/// K_s⁺ = K_sᵀ (K_s K_sᵀ)⁻¹; 1 − K_s⁺ K_s projects onto the directions the
+/// forces cannot see (the null space of K; docs/identification.md §3).
+struct RelativeBaseMap {
+  Eigen::VectorXd S;
+  Eigen::MatrixXd Ks, Ks_pinv;
+};
+RelativeBaseMap relative_base_map(const BaseParameters& base, const Eigen::Matrix<double, kStandardCount, 1>& pi) {
+  RelativeBaseMap map;
+  map.S = relative_scale(pi);
+  map.Ks = base.K * map.S.asDiagonal();
+  map.Ks_pinv = map.Ks.transpose() *
+                (map.Ks * map.Ks.transpose()).ldlt().solve(Eigen::MatrixXd::Identity(base.rank, base.rank));
+  return map;
+}
+
+/// The rod's entries of π as a body (m, h, I_A; 10 values), its COM on the rod
+/// axis (h_y = h_z = 0, inertial_parameters.hpp).
+std::array<double, 10> rod_as_body(const double* pi) {
+  return {pi[kRodOffset],     pi[kRodOffset + 1], 0, 0, pi[kRodOffset + 2], pi[kRodOffset + 3],
+          pi[kRodOffset + 4], pi[kRodOffset + 5], pi[kRodOffset + 6], pi[kRodOffset + 7]};
+}
+
+/// Per-axis Σ_s (measured − model)² over every sample at π, `friction` and the
+/// drive gain `gain` (τ logs: τ g − F, in force units).
+Vec3<double> residual_sum_of_squares(const IdentificationData& data, const double* pi,
+                                     const prs3::FrictionParameters<double>& friction, double gain) {
+  Vec3<double> ss = Vec3<double>::Zero();
+  for (std::size_t s = 0; s < data.regressors.size(); ++s) {
+    const Vec3<double> F = compute_model_forces(data.regressors[s], pi, friction);
+    for (int i = 0; i < 3; ++i) {
+      const double e = (data.torque ? data.measured[s][i] * gain : data.measured[s][i]) - F[i];
+      ss[i] += e * e;
     }
-    const std::vector<Vec3<double>>& m = torque ? x.tau_Nm : x.force_N;
-    if (m.size() != x.motion.size()) {
-      throw std::invalid_argument(which + std::to_string(x.motion.size()) + " samples but " +
-                                  std::to_string(m.size()) + " force (or torque) triples");
-    }
-    if (!(x.payload.mass_kg >= 0) || !std::isfinite(x.payload.mass_kg)) {
-      throw std::invalid_argument(which + "payload mass must be finite and >= 0 kg");
-    }
-    payloads_differ = payloads_differ || !same_payload(x.payload, experiments.front().payload);
-    prs3::Parameters<double> carried = robot_in;
-    carried.payload = x.payload;
-    const std::size_t offset = regressors.size();
-    regressors.resize(offset + x.motion.size());
-    try {
-      compute_regressors(prs3::Model<double>(carried), x.motion, options.num_threads, regressors, offset);
-    } catch (const std::runtime_error& error) {
-      throw std::runtime_error(which + error.what());
-    }
-    measured.insert(measured.end(), m.begin(), m.end());
   }
-  if (regressors.size() < 20) {
-    throw std::invalid_argument("identify: need ≥ 20 samples with one force (or torque) triple each, got " +
-                                std::to_string(regressors.size()));
-  }
-  IdentificationResult result;
-  result.samples = static_cast<int>(regressors.size());
-  const std::size_t N = regressors.size();
-  result.base = compute_base_parameters(prs3::Model<double>(robot_in), options.base);
-  const BaseParameters& base = result.base;
+  return ss;
+}
+
+// ---- Stage 1 ---------------------------------------------------------------------
+
+/// Stage 1's least-squares problem y ≈ W x, one row per sample and axis
+/// (docs/identification.md §3).
+struct LinearSystem {
+  Eigen::MatrixXd W;
+  Eigen::VectorXd y;
+  Eigen::VectorXd slider_rate;  ///< ḣᵢ of each row
+  Eigen::VectorXd guide_load;   ///< |f_P(π₀)| of each row (0 without a μ_P column)
+  Eigen::VectorXd col_scale;    ///< ‖W_k‖ (1 for a zero column)
+};
+
+/// The columns β, then the friction columns of `linear` (slider Coulomb σ(ḣ),
+/// viscous ḣ, μ_P |f_P(π₀)| σ(ḣ)), then −τ when the gain is identified; y the
+/// measurement less the constant (payload) part. τ logs with a known gain are
+/// converted with the guess's efficiency.
+LinearSystem build_linear_system(const IdentificationData& data, const LinearEstimate& linear,
+                                 const Eigen::Matrix<double, kStandardCount, 1>& pi_nominal, int columns) {
+  const BaseParameters& base = linear.base;
   const int r = base.rank;
-
-  prs3::FrictionParameters<double> structure = friction_structure(robot.friction, options.friction);
-  const std::array<bool, kFrictionCount> fmask = friction_mask(options.friction, robot.friction, options.smoothing_velocity);
-  const double lead_gain = 2 * std::numbers::pi / robot.actuator.screw_lead_m;
-  // With one payload the payload is indistinguishable from the platform (the
-  // platform's π absorbs it), so F = g τ scales with g: the drive gain needs a
-  // second log with a known, different payload (Gautier & Briot 2014).
-  const bool gain_identifiable = torque && options.identify_drive_gain && payloads_differ;
-
-  // ---- Stage 1: linear IDIM-WLS -------------------------------------------------
-  // Columns: β (r), slider Coulomb σ(ḣ), viscous ḣ, μ_P |f_P(π₀)| σ(ḣ), then −τ (gain).
-  const Eigen::Matrix<double, kStandardCount, 1> pi_nominal = standard_parameters(robot);
-  std::vector<int> fcols;  // friction indices with a stage-1 column
-  for (int k : {0, 1, 2}) {
-    if (fmask[static_cast<std::size_t>(k)]) fcols.push_back(k);
-  }
-  const int p1 = r + static_cast<int>(fcols.size()) + (gain_identifiable ? 1 : 0);
-  Eigen::MatrixXd W(3 * N, p1);
-  Eigen::VectorXd y(3 * N);
-  Eigen::VectorXd slider_rate(3 * N), guide_load(3 * N);  // ḣᵢ and |f_P(π₀)| per row
+  const std::size_t N = data.regressors.size();
+  const double lead_gain = gain_per_efficiency(data.guess);
+  LinearSystem system;
+  Eigen::MatrixXd& W = system.W;
+  Eigen::VectorXd& y = system.y;
+  W.resize(static_cast<Eigen::Index>(3 * N), columns);
+  y.resize(static_cast<Eigen::Index>(3 * N));
+  system.slider_rate.resize(static_cast<Eigen::Index>(3 * N));
+  system.guide_load.resize(static_cast<Eigen::Index>(3 * N));
   for (std::size_t s = 0; s < N; ++s) {
-    const SampleRegressor& g = regressors[s];
+    const SampleRegressor& g = data.regressors[s];
     for (int i = 0; i < 3; ++i) {
       const Eigen::Index row = static_cast<Eigen::Index>(3 * s + i);
       for (int b = 0; b < r; ++b) W(row, b) = g.rows(kRowF + i, base.base_index[b]);
-      const double sg = smooth_sign(structure.prismatic, g.hd[i]);
-      slider_rate[row] = g.hd[i];
-      guide_load[row] = 0;
+      const double sg = friction_sign_at_velocity(linear.friction_structure.prismatic, g.hd[i]);
+      system.slider_rate[row] = g.hd[i];
+      system.guide_load[row] = 0;
       int c = r;
-      for (int k : fcols) {
+      for (int k : linear.friction_columns) {
         if (k == 0) W(row, c++) = sg;
         if (k == 1) W(row, c++) = g.hd[i];
         if (k == 2) {
           const double fx = g.rows.row(kRowP + 2 * i).head<kStandardCount>().dot(pi_nominal) + g.rows(kRowP + 2 * i, kStandardCount);
           const double fy = g.rows.row(kRowP + 2 * i + 1).head<kStandardCount>().dot(pi_nominal) + g.rows(kRowP + 2 * i + 1, kStandardCount);
-          guide_load[row] = std::hypot(fx, fy);
-          W(row, c++) = guide_load[row] * sg;
+          system.guide_load[row] = std::hypot(fx, fy);
+          W(row, c++) = system.guide_load[row] * sg;
         }
       }
-      const double meas = measured[s][i];
-      if (gain_identifiable) {
+      const double meas = data.measured[s][i];
+      if (linear.drive_gain_identifiable) {
         W(row, c) = -meas;
         y[row] = -g.rows(kRowF + i, kStandardCount);
       } else {
-        y[row] = (torque ? meas * lead_gain * robot.actuator.efficiency : meas) - g.rows(kRowF + i, kStandardCount);
+        y[row] = (data.torque ? meas * lead_gain * data.guess.actuator.efficiency : meas) - g.rows(kRowF + i, kStandardCount);
       }
     }
   }
-  // The slider's v_ε of tanh(ḣ/v_ε), chosen from the data (§3): the Coulomb
-  // and μ_P columns rebuilt with the v_ε that minimises stage 1's residual.
-  result.smoothing_velocity_m_s = structure.prismatic.smoothing_velocity_m_s;
-  if (options.smoothing_velocity == SmoothingVelocitySource::kFromData && fmask[0] && structure.prismatic.smooth) {
-    std::vector<Eigen::Index> switching;  // the columns built on tanh(ḣ/v_ε)
-    Eigen::Index c = r;
-    for (int k : fcols) {
-      if (k == 0 || k == 2) switching.push_back(c);
-      ++c;
-    }
-    const SmoothingVelocityFit fit = fit_smoothing_velocity(W, y, switching, slider_rate, guide_load);
-    structure.prismatic.smoothing_velocity_m_s = fit.velocity_m_s;
-    result.smoothing_velocity_m_s = fit.velocity_m_s;
-    result.smoothing_velocity_resolved = fit.resolved;
-    for (Eigen::Index row = 0; row < W.rows(); ++row) {
-      const double sg = std::tanh(slider_rate[row] / fit.velocity_m_s);
-      W(row, switching[0]) = sg;
-      if (switching.size() > 1) W(row, switching[1]) = guide_load[row] * sg;
-    }
-    if (!fit.resolved) {
+  return system;
+}
+
+/// The slider's v_ε of tanh(ḣ/v_ε) chosen from the data (docs/identification.md
+/// §3): fit_smoothing_velocity, then the Coulomb and μ_P columns rebuilt with
+/// it; a minimum at the end of the searched range is reported.
+void choose_smoothing_velocity(LinearSystem& system, LinearEstimate& linear) {
+  std::vector<Eigen::Index> switching;  // the columns built on tanh(ḣ/v_ε)
+  Eigen::Index c = linear.base.rank;
+  for (int k : linear.friction_columns) {
+    if (k == 0 || k == 2) switching.push_back(c);
+    ++c;
+  }
+  const SmoothingVelocityFit fit =
+      fit_smoothing_velocity(system.W, system.y, switching, system.slider_rate, system.guide_load);
+  linear.friction_structure.prismatic.smoothing_velocity_m_s = fit.velocity_m_s;
+  linear.smoothing_velocity_resolved = fit.resolved;
+  for (Eigen::Index row = 0; row < system.W.rows(); ++row) {
+    const double sg = std::tanh(system.slider_rate[row] / fit.velocity_m_s);
+    system.W(row, switching[0]) = sg;
+    if (switching.size() > 1) system.W(row, switching[1]) = system.guide_load[row] * sg;
+  }
+  if (!fit.resolved) {
+    std::ostringstream why;
+    why.precision(3);
+    why << "prismatic.smoothing_velocity: the data do not resolve v_ε of tanh(ḣ/v_ε) (best " << fit.velocity_m_s
+        << " m/s, at the end of the searched " << kSmoothingVelocityMin << "–" << kSmoothingVelocityMax
+        << " m/s); used as found";
+    linear.not_identifiable.push_back(why.str());
+  }
+}
+
+/// The WLS solution of y ≈ W x with the rows of axis j weighted by
+/// inv_sigma_j, on unit-scaled columns (col_scale); `normal_inverse`, when
+/// given, gets (Wᵀ Σ⁻¹ W)⁻¹ in the unscaled units.
+Eigen::VectorXd solve_weighted(const LinearSystem& system, const Vec3<double>& inv_sigma,
+                               Eigen::MatrixXd* normal_inverse) {
+  const Eigen::VectorXd& col_scale = system.col_scale;
+  const Eigen::Index p1 = system.W.cols();
+  const Eigen::MatrixXd Ws = system.W * col_scale.cwiseInverse().asDiagonal();
+  Eigen::VectorXd w(system.W.rows());
+  for (Eigen::Index row = 0; row < system.W.rows(); ++row) w[row] = inv_sigma[static_cast<int>(row % 3)];
+  const Eigen::MatrixXd Ww = w.asDiagonal() * Ws;
+  const Eigen::MatrixXd A = Ww.transpose() * Ww;
+  const Eigen::VectorXd bvec = Ww.transpose() * (w.asDiagonal() * system.y);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  Eigen::VectorXd x = ldlt.solve(bvec);
+  if (normal_inverse) {
+    *normal_inverse = col_scale.cwiseInverse().asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(p1, p1)) *
+                      col_scale.cwiseInverse().asDiagonal();
+  }
+  return Eigen::VectorXd(x.cwiseQuotient(col_scale));
+}
+
+/// √(λ_max/λ_min) of (W S⁻¹)ᵀ(W S⁻¹), S the column norms.
+double condition_number(const LinearSystem& system) {
+  const Eigen::MatrixXd Ws = system.W * system.col_scale.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(Ws.transpose() * Ws));
+  const Eigen::VectorXd sv = svd.singularValues();
+  return std::sqrt(sv[0] / sv[sv.size() - 1]);
+}
+
+/// Per-axis σ_j of the residual of x: Gautier & Poignet 2001, σ_j² = ‖ρ_j‖² /
+/// (N − p/3) (p shared by three axes).
+Vec3<double> noise_sigma(const LinearSystem& system, const Eigen::VectorXd& x) {
+  const std::size_t N = static_cast<std::size_t>(system.W.rows() / 3);
+  const int p1 = static_cast<int>(system.W.cols());
+  const Eigen::VectorXd rho = system.y - system.W * x;
+  Vec3<double> sigma;
+  for (int i = 0; i < 3; ++i) {
+    double ss = 0;
+    for (std::size_t s = 0; s < N; ++s) ss += rho[static_cast<Eigen::Index>(3 * s + i)] * rho[static_cast<Eigen::Index>(3 * s + i)];
+    sigma[i] = std::sqrt(ss / (static_cast<double>(N) - p1 / 3.0));
+  }
+  return sigma;
+}
+
+/// Initial full π: the nominal values moved the least (in relative units)
+/// onto the stage-1 base parameters, π = π₀ + S (KS)ᵀ((KS)(KS)ᵀ)⁻¹ (β̂ − Kπ₀);
+/// a body the projection moved off the consistent set keeps its nominal value.
+Eigen::Matrix<double, kStandardCount, 1> project_onto_base_parameters(
+    const BaseParameters& base, const Eigen::Matrix<double, kStandardCount, 1>& pi_nominal,
+    const Eigen::VectorXd& beta1) {
+  const Eigen::VectorXd S = relative_scale(pi_nominal);
+  const Eigen::MatrixXd KS = base.K * S.asDiagonal();
+  const Eigen::VectorXd rhs = beta1 - base.K * pi_nominal;
+  const Eigen::VectorXd z = KS.transpose() * (KS * KS.transpose()).ldlt().solve(rhs);
+  const Eigen::Matrix<double, kStandardCount, 1> candidate = pi_nominal + S.asDiagonal() * z;
+  Eigen::Matrix<double, kStandardCount, 1> pi = candidate;
+  double th[10];
+  if (!log_cholesky_from_standard(candidate.data() + kPlatformOffset, th)) {
+    pi.segment<10>(kPlatformOffset) = pi_nominal.segment<10>(kPlatformOffset);
+  }
+  const std::array<double, 10> rod = rod_as_body(candidate.data());
+  if (!log_cholesky_from_standard(rod.data(), th) || candidate[kRodOffset + 1] <= 0) {
+    pi.segment<8>(kRodOffset) = pi_nominal.segment<8>(kRodOffset);
+  }
+  if (!(candidate[kSliderIndex] > 0)) pi[kSliderIndex] = pi_nominal[kSliderIndex];
+  return pi;
+}
+
+/// Essential friction parameters, first pass (stage 1): a coefficient whose
+/// stage-1 σ/value exceeds 30 % (or that comes out ≤ 0) is not identifiable
+/// from this motion and is held at the robot file's value before stage 2, so
+/// LM does not slide it down the valley it shares with the others (for the
+/// load-dependent slider μ: when |f_P| hardly varies, μ|f_P| σ(ḣ) is nearly
+/// the Coulomb column σ(ḣ) — the chen2021 case, docs/identification.md §3, §7).
+void hold_unidentifiable_friction(const LinearSystem& system, int logs, LinearEstimate& linear) {
+  const int r = linear.base.rank;
+  const Eigen::VectorXd& x1 = linear.solution;
+  int c = r;
+  // friction_columns ascend, so the reasons come in kFrictionNames order.
+  for (int k : linear.friction_columns) {
+    const double rel = std::sqrt(std::max(linear.covariance(c, c), 0.0)) / std::abs(x1[c]);
+    if (!(x1[c] > 0) || !(rel <= 0.3)) {
+      linear.friction_held[static_cast<std::size_t>(k)] = true;
       std::ostringstream why;
       why.precision(3);
-      why << "prismatic.smoothing_velocity: the data do not resolve v_ε of tanh(ḣ/v_ε) (best " << fit.velocity_m_s
-          << " m/s, at the end of the searched " << kSmoothingVelocityMin << "–" << kSmoothingVelocityMax
-          << " m/s); used as found";
-      result.not_identifiable.push_back(why.str());
-    }
-  }
-  Eigen::VectorXd col_scale(p1);
-  for (int k = 0; k < p1; ++k) col_scale[k] = W.col(k).norm() > 0 ? W.col(k).norm() : 1.0;
-  auto solve_weighted = [&](const Vec3<double>& inv_sigma, Eigen::MatrixXd* normal_inverse) {
-    const Eigen::MatrixXd Ws = W * col_scale.cwiseInverse().asDiagonal();
-    Eigen::VectorXd w(3 * N);
-    for (std::size_t s = 0; s < N; ++s) {
-      for (int i = 0; i < 3; ++i) w[static_cast<Eigen::Index>(3 * s + i)] = inv_sigma[i];
-    }
-    const Eigen::MatrixXd Ww = w.asDiagonal() * Ws;
-    const Eigen::MatrixXd A = Ww.transpose() * Ww;
-    const Eigen::VectorXd bvec = Ww.transpose() * (w.asDiagonal() * y);
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
-    Eigen::VectorXd x = ldlt.solve(bvec);
-    if (normal_inverse) {
-      *normal_inverse = col_scale.cwiseInverse().asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(p1, p1)) *
-                        col_scale.cwiseInverse().asDiagonal();
-    }
-    return Eigen::VectorXd(x.cwiseQuotient(col_scale));
-  };
-  {
-    const Eigen::MatrixXd Ws = W * col_scale.cwiseInverse().asDiagonal();
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(Ws.transpose() * Ws));
-    const Eigen::VectorXd sv = svd.singularValues();
-    result.condition_number = std::sqrt(sv[0] / sv[sv.size() - 1]);
-  }
-  const Eigen::VectorXd x_ols = solve_weighted(Vec3<double>(1, 1, 1), nullptr);
-  Vec3<double> sigma;
-  {
-    const Eigen::VectorXd rho = y - W * x_ols;
-    for (int i = 0; i < 3; ++i) {
-      double ss = 0;
-      for (std::size_t s = 0; s < N; ++s) ss += rho[static_cast<Eigen::Index>(3 * s + i)] * rho[static_cast<Eigen::Index>(3 * s + i)];
-      // Gautier & Poignet 2001: σ_j² = ‖ρ_j‖² / (N − p/3) (p shared by three axes).
-      sigma[i] = std::sqrt(ss / (static_cast<double>(N) - p1 / 3.0));
-      if (torque && !gain_identifiable) sigma[i] = std::max(sigma[i], 1e-12);
-    }
-  }
-  Eigen::MatrixXd cov1;
-  const Eigen::VectorXd x1 = solve_weighted(sigma.cwiseInverse(), &cov1);
-  const double t_stage1 = seconds_since(t_start);
-  const Eigen::VectorXd beta1 = x1.head(r);
-
-  // Initial full π: the nominal values moved the least (in relative units)
-  // onto the stage-1 base parameters, π = π₀ + S (KS)ᵀ((KS)(KS)ᵀ)⁻¹ (β̂ − Kπ₀).
-  Eigen::Matrix<double, kStandardCount, 1> pi_init = pi_nominal;
-  {
-    Eigen::VectorXd S(kStandardCount);
-    for (int k = 0; k < kStandardCount; ++k) S[k] = std::max(std::abs(pi_nominal[k]), 1e-6);
-    const Eigen::MatrixXd KS = base.K * S.asDiagonal();
-    const Eigen::VectorXd rhs = beta1 - base.K * pi_nominal;
-    const Eigen::VectorXd z = KS.transpose() * (KS * KS.transpose()).ldlt().solve(rhs);
-    const Eigen::Matrix<double, kStandardCount, 1> candidate = pi_nominal + S.asDiagonal() * z;
-    // Keep a body at its nominal value if the projection left the consistent set.
-    pi_init = candidate;
-    double th[10];
-    if (!log_cholesky_from_standard(candidate.data() + kPlatformOffset, th)) {
-      pi_init.segment<10>(kPlatformOffset) = pi_nominal.segment<10>(kPlatformOffset);
-    }
-    double rod10[10] = {candidate[10], candidate[11], 0, 0, candidate[12], candidate[13],
-                        candidate[14], candidate[15], candidate[16], candidate[17]};
-    if (!log_cholesky_from_standard(rod10, th) || candidate[11] <= 0) {
-      pi_init.segment<8>(kRodOffset) = pi_nominal.segment<8>(kRodOffset);
-    }
-    if (!(candidate[kSliderIndex] > 0)) pi_init[kSliderIndex] = pi_nominal[kSliderIndex];
-  }
-
-  std::array<double, kFrictionCount> f_init = friction_values(structure);
-  double efficiency = robot.actuator.efficiency;
-  {
-    int c = r;
-    for (int k : fcols) {
-      if (x1[c] > 0) f_init[static_cast<std::size_t>(k)] = x1[c];
-      ++c;
-    }
-    if (gain_identifiable && x1[c] > 0) efficiency = x1[c] / lead_gain;
-  }
-
-  // Essential friction parameters, first pass (stage 1): a coefficient whose
-  // stage-1 σ/value exceeds 30 % (or that comes out ≤ 0) is not identifiable
-  // from this motion and is held at the robot file's value before stage 2, so
-  // LM does not slide it down the valley it shares with the others (for the
-  // load-dependent slider μ: when |f_P| hardly varies, μ|f_P| σ(ḣ) is nearly
-  // the Coulomb column σ(ḣ) — the chen2021 case, docs/identification.md).
-  std::array<bool, kFrictionCount> stage1_held{};
-  std::vector<std::string> stage1_reason(kFrictionCount);
-  {
-    int c = r;
-    for (int k : fcols) {
-      const double rel = std::sqrt(std::max(cov1(c, c), 0.0)) / std::abs(x1[c]);
-      if (!(x1[c] > 0) || !(rel <= 0.3)) {
-        stage1_held[static_cast<std::size_t>(k)] = true;
-        std::ostringstream why;
-        why.precision(3);
-        why << kFrictionNames[k] << ": not identifiable from this motion (stage 1: value " << x1[c] << ", σ/value "
-            << rel;
-        if (k == 2 && fcols.front() == 0) {
-          const Eigen::VectorXd a = W.col(r), b = W.col(c);
-          why << "; its column |f_P| σ(ḣ) has correlation " << std::setprecision(6) << a.dot(b) / (a.norm() * b.norm())
-              << " with the Coulomb column σ(ḣ): the slider load hardly varies along "
-              << (experiments.size() > 1 ? "these motions" : "this motion")
-              << "; a second log with a known, different payload separates them";
-        }
-        why << "); held at the robot file's value";
-        stage1_reason[static_cast<std::size_t>(k)] = why.str();
+      why << kFrictionNames[k] << ": not identifiable from this motion (stage 1: value " << x1[c] << ", σ/value "
+          << rel;
+      if (k == 2 && linear.friction_columns.front() == 0) {
+        const Eigen::VectorXd a = system.W.col(r), b = system.W.col(c);
+        why << "; its column |f_P| σ(ḣ) has correlation " << std::setprecision(6) << a.dot(b) / (a.norm() * b.norm())
+            << " with the Coulomb column σ(ḣ): the slider load hardly varies along "
+            << (logs > 1 ? "these motions" : "this motion")
+            << "; a second log with a known, different payload separates them";
       }
-      ++c;
+      why << "); held at the robot file's value";
+      linear.not_identifiable.push_back(why.str());
     }
+    ++c;
   }
+}
 
-  // Stage-1 estimates for the report.
-  result.base_estimates.resize(static_cast<std::size_t>(r));
-  const Eigen::VectorXd beta_nominal = base.K * pi_nominal;
-  for (int b = 0; b < r; ++b) {
-    ParameterEstimate& e = result.base_estimates[static_cast<std::size_t>(b)];
-    e.name = base.names[static_cast<std::size_t>(b)];
-    e.initial = beta_nominal[b];
-    e.stage1 = e.value = beta1[b];
-    e.sigma = std::sqrt(cov1(b, b));
-  }
-  result.base_covariance = cov1.topLeftCorner(r, r);
-  result.noise_sigma_N = sigma;
-  for (int k : base.no_effect) {
-    result.not_identifiable.push_back(std::string(kStandardNames[k]) + ": no effect on the drive forces");
-  }
-  for (int k : base.regrouped) {
-    result.not_identifiable.push_back(std::string(kStandardNames[k]) + ": only in a regrouped base parameter");
-  }
+// ---- Stage 2 ---------------------------------------------------------------------
 
-  // ---- Stage 2: Ceres on the full model --------------------------------------------
-  // Unknowns: β (the base parameters; π(β) = π_init + M (β − β_init) with the
-  // minimal relative change M = S K_sᵀ (K_s K_sᵀ)⁻¹, so the directions F
-  // cannot see stay at the initial guess), friction η, drive gain η.
-  Eigen::VectorXd S(kStandardCount);
-  for (int k = 0; k < kStandardCount; ++k) S[k] = std::max(std::abs(pi_init[k]), 1e-6);
-  const Eigen::MatrixXd Ks = base.K * S.asDiagonal();
-  const Eigen::MatrixXd Ks_pinv = Ks.transpose() * (Ks * Ks.transpose()).ldlt().solve(Eigen::MatrixXd::Identity(r, r));
+/// Stage 2's least-squares problem (docs/identification.md §3): what the cost
+/// functions share, the parameter blocks Ceres works on (π itself — F and the
+/// reactions are linear in it —, friction η, drive-gain η), the null-space
+/// pull and what is held. Ceres keeps the blocks' addresses: not copyable.
+struct FullModelProblem {
   Problem problem;
-  problem.regressors = &regressors;
-  problem.measured = &measured;
-  problem.torque = torque;
-  problem.gain_per_efficiency = lead_gain;
-  problem.gain_reference = lead_gain * robot.actuator.efficiency;
-  problem.structure = structure;
-  problem.free = fmask;
-  problem.fixed = friction_values(structure);
-  for (int k = 0; k < kFrictionCount; ++k) {
-    if (stage1_held[static_cast<std::size_t>(k)]) {
-      problem.free[static_cast<std::size_t>(k)] = false;
-      problem.fixed[static_cast<std::size_t>(k)] = friction_values(robot_in.friction)[static_cast<std::size_t>(k)];
+  // The parameter blocks. ceres::Covariance orders its columns by the blocks'
+  // addresses (it sorts them by pointer), so their order here (members lie at
+  // increasing addresses) fixes the covariance's round-off: η_g, η, π is the
+  // order the σ have been computed in since before the stages were split.
+  double eta_g[kGain];
+  double eta_f[kFrictionCount];
+  double pi_block[kStandardCount];
+  /// w P_N S⁻¹ of the pull w P_N S⁻¹ (π − π_start) on the directions F cannot
+  /// see (null space of K, relative units): keeps them defined without touching β.
+  Eigen::MatrixXd prior_P;
+  Eigen::Matrix<double, kStandardCount, 1> pi_start;
+  std::optional<double> rod_com_bound;  ///< c_b of the active rod-COM bound
+  bool gain_free{false};
+  const IdentificationOptions* options{nullptr};
+
+  /// At `linear`'s start, the coefficients stage 1 held at the robot file's value.
+  FullModelProblem(const IdentificationData& data, const LinearEstimate& linear, const IdentificationOptions& o)
+      : pi_start(linear.pi_start), gain_free(linear.drive_gain_identifiable), options(&o) {
+    const double lead_gain = gain_per_efficiency(data.guess);
+    problem.regressors = &data.regressors;
+    problem.measured = &data.measured;
+    problem.torque = data.torque;
+    problem.gain_per_efficiency = lead_gain;
+    problem.gain_reference = lead_gain * data.guess.actuator.efficiency;
+    problem.structure = linear.friction_structure;
+    problem.free = linear.friction_identified;
+    problem.fixed = friction_values(linear.friction_structure);
+    for (int k = 0; k < kFrictionCount; ++k) {
+      if (linear.friction_held[static_cast<std::size_t>(k)]) {
+        problem.free[static_cast<std::size_t>(k)] = false;
+        problem.fixed[static_cast<std::size_t>(k)] = friction_values(data.robot.friction)[static_cast<std::size_t>(k)];
+      }
+    }
+    problem.inv_sigma = linear.noise_sigma_N.cwiseInverse();
+    for (int k = 0; k < kStandardCount; ++k) pi_block[k] = pi_start[k];
+    for (int k = 0; k < kFrictionCount; ++k) {
+      eta_f[k] = linear.friction_identified[static_cast<std::size_t>(k)]
+                     ? std::log(linear.friction_start[static_cast<std::size_t>(k)])
+                     : 0.0;
+    }
+    eta_g[0] = std::log(linear.efficiency_start);
+    const RelativeBaseMap map = relative_base_map(linear.base, pi_start);
+    prior_P = o.null_space_weight *
+              (Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - map.Ks_pinv * map.Ks) *
+              map.S.cwiseInverse().asDiagonal();
+    for (int i = 0; i < kStandardCount; ++i) {
+      for (int k = 0; k < kStandardCount; ++k) {
+        if (std::abs(prior_P(i, k) * map.S[k]) < 1e-14) prior_P(i, k) = 0;
+      }
     }
   }
-  problem.inv_sigma = sigma.cwiseInverse();
-  problem.rank = r;
-  problem.pi_init = pi_init;
-  problem.M = Eigen::MatrixXd(S.asDiagonal() * Ks_pinv);
-  const Eigen::VectorXd beta_init = base.K * pi_init;
-  problem.beta_init = beta_init;
+  FullModelProblem(const FullModelProblem&) = delete;
+  FullModelProblem& operator=(const FullModelProblem&) = delete;
 
-  // The stage-2 inertial block is π itself (F and the reactions are linear in
-  // it); a weak pull w P_N S⁻¹ (π − π_init) on the directions F cannot see
-  // (null space of K, relative units) keeps them defined without touching β.
-  double beta_block[kStandardCount];
-  for (int k = 0; k < kStandardCount; ++k) beta_block[k] = pi_init[k];
-  double eta_f[kFrictionCount], eta_g[kGain];
-  for (int k = 0; k < kFrictionCount; ++k) {
-    eta_f[k] = fmask[static_cast<std::size_t>(k)] ? std::log(f_init[static_cast<std::size_t>(k)]) : 0.0;
+  /// At the point and with the weights and holds `fit` ended with.
+  void restore(const FullModelFit& fit) {
+    problem.free = fit.friction_free;
+    problem.fixed = fit.friction_fixed;
+    problem.inv_sigma = fit.residual_weight;
+    for (int k = 0; k < kStandardCount; ++k) pi_block[k] = fit.pi[k];
+    for (int k = 0; k < kFrictionCount; ++k) eta_f[k] = fit.friction_log[static_cast<std::size_t>(k)];
+    eta_g[0] = fit.efficiency_log;
+    rod_com_bound = fit.rod_com_bound_m;
   }
-  eta_g[0] = std::log(efficiency);
 
-  // The null-space pull w P_N S⁻¹ (π − π_init), shared by both problems below.
-  Eigen::MatrixXd prior_P = options.null_space_weight *
-                            (Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks) *
-                            S.cwiseInverse().asDiagonal();
-  for (int i = 0; i < kStandardCount; ++i) {
-    for (int k = 0; k < kStandardCount; ++k) {
-      if (std::abs(prior_P(i, k) * S[k]) < 1e-14) prior_P(i, k) = 0;
-    }
-  }
-  // Which friction coefficients are held: a SubsetManifold (or the whole block constant).
-  auto hold_friction = [&](ceres::Problem& cp) {
+  /// Which friction coefficients are held: a SubsetManifold (or the whole block constant).
+  void hold_friction(ceres::Problem& cp) {
     std::vector<int> constant;
     for (int k = 0; k < kFrictionCount; ++k) {
       if (!problem.free[static_cast<std::size_t>(k)]) constant.push_back(k);
@@ -967,24 +948,26 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
     } else if (!constant.empty()) {
       cp.SetManifold(eta_f, new ceres::SubsetManifold(kFrictionCount, constant));
     }
-  };
-  // The rod-COM bound 0 ≤ c_x = h_x/m ≤ l (the robot file's requirement,
-  // parameter_check.hpp; every valid file, the truth too, satisfies it) by an
-  // active set: the fit runs free; if it ends outside, π is put on the violated
-  // side, h_x = c_b m (c_b = l or 0), and the fit re-run on that plane
-  // (RodComOnBound) — the optimum on the feasible set when the cost is near-
-  // quadratic there (KKT: the bound stays active iff the free optimum lies
-  // beyond it). (Ceres' own box bounds do not apply: the bound is on a ratio,
-  // and with (u = l m − h_x, h_x) as box-bounded unknowns LM wandered far off.)
-  std::optional<double> rod_com_bound;
-  auto hold_rod_com = [&](ceres::Problem& cp) {
-    if (rod_com_bound) cp.SetManifold(beta_block, new RodComOnBound(*rod_com_bound));
-  };
-  // The least-squares problem on every `stride`-th sample (residual blocks of
-  // samples_per_block samples).
-  auto build_problem = [&](std::size_t stride) {
+  }
+
+  /// The rod-COM bound 0 ≤ c_x = h_x/m ≤ l (the robot file's requirement,
+  /// parameter_check.hpp; every valid file, the truth too, satisfies it) by an
+  /// active set: the fit runs free; if it ends outside, π is put on the violated
+  /// side, h_x = c_b m (c_b = l or 0), and the fit re-run on that plane
+  /// (RodComOnBound) — the optimum on the feasible set when the cost is near-
+  /// quadratic there (KKT: the bound stays active iff the free optimum lies
+  /// beyond it). (Ceres' own box bounds do not apply: the bound is on a ratio,
+  /// and with (u = l m − h_x, h_x) as box-bounded unknowns LM wandered far off.)
+  void hold_rod_com(ceres::Problem& cp) {
+    if (rod_com_bound) cp.SetManifold(pi_block, new RodComOnBound(*rod_com_bound));
+  }
+
+  /// The least-squares problem on every `stride`-th sample (residual blocks
+  /// of options.samples_per_block samples) and how many samples it has.
+  std::pair<std::unique_ptr<ceres::Problem>, std::size_t> build(std::size_t stride) {
     auto cp = std::make_unique<ceres::Problem>();
-    const std::size_t block = static_cast<std::size_t>(std::max(1, options.samples_per_block));
+    const std::size_t N = problem.regressors->size();
+    const std::size_t block = static_cast<std::size_t>(std::max(1, options->samples_per_block));
     std::vector<int> samples;
     for (std::size_t s = 0; s < N; s += stride) samples.push_back(static_cast<int>(s));
     for (std::size_t a = 0; a < samples.size(); a += block) {
@@ -992,20 +975,154 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       auto* cost = new ForceResidual(&problem, std::vector<int>(samples.begin() + static_cast<std::ptrdiff_t>(a),
                                                                samples.begin() + static_cast<std::ptrdiff_t>(b)),
                                      std::sqrt(static_cast<double>(stride)));
-      ceres::LossFunction* loss = options.huber ? new ceres::HuberLoss(options.huber_scale) : nullptr;
-      cp->AddResidualBlock(cost, loss, beta_block, eta_f, eta_g);
+      ceres::LossFunction* loss = options->huber ? new ceres::HuberLoss(options->huber_scale) : nullptr;
+      cp->AddResidualBlock(cost, loss, pi_block, eta_f, eta_g);
     }
     auto* prior = new NullSpacePrior;
     prior->P = prior_P;
-    prior->pi0 = pi_init;
+    prior->pi0 = pi_start;
     prior->problem = &problem;
     cp->AddResidualBlock(new ceres::AutoDiffCostFunction<NullSpacePrior, kStandardCount, kStandardCount>(prior),
-                         nullptr, beta_block);
+                         nullptr, pi_block);
     hold_friction(*cp);
     hold_rod_com(*cp);
-    if (!gain_identifiable) cp->SetParameterBlockConstant(eta_g);
+    if (!gain_free) cp->SetParameterBlockConstant(eta_g);
     return std::make_pair(std::move(cp), samples.size());
-  };
+  }
+
+  /// The friction coefficients at the current η (the held ones fixed).
+  std::array<double, kFrictionCount> friction_now() const {
+    std::array<double, kFrictionCount> values{};
+    friction_coefficients(problem, eta_f, values.data());
+    return values;
+  }
+
+  /// residual_sum_of_squares at the current point.
+  Vec3<double> residual_ss(const IdentificationData& data) const {
+    double pi_now[kStandardCount];
+    problem.inertial(pi_block, pi_now);
+    const std::array<double, kFrictionCount> values = friction_now();
+    return residual_sum_of_squares(data, pi_now, friction_from_values(problem.structure, values.data()),
+                                   problem.gain_per_efficiency * std::exp(eta_g[0]));
+  }
+};
+
+/// ceres::Covariance as stage 2 uses it (docs/identification.md §3).
+ceres::Covariance::Options covariance_options(const IdentificationOptions& options) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  co.num_threads = options.num_threads;
+  return co;
+}
+
+/// Levenberg–Marquardt (DENSE_QR) as stage 2 runs it, over several solves.
+class LevenbergMarquardt {
+ public:
+  /// Long logs (those solved decimated first) stop at a relative cost change
+  /// of 1e-10, on the decimated and on the full problem: with the residuals
+  /// in σ units the cost is χ²/2 ≈ 3N/2, so the step left is < 1e-10 · 3N/2
+  /// ≈ 5e-6 (N = 30 000) in χ² — far below the Δχ² = 1 of one σ. Short logs
+  /// (the noise-free tests' exact recovery) go to 1e-15.
+  LevenbergMarquardt(const IdentificationOptions& options, bool long_log) {
+    so_.minimizer_type = ceres::TRUST_REGION;
+    so_.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so_.linear_solver_type = ceres::DENSE_QR;
+    so_.max_num_iterations = options.max_iterations;
+    so_.num_threads = options.num_threads;
+    so_.function_tolerance = long_log ? 1e-10 : 1e-15;
+    so_.gradient_tolerance = 1e-18;
+    so_.parameter_tolerance = 1e-15;
+    so_.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    so_.minimizer_progress_to_stdout = options.verbose;
+  }
+
+  /// Each later solve starts from the previous one's trust radius: π has
+  /// weakly seen, correlated directions whose small eigenvalues of JᵀJ the LM
+  /// damping μ diag(JᵀJ) swamps at Ceres' initial radius (1e4), so LM would
+  /// creep toward a nearby optimum, the radius growing ×3 per step. (The
+  /// decimated problem has the full one's JᵀJ scale, so its radius carries
+  /// over too.)
+  void solve(ceres::Problem& problem) {
+    if (!summary_.iterations.empty()) {
+      so_.initial_trust_region_radius = std::max(summary_.iterations.back().trust_region_radius, 1e4);
+    }
+    ceres::Solve(so_, &problem, &summary_);
+    iterations_ += static_cast<int>(summary_.iterations.size());
+  }
+
+  [[nodiscard]] const ceres::Solver::Summary& summary() const { return summary_; }
+  [[nodiscard]] int iterations() const { return iterations_; }
+
+ private:
+  ceres::Solver::Options so_;
+  ceres::Solver::Summary summary_;
+  int iterations_{0};
+};
+
+/// Essential parameters, second pass: friction coefficients whose %σ exceeds
+/// 30 % (or that collapsed toward 0) are fixed at the robot file's value and
+/// the rest re-identified (FloBaRoID / Díaz-Rodríguez 2010 practice). On the
+/// decimated problem (residuals × √stride) σ is that of the full log up to the
+/// rounding of N/stride: σ_full = σ √(n_coarse stride / N). Returns whether
+/// any was dropped.
+[[nodiscard]] bool drop_unidentifiable_friction(FullModelProblem& m, ceres::Problem& cp, std::size_t coarse_samples,
+                                                std::size_t stride, const IdentificationData& data,
+                                                const LinearEstimate& linear, FullModelFit& fit) {
+  ceres::Covariance covariance(covariance_options(*m.options));
+  std::vector<std::pair<const double*, const double*>> pairs{{m.eta_f, m.eta_f}};
+  double Cf[kFrictionCount * kFrictionCount] = {};
+  bool changed = false;
+  const double to_full = std::sqrt(static_cast<double>(coarse_samples * stride) /
+                                   static_cast<double>(data.regressors.size()));
+  if (covariance.Compute(pairs, &cp) && covariance.GetCovarianceBlock(m.eta_f, m.eta_f, Cf)) {
+    for (int k = 0; k < kFrictionCount; ++k) {
+      if (!m.problem.free[static_cast<std::size_t>(k)]) continue;
+      const double sd_eta = to_full * std::sqrt(std::max(Cf[k * kFrictionCount + k], 0.0));
+      const bool collapsed = std::exp(m.eta_f[k]) < 1e-3 * linear.friction_start[static_cast<std::size_t>(k)];
+      if (sd_eta > 0.3 || collapsed) {
+        m.problem.free[static_cast<std::size_t>(k)] = false;
+        // v_ε stays at stage 1's choice from the data; a coefficient at the file's value.
+        const bool smoothing = k == 6;
+        m.problem.fixed[static_cast<std::size_t>(k)] =
+            smoothing ? linear.friction_start[6] : friction_values(data.robot.friction)[static_cast<std::size_t>(k)];
+        fit.not_identifiable.push_back(std::string(kFrictionNames[k]) +
+                                       ": not identifiable from this motion (σ/value " +
+                                       std::to_string(collapsed ? INFINITY : sd_eta) + " > 0.3); held at " +
+                                       (smoothing ? "stage 1's choice" : "the robot file's value"));
+        fit.friction_dropped[static_cast<std::size_t>(k)] = true;
+        changed = true;
+      }
+    }
+  }
+  return changed;
+}
+
+/// The rod-COM bound (FullModelProblem::hold_rod_com), checked on the
+/// full-log optimum (the decimated one does not pin the rod/slider split:
+/// −2.65 m on huang2025's 30 s log, 0.36 m on the full log): a violated side
+/// is held at the bound. Returns whether it was (the caller re-fits).
+[[nodiscard]] bool bound_rod_com(FullModelProblem& m, ceres::Problem& cp, double rod_length_m, FullModelFit& fit) {
+  const double c_x = m.pi_block[kRodOffset + 1] / m.pi_block[kRodOffset];
+  if (!(c_x > rod_length_m || c_x < 0)) return false;
+  m.rod_com_bound = c_x > rod_length_m ? rod_length_m : 0.0;
+  m.pi_block[kRodOffset + 1] = *m.rod_com_bound * m.pi_block[kRodOffset];
+  std::ostringstream why;
+  why.precision(3);
+  why << "rod.com: the free fit put the rod COM at " << c_x << " m, off the rod [0, " << rod_length_m
+      << "] (the rod/slider mass split is seen only through friction); fitted on the bound c_x = "
+      << *m.rod_com_bound << " m";
+  fit.not_identifiable.push_back(why.str());
+  m.hold_rod_com(cp);
+  return true;
+}
+
+/// Stage 2's solves (docs/identification.md §3): LM on the decimated log, σ_j
+/// re-estimated and re-solved, unidentifiable coefficients dropped, LM on the
+/// full log, the rod-COM bound.
+void solve_full_model(FullModelProblem& m, const IdentificationData& data, const LinearEstimate& linear,
+                      const IdentificationOptions& options, FullModelFit& fit) {
+  const std::size_t N = data.regressors.size();
   // Decimation: the LM iterations run on every `stride`-th sample (about
   // options.decimated_samples of them), then LM continues on the full log from
   // that point to the same tolerances, so the estimate is the full-data
@@ -1014,401 +1131,541 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
       options.decimated_samples > 0
           ? std::max<std::size_t>(1, N / static_cast<std::size_t>(options.decimated_samples))
           : 1;
-  auto [cp, coarse_samples] = build_problem(stride);
-  int n_free = r + (gain_identifiable ? 1 : 0);  // σ_j: the directions F sees
-  std::array<bool, kFrictionCount> dropped = stage1_held;
+  auto [cp, coarse_samples] = m.build(stride);
+  int n_free = linear.base.rank + (linear.drive_gain_identifiable ? 1 : 0);  // σ_j: the directions F sees
+  for (bool f : linear.friction_identified) n_free += f ? 1 : 0;
+  LevenbergMarquardt lm(options, stride > 1);
+  lm.solve(*cp);
+  // Re-weight with σ_j of the full model (stage 1's constant-friction fit
+  // overestimates them; Gautier & Poignet's σ_j² = ‖ρ_j‖²/(N − p/3)) and polish.
+  const Vec3<double> ss = m.residual_ss(data);
+  Vec3<double> sigma2;
+  for (int i = 0; i < 3; ++i) sigma2[i] = std::sqrt(ss[i] / (static_cast<double>(N) - n_free / 3.0));
+  if (sigma2.minCoeff() > 1e-9 * std::max(1.0, linear.noise_sigma_N.maxCoeff())) {
+    m.problem.inv_sigma = sigma2.cwiseInverse();
+    lm.solve(*cp);
+  }
+  if (options.covariance && drop_unidentifiable_friction(m, *cp, coarse_samples, stride, data, linear, fit)) {
+    m.hold_friction(*cp);
+    lm.solve(*cp);
+  }
+  if (stride > 1) {
+    // LM on the full log from the decimated optimum (typically 1–3 iterations).
+    cp = m.build(1).first;
+    lm.solve(*cp);
+  }
+  if (bound_rod_com(m, *cp, data.guess.rod_length_m, fit)) lm.solve(*cp);
+  fit.iterations = lm.iterations();
+  fit.report = lm.summary().BriefReport();
+  fit.converged = lm.summary().termination_type == ceres::CONVERGENCE;
+  fit.noise_sigma_N = m.problem.inv_sigma.cwiseInverse();
+}
+
+// ---- Physically consistent bodies --------------------------------------------------
+
+/// Log-Cholesky coordinates of the three bodies (inertial_from_blocks): the
+/// platform's θ, the rod's θ without t₂, t₃ (COM on the rod axis), then
+/// (log m_s, m_rotor).
+struct LogCholeskyBodies {
+  double platform[kThetaPlatform];
+  double rod[kThetaRod];
+  double extra[kExtra];
+};
+
+/// θ of a platform and a rod body (10 values each, m h I), or nothing when
+/// either pseudo-inertia is not ≻ 0.
+std::optional<LogCholeskyBodies> log_cholesky_bodies(const double* platform, const double* rod,
+                                                     double log_slider_mass, double rotor) {
+  LogCholeskyBodies theta;
+  double th[10];
+  if (!log_cholesky_from_standard(platform, theta.platform) || !log_cholesky_from_standard(rod, th)) {
+    return std::nullopt;
+  }
+  for (int k = 0; k < kThetaRod; ++k) theta.rod[k] = th[k];
+  theta.extra[0] = log_slider_mass;
+  theta.extra[1] = rotor;
+  return theta;
+}
+
+/// The smallest eigenvalue of a body's COM second-moment matrix
+/// Σ_C = ½ tr(I_O) 1 − I_O − h hᵀ/m, per kg (Wensing et al. 2018 eq. (6)).
+double smallest_moment_per_kg(const double* body) {
+  const Vec3<double> h(body[1], body[2], body[3]);
+  Mat3<double> I_O;
+  I_O << body[4], body[7], body[8], body[7], body[5], body[9], body[8], body[9], body[6];
+  const Mat3<double> sc = 0.5 * I_O.trace() * Mat3<double>::Identity() - I_O - h * h.transpose() / body[0];
+  return Eigen::SelfAdjointEigenSolver<Mat3<double>>(sc).eigenvalues()[0] / body[0];
+}
+
+/// The second start of the consistent fit: stage 2's π clipped onto the
+/// consistent set (clip_to_consistent; floor 1e-6 of the guess's smallest COM
+/// second moment per kg), the rod COM on the rod. Masses the free fit left ≤ 0
+/// (the split is weakly seen) start at a tenth of the guess's; the fit moves them.
+std::optional<LogCholeskyBodies> clipped_stage2_start(const double* pi_hat,
+                                                      const Eigen::Matrix<double, kStandardCount, 1>& pi_init,
+                                                      double rod_length_m) {
+  const std::array<double, 10> rod_init = rod_as_body(pi_init.data());
+  const std::array<double, 10> rod_hat = rod_as_body(pi_hat);
+  double P_hat[10], L_hat[10], P_start[10], L_start[10];
+  std::copy(pi_hat, pi_hat + 10, P_hat);
+  std::copy(rod_hat.begin(), rod_hat.end(), L_hat);
+  P_hat[0] = std::max(P_hat[0], 0.1 * pi_init[kPlatformOffset]);
+  L_hat[0] = std::max(L_hat[0], 0.1 * pi_init[kRodOffset]);
+  clip_to_consistent(P_hat, 1e-6 * smallest_moment_per_kg(pi_init.data()), P_start);
+  clip_to_consistent(L_hat, 1e-6 * smallest_moment_per_kg(rod_init.data()), L_start);
+  L_start[1] = std::clamp(L_start[1], 0.0, rod_length_m * L_start[0]);
+  return log_cholesky_bodies(P_start, L_start, std::log(std::max(pi_hat[kSliderIndex], 0.1 * pi_init[kSliderIndex])),
+                             pi_hat[kRotorIndex]);
+}
+
+/// The misfit's metric C_β^{-1/2} (Wensing et al. 2018 §III, the likelihood
+/// view of consistent identification): ‖C_β^{-1/2}(Kπ − β̂)‖² ≈ the rise of the
+/// force χ² the consistent point costs (Gauss–Newton: C_β = (JᵀJ)⁻¹ in β).
+/// Per-β σ alone (a diagonal metric) ignores the strong correlations of
+/// the weakly seen β and let the fit miss them by ~18 σ along directions
+/// the forces see (huang2025 30 s: held-out 1.55× noise).
+/// Computed on the correlation matrix (diag 1) with an eigenvalue floor
+/// 1e-6 (so the metric stretches no direction by more than 10³ over the
+/// per-β σ: at 1e-12, chen2021's near-collinear β drove LM to NaN).
+Eigen::MatrixXd data_metric(const Eigen::MatrixXd& cov_beta, const Eigen::VectorXd& sb) {
+  Eigen::MatrixXd whiten = sb.cwiseInverse().asDiagonal();
+  if (cov_beta.rows() == sb.size()) {
+    const Eigen::MatrixXd corr = sb.cwiseInverse().asDiagonal() * cov_beta * sb.cwiseInverse().asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(corr);
+    const double floor = 1e-6 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+    const Eigen::VectorXd inv_sqrt = eig.eigenvalues().cwiseMax(floor).cwiseSqrt().cwiseInverse();
+    whiten = inv_sqrt.asDiagonal() * eig.eigenvectors().transpose() * sb.cwiseInverse().asDiagonal();
+  }
+  return whiten;
+}
+
+/// The consistent fit from `start` (moved inside the floors and the COM
+/// bound: Ceres refuses an infeasible start), bounded around the guess's θ;
+/// returns the final cost.
+double fit_consistent_from(const ConsistentFit& cost, const LogCholeskyBodies& guess, double rod_length_m,
+                           LogCholeskyBodies& start) {
+  double* thP = start.platform;
+  double* thL = start.rod;
+  double* ex = start.extra;
+  constexpr double kStartShrink = 6.9;  // just inside ln 1000, below
+  for (int k = 0; k < 3; ++k) {
+    thP[1 + k] = std::max(thP[1 + k], guess.platform[1 + k] - kStartShrink);
+    thL[1 + k] = std::max(thL[1 + k], guess.rod[1 + k] - kStartShrink);
+  }
+  thL[7] = std::clamp(thL[7], 0.0, rod_length_m);
+  thP[0] = std::max(thP[0], guess.platform[0] + 0.5 * std::log(0.1) + 1e-9);
+  thL[0] = std::max(thL[0], guess.rod[0] + 0.5 * std::log(0.1) + 1e-9);
+  ex[0] = std::max(ex[0], guess.extra[0] + std::log(0.1) + 1e-9);
+  ceres::Problem cq;
+  cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod,
+                                                      kExtra>(new ConsistentFit(cost), cost.rank + kStandardCount + 6),
+                      nullptr, thP, thL, ex);
+  // No body may degenerate into a plane or a line (d → −∞, J only
+  // semi-definite: a robot file load_robot rejects, parameter_check.hpp):
+  // each log-diagonal stays within ln 1000 of the initial guess's, i.e. each
+  // Cholesky factor ≥ 1e-3 of the guess's and Σ_kk ≥ 1e-6 of it.
+  constexpr double kMaxShrink = 6.907755278982137;  // ln 1000
+  for (int k = 0; k < 3; ++k) {
+    cq.SetParameterLowerBound(thP, 1 + k, guess.platform[1 + k] - kMaxShrink);
+    cq.SetParameterLowerBound(thL, 1 + k, guess.rod[1 + k] - kMaxShrink);
+  }
+  // No body lighter than a tenth of its guess (m = exp(2α); the slider's
+  // exp(extra₀)): the masses are split only through friction, and on
+  // chen2021 one seed's fit otherwise slid the platform and rod masses to
+  // ~1e-9 kg, a COM 80 m away and a pseudo-inertia lost to round-off.
+  const double kMinMassLog = std::log(0.1);
+  cq.SetParameterLowerBound(thP, 0, guess.platform[0] + 0.5 * kMinMassLog);
+  cq.SetParameterLowerBound(thL, 0, guess.rod[0] + 0.5 * kMinMassLog);
+  cq.SetParameterLowerBound(ex, 0, guess.extra[0] + kMinMassLog);
+  // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
+  cq.SetParameterLowerBound(thL, 7, 0.0);
+  cq.SetParameterUpperBound(thL, 7, rod_length_m);
+  ceres::Solver::Options so;
+  so.max_num_iterations = 500;
+  so.function_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-20;
+  so.parameter_tolerance = 1e-16;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &cq, &summary);
+  if (summary.termination_type == ceres::FAILURE) {
+    throw std::runtime_error("identify: the physically consistent fit failed: " + summary.message);
+  }
+  return std::isfinite(summary.final_cost) ? summary.final_cost : std::numeric_limits<double>::infinity();
+}
+
+
+// ---- Report --------------------------------------------------------------------------
+
+/// One estimate per β: the guess's and stage 1's values, then stage 2's with σ
+/// from the covariance (stage 1's without options.nonlinear; identifiability
+/// is set by make_report).
+std::vector<ParameterEstimate> base_estimates(const IdentificationData& data, const LinearEstimate& linear,
+                                              const FullModelFit& fit, const CovarianceEstimate& covariance,
+                                              const IdentificationOptions& options) {
+  const BaseParameters& base = linear.base;
+  const Eigen::VectorXd& x1 = linear.solution;
+  const Eigen::Matrix<double, kStandardCount, 1> pi_nominal = standard_parameters(data.guess);
+  const Eigen::VectorXd beta_nominal = base.K * pi_nominal;
+  std::vector<ParameterEstimate> estimates(static_cast<std::size_t>(base.rank));
+  for (int b = 0; b < base.rank; ++b) {
+    ParameterEstimate& e = estimates[static_cast<std::size_t>(b)];
+    e.name = base.names[static_cast<std::size_t>(b)];
+    e.initial = beta_nominal[b];
+    e.stage1 = x1[b];
+    e.value = options.nonlinear ? fit.beta[b] : x1[b];
+    e.sigma = !options.nonlinear     ? std::sqrt(linear.covariance(b, b))
+              : covariance.available ? std::sqrt(std::max(covariance.base(b, b), 0.0))
+                                     : std::numeric_limits<double>::quiet_NaN();
+  }
+  return estimates;
+}
+
+/// One estimate per coefficient options.friction identifies, σ by the delta
+/// method (coefficient = exp(η): σ_value = value σ_η); one with %σ > 30 % is
+/// reported weakly excited in `not_identifiable`.
+std::vector<ParameterEstimate> friction_estimates(const IdentificationData& data, const LinearEstimate& linear,
+                                                  const FullModelFit& fit, const CovarianceEstimate& covariance,
+                                                  std::vector<std::string>& not_identifiable) {
+  const Eigen::VectorXd& x1 = linear.solution;
+  const std::array<double, kFrictionCount> f_nominal = friction_values(data.robot.friction);
+  std::vector<ParameterEstimate> estimates;
   for (int k = 0; k < kFrictionCount; ++k) {
-    if (stage1_held[static_cast<std::size_t>(k)]) result.not_identifiable.push_back(stage1_reason[static_cast<std::size_t>(k)]);
+    if (!linear.friction_identified[static_cast<std::size_t>(k)]) continue;
+    ParameterEstimate e;
+    e.identifiable = !fit.friction_dropped[static_cast<std::size_t>(k)];
+    e.name = kFrictionNames[k];
+    e.initial = f_nominal[static_cast<std::size_t>(k)];
+    e.stage1 = std::numeric_limits<double>::quiet_NaN();
+    int c = linear.base.rank;
+    for (int kk : linear.friction_columns) {
+      if (kk == k) e.stage1 = x1[c];
+      ++c;
+    }
+    if (k == 6) e.stage1 = linear.friction_start[6];  // v_ε: stage 1's choice from the data
+    e.value = fit.friction[static_cast<std::size_t>(k)];
+    const int ci = kStandardCount + k;
+    e.sigma = covariance.available && e.identifiable ? e.value * std::sqrt(std::max(covariance.full(ci, ci), 0.0))
+                                                     : std::numeric_limits<double>::quiet_NaN();
+    if (e.identifiable && e.relative_sigma() > 0.3) {
+      e.identifiable = false;
+      not_identifiable.push_back(e.name + ": weakly excited (σ/value > 30 %)");
+    }
+    estimates.push_back(e);
   }
-  for (bool f : fmask) n_free += f ? 1 : 0;
+  return estimates;
+}
 
-  auto residual_ss = [&]() {
-    Vec3<double> ss = Vec3<double>::Zero();
-    double pi_now[kStandardCount];
-    problem.inertial(beta_block, pi_now);
-    double values[kFrictionCount];
-    friction_coefficients(problem, eta_f, values);
-    const prs3::FrictionParameters<double> fr = friction_from_values(structure, values);
-    const double gain = lead_gain * std::exp(eta_g[0]);
-    for (std::size_t s = 0; s < N; ++s) {
-      const Vec3<double> F = compute_model_forces(regressors[s], pi_now, fr);
-      for (int i = 0; i < 3; ++i) {
-        const double e = (torque ? measured[s][i] * gain : measured[s][i]) - F[i];
-        ss[i] += e * e;
-      }
-    }
-    return ss;
-  };
+/// The screw efficiency, σ by the delta method (η = exp(η_g)).
+ParameterEstimate efficiency_estimate(const IdentificationData& data, const LinearEstimate& linear,
+                                      const FullModelFit& fit, const CovarianceEstimate& covariance) {
+  ParameterEstimate e;
+  e.name = "actuator.efficiency";
+  e.initial = data.robot.actuator.efficiency;
+  e.stage1 = linear.solution[linear.solution.size() - 1] / gain_per_efficiency(data.guess);
+  e.value = fit.efficiency;
+  const Eigen::Index last = covariance.full.rows() - 1;
+  e.sigma = covariance.available ? fit.efficiency * std::sqrt(std::max(covariance.full(last, last), 0.0))
+                                 : std::numeric_limits<double>::quiet_NaN();
+  return e;
+}
 
-  const Clock::time_point t2 = Clock::now();
-  if (options.nonlinear) {
-    ceres::Solver::Options so;
-    so.minimizer_type = ceres::TRUST_REGION;
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options.max_iterations;
-    so.num_threads = options.num_threads;
-    // Long logs (those solved decimated first) stop at a relative cost change
-    // of 1e-10, on the decimated and on the full problem: with the residuals
-    // in σ units the cost is χ²/2 ≈ 3N/2, so the step left is < 1e-10 · 3N/2
-    // ≈ 5e-6 (N = 30 000) in χ² — far below the Δχ² = 1 of one σ. Short logs
-    // (the noise-free tests' exact recovery) go to 1e-15.
-    const bool long_log = stride > 1;
-    so.function_tolerance = long_log ? 1e-10 : 1e-15;
-    so.gradient_tolerance = 1e-18;
-    so.parameter_tolerance = 1e-15;
-    so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-    so.minimizer_progress_to_stdout = options.verbose;
-    ceres::Solver::Summary summary;
-    // Each later solve starts from the previous one's trust radius: π has
-    // weakly seen, correlated directions whose small eigenvalues of JᵀJ the LM
-    // damping μ diag(JᵀJ) swamps at Ceres' initial radius (1e4), so LM would
-    // creep toward a nearby optimum, the radius growing ×3 per step. (The
-    // decimated problem has the full one's JᵀJ scale, so its radius carries
-    // over too.)
-    auto solve = [&]() {
-      if (!summary.iterations.empty()) {
-        so.initial_trust_region_radius = std::max(summary.iterations.back().trust_region_radius, 1e4);
-      }
-      ceres::Solve(so, cp.get(), &summary);
-    };
-    solve();
-    result.ceres_iterations = static_cast<int>(summary.iterations.size());
-    // Re-weight with σ_j of the full model (stage 1's constant-friction fit
-    // overestimates them; Gautier & Poignet's σ_j² = ‖ρ_j‖²/(N − p/3)) and polish.
-    const Vec3<double> ss = residual_ss();
-    Vec3<double> sigma2;
-    for (int i = 0; i < 3; ++i) sigma2[i] = std::sqrt(ss[i] / (static_cast<double>(N) - n_free / 3.0));
-    if (sigma2.minCoeff() > 1e-9 * std::max(1.0, sigma.maxCoeff())) {
-      problem.inv_sigma = sigma2.cwiseInverse();
-      solve();
-      result.ceres_iterations += static_cast<int>(summary.iterations.size());
-    }
-    // Essential parameters: friction coefficients whose %σ exceeds 30 % (or
-    // that collapsed toward 0) are fixed at the robot file's value and the
-    // rest re-identified (FloBaRoID / Díaz-Rodríguez 2010 practice). On the
-    // decimated problem (residuals × √stride) σ is that of the full log up to the
-    // rounding of N/stride: σ_full = σ √(n_coarse stride / N).
-    if (options.covariance) {
-      ceres::Covariance::Options co;
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;
-      co.num_threads = options.num_threads;
-      ceres::Covariance covariance(co);
-      std::vector<std::pair<const double*, const double*>> pairs{{eta_f, eta_f}};
-      double Cf[kFrictionCount * kFrictionCount] = {};
-      bool changed = false;
-      const double to_full = std::sqrt(static_cast<double>(coarse_samples * stride) / static_cast<double>(N));
-      if (covariance.Compute(pairs, cp.get()) && covariance.GetCovarianceBlock(eta_f, eta_f, Cf)) {
-        for (int k = 0; k < kFrictionCount; ++k) {
-          if (!problem.free[static_cast<std::size_t>(k)]) continue;
-          const double sd_eta = to_full * std::sqrt(std::max(Cf[k * kFrictionCount + k], 0.0));
-          const bool collapsed = std::exp(eta_f[k]) < 1e-3 * f_init[static_cast<std::size_t>(k)];
-          if (sd_eta > 0.3 || collapsed) {
-            problem.free[static_cast<std::size_t>(k)] = false;
-            // v_ε stays at stage 1's choice from the data; a coefficient at the file's value.
-            const bool smoothing = k == 6;
-            problem.fixed[static_cast<std::size_t>(k)] =
-                smoothing ? f_init[6] : friction_values(robot_in.friction)[static_cast<std::size_t>(k)];
-            result.not_identifiable.push_back(std::string(kFrictionNames[k]) +
-                                              ": not identifiable from this motion (σ/value " +
-                                              std::to_string(collapsed ? INFINITY : sd_eta) + " > 0.3); held at " +
-                                              (smoothing ? "stage 1's choice" : "the robot file's value"));
-            dropped[static_cast<std::size_t>(k)] = true;
-            changed = true;
-          }
-        }
-      }
-      if (changed) {
-        hold_friction(*cp);
-        solve();
-        result.ceres_iterations += static_cast<int>(summary.iterations.size());
-      }
-    }
-    if (stride > 1) {
-      // LM on the full log from the decimated optimum (typically 1–3 iterations).
-      cp = build_problem(1).first;
-      solve();
-      result.ceres_iterations += static_cast<int>(summary.iterations.size());
-    }
-    // The rod-COM bound (hold_rod_com), checked on the full-log optimum (the
-    // decimated one does not pin the rod/slider split: −2.65 m on huang2025's
-    // 30 s log, 0.36 m on the full log): a violated side is held at the bound
-    // and the full log re-fitted on it.
-    {
-      const double c_x = beta_block[kRodOffset + 1] / beta_block[kRodOffset];
-      if (c_x > robot.rod_length_m || c_x < 0) {
-        rod_com_bound = c_x > robot.rod_length_m ? robot.rod_length_m : 0.0;
-        beta_block[kRodOffset + 1] = *rod_com_bound * beta_block[kRodOffset];
-        std::ostringstream why;
-        why.precision(3);
-        why << "rod.com: the free fit put the rod COM at " << c_x << " m, off the rod [0, " << robot.rod_length_m
-            << "] (the rod/slider mass split is seen only through friction); fitted on the bound c_x = "
-            << *rod_com_bound << " m";
-        result.not_identifiable.push_back(why.str());
-        hold_rod_com(*cp);
-        solve();
-        result.ceres_iterations += static_cast<int>(summary.iterations.size());
-      }
-    }
-    result.ceres_report = summary.BriefReport();
-    result.converged = summary.termination_type == ceres::CONVERGENCE;
-    result.noise_sigma_N = problem.inv_sigma.cwiseInverse();
+}  // namespace
+
+IdentificationResult identify(const prs3::Parameters<double>& robot_in, const std::vector<TaskSample>& motion,
+                              const std::vector<Vec3<double>>& force_N, const std::vector<Vec3<double>>& tau_Nm,
+                              const IdentificationOptions& options) {
+  return identify(robot_in, std::vector<Experiment>{{motion, force_N, tau_Nm, robot_in.payload}}, options);
+}
+
+IdentificationResult identify(const prs3::Parameters<double>& robot, const std::vector<Experiment>& experiments,
+                              const IdentificationOptions& options) {
+  const Clock::time_point t_start = Clock::now();
+  const IdentificationData data = prepare_data(robot, experiments, options);
+  const LinearEstimate linear = estimate_base_parameters(data, options);
+  const FullModelFit fit = fit_full_model(data, linear, options);
+  const CovarianceEstimate covariance = estimate_covariance(data, linear, fit, options);
+  const ConsistentBodies bodies = fit_consistent_bodies(data, linear, fit, covariance);
+  IdentificationResult result = make_report(data, linear, fit, covariance, bodies, options);
+  result.total_seconds = seconds_since(t_start);
+  return result;
+}
+
+IdentificationData prepare_data(const prs3::Parameters<double>& robot, const std::vector<Experiment>& experiments,
+                                const IdentificationOptions& options) {
+  const Clock::time_point t_start = Clock::now();
+  IdentificationData data;
+  data.robot = robot;
+  // The initial guess must be physically consistent for log-Cholesky.
+  data.guess = robot;
+  make_consistent(data.guess.platform.inertia_com_B);
+  make_consistent(data.guess.rod.inertia_com_L);
+  const prs3::Parameters<double>& guess = data.guess;
+  if (!(guess.platform.mass_kg > 0) || !(guess.rod.mass_kg > 0) || !(guess.slider_mass_kg > 0) ||
+      !(guess.rod.com_from_slider_m > 0)) {
+    throw std::invalid_argument(
+        "identify: the initial platform, rod and slider masses and the rod COM distance must be > 0");
   }
-  result.stage1_seconds = t_stage1;
-  result.stage2_seconds = seconds_since(t2);
-
-  // ---- Results --------------------------------------------------------------------
-  double f_hat[kFrictionCount];
-  friction_coefficients(problem, eta_f, f_hat);
-  const double eff_hat = std::exp(eta_g[0]);
-  double pi_stage2[kStandardCount];
-  problem.inertial(beta_block, pi_stage2);
-  const Eigen::VectorXd beta_hat = base.K * Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(pi_stage2);
-  Eigen::MatrixXd cov_beta = result.base_covariance;
-  if (options.nonlinear) {
-    const Clock::time_point t3 = Clock::now();
-    constexpr int kAll = kStandardCount + kFrictionCount + kGain;
-    Eigen::Matrix<double, kAll, kAll, Eigen::RowMajor> C = Eigen::Matrix<double, kAll, kAll, Eigen::RowMajor>::Zero();
-    bool have_cov = false;
-    if (options.covariance) {
-      ceres::Covariance::Options co;
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;
-      co.num_threads = options.num_threads;
-      ceres::Covariance covariance(co);
-      const std::vector<const double*> blocks{beta_block, eta_f, eta_g};
-      std::vector<std::pair<const double*, const double*>> pairs;
-      for (const double* a : blocks) {
-        for (const double* b : blocks) pairs.emplace_back(a, b);
-      }
-      if (covariance.Compute(pairs, cp.get())) have_cov = covariance.GetCovarianceMatrix(blocks, C.data());
+  if (experiments.empty()) throw std::invalid_argument("identify: no log given");
+  data.torque = experiments.front().force_N.empty();
+  data.logs = static_cast<int>(experiments.size());
+  // The logs one after another: each sample's regressor carries its log's
+  // payload in the constant column (regressor.hpp), everything after this
+  // works on the concatenation.
+  std::size_t total = 0;
+  for (const Experiment& x : experiments) total += x.motion.size();
+  data.regressors.reserve(total);
+  data.measured.reserve(total);
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    const Experiment& x = experiments[e];
+    const std::string which = experiments.size() > 1 ? "identify: log " + std::to_string(e + 1) + ": " : "identify: ";
+    if (x.force_N.empty() != data.torque) {
+      throw std::invalid_argument(which + (data.torque ? "has forces where log 1 has torques"
+                                                       : "has torques where log 1 has forces") +
+                                  ": every log must measure the same quantity");
     }
-    // β = K π: Cov_β = K C_π Kᵀ.
-    cov_beta = base.K * C.topLeftCorner(kStandardCount, kStandardCount) * base.K.transpose();
-    result.base_covariance = cov_beta;
-    for (int b = 0; b < r; ++b) {
-      ParameterEstimate& e = result.base_estimates[static_cast<std::size_t>(b)];
-      e.value = beta_hat[b];
-      e.sigma = have_cov ? std::sqrt(std::max(cov_beta(b, b), 0.0)) : std::numeric_limits<double>::quiet_NaN();
+    const std::vector<Vec3<double>>& m = data.torque ? x.tau_Nm : x.force_N;
+    if (m.size() != x.motion.size()) {
+      throw std::invalid_argument(which + std::to_string(x.motion.size()) + " samples but " +
+                                  std::to_string(m.size()) + " force (or torque) triples");
     }
-    const std::array<double, kFrictionCount> f_nominal = friction_values(robot_in.friction);
-    for (int k = 0; k < kFrictionCount; ++k) {
-      if (!fmask[static_cast<std::size_t>(k)]) continue;
-      ParameterEstimate e;
-      e.identifiable = !dropped[static_cast<std::size_t>(k)];
-      e.name = kFrictionNames[k];
-      e.initial = f_nominal[static_cast<std::size_t>(k)];
-      e.stage1 = std::numeric_limits<double>::quiet_NaN();
-      int c = r;
-      for (int kk : fcols) {
-        if (kk == k) e.stage1 = x1[c];
-        ++c;
-      }
-      if (k == 6) e.stage1 = f_init[6];  // v_ε: stage 1's choice from the data
-      e.value = f_hat[k];
-      // exp(η): σ_value = value σ_η (delta method).
-      const int ci = kStandardCount + k;
-      e.sigma = have_cov && e.identifiable ? f_hat[k] * std::sqrt(std::max(C(ci, ci), 0.0))
-                                           : std::numeric_limits<double>::quiet_NaN();
-      if (e.identifiable && e.relative_sigma() > 0.3) {
-        e.identifiable = false;
-        result.not_identifiable.push_back(e.name + ": weakly excited (σ/value > 30 %)");
-      }
-      result.friction_estimates.push_back(e);
+    if (!(x.payload.mass_kg >= 0) || !std::isfinite(x.payload.mass_kg)) {
+      throw std::invalid_argument(which + "payload mass must be finite and >= 0 kg");
     }
-    if (gain_identifiable) {
-      ParameterEstimate e;
-      e.name = "actuator.efficiency";
-      e.initial = robot_in.actuator.efficiency;
-      e.stage1 = x1[p1 - 1] / lead_gain;
-      e.value = eff_hat;
-      e.sigma = have_cov ? eff_hat * std::sqrt(std::max(C(kAll - 1, kAll - 1), 0.0)) : std::numeric_limits<double>::quiet_NaN();
-      result.efficiency = e;
+    data.payloads_differ = data.payloads_differ || !same_payload(x.payload, experiments.front().payload);
+    prs3::Parameters<double> carried = robot;
+    carried.payload = x.payload;
+    const std::size_t offset = data.regressors.size();
+    data.regressors.resize(offset + x.motion.size());
+    try {
+      compute_regressors(prs3::Model<double>(carried), x.motion, options.num_threads, data.regressors, offset);
+    } catch (const std::runtime_error& error) {
+      throw std::runtime_error(which + error.what());
     }
-    result.covariance_seconds = seconds_since(t3);
+    data.measured.insert(data.measured.end(), m.begin(), m.end());
   }
+  if (data.regressors.size() < 20) {
+    throw std::invalid_argument("identify: need ≥ 20 samples with one force (or torque) triple each, got " +
+                                std::to_string(data.regressors.size()));
+  }
+  data.seconds = seconds_since(t_start);
+  return data;
+}
 
-  // ---- Physically consistent bodies (log-Cholesky, Rucker & Wensing 2022) -----------
+LinearEstimate estimate_base_parameters(const IdentificationData& data, const IdentificationOptions& options) {
+  const Clock::time_point t_start = Clock::now();
+  const prs3::Parameters<double>& guess = data.guess;
+  LinearEstimate linear;
+  linear.base = compute_base_parameters(prs3::Model<double>(data.robot), options.base);
+  const BaseParameters& base = linear.base;
+  const int r = base.rank;
+  linear.friction_structure = friction_structure(guess.friction, options.friction);
+  linear.friction_identified = friction_mask(options.friction, guess.friction, options.smoothing_velocity);
+  // With one payload the payload is indistinguishable from the platform (the
+  // platform's π absorbs it), so F = g τ scales with g: the drive gain needs a
+  // second log with a known, different payload (Gautier & Briot 2014).
+  linear.drive_gain_identifiable = data.torque && options.identify_drive_gain && data.payloads_differ;
+  for (int k : {0, 1, 2}) {
+    if (linear.friction_identified[static_cast<std::size_t>(k)]) linear.friction_columns.push_back(k);
+  }
+  const int p1 = r + static_cast<int>(linear.friction_columns.size()) + (linear.drive_gain_identifiable ? 1 : 0);
+  const Eigen::Matrix<double, kStandardCount, 1> pi_nominal = standard_parameters(guess);
+  LinearSystem system = build_linear_system(data, linear, pi_nominal, p1);
+  // The slider's v_ε of tanh(ḣ/v_ε), chosen from the data (§3).
+  if (options.smoothing_velocity == SmoothingVelocitySource::kFromData && linear.friction_identified[0] &&
+      linear.friction_structure.prismatic.smooth) {
+    choose_smoothing_velocity(system, linear);
+  }
+  system.col_scale.resize(p1);
+  for (int k = 0; k < p1; ++k) system.col_scale[k] = system.W.col(k).norm() > 0 ? system.W.col(k).norm() : 1.0;
+  linear.condition_number = condition_number(system);
+  // OLS for σ_j, then WLS with them (Gautier & Poignet 2001).
+  linear.noise_sigma_N = noise_sigma(system, solve_weighted(system, Vec3<double>(1, 1, 1), nullptr));
+  if (data.torque && !linear.drive_gain_identifiable) {
+    for (int i = 0; i < 3; ++i) linear.noise_sigma_N[i] = std::max(linear.noise_sigma_N[i], 1e-12);
+  }
+  linear.solution = solve_weighted(system, linear.noise_sigma_N.cwiseInverse(), &linear.covariance);
+  const Eigen::VectorXd& x1 = linear.solution;
+  linear.pi_start = project_onto_base_parameters(base, pi_nominal, x1.head(r));
+  linear.friction_start = friction_values(linear.friction_structure);
+  linear.efficiency_start = guess.actuator.efficiency;
+  {
+    int c = r;
+    for (int k : linear.friction_columns) {
+      if (x1[c] > 0) linear.friction_start[static_cast<std::size_t>(k)] = x1[c];
+      ++c;
+    }
+    if (linear.drive_gain_identifiable && x1[c] > 0) linear.efficiency_start = x1[c] / gain_per_efficiency(guess);
+  }
+  for (int k : base.no_effect) {
+    linear.not_identifiable.push_back(std::string(kStandardNames[k]) + ": no effect on the drive forces");
+  }
+  for (int k : base.regrouped) {
+    linear.not_identifiable.push_back(std::string(kStandardNames[k]) + ": only in a regrouped base parameter");
+  }
+  hold_unidentifiable_friction(system, data.logs, linear);
+  linear.seconds = seconds_since(t_start);
+  return linear;
+}
+
+FullModelFit fit_full_model(const IdentificationData& data, const LinearEstimate& linear,
+                            const IdentificationOptions& options) {
+  const Clock::time_point t_start = Clock::now();
+  FullModelProblem m(data, linear, options);
+  FullModelFit fit;
+  fit.friction_dropped = linear.friction_held;
+  fit.noise_sigma_N = linear.noise_sigma_N;
+  if (options.nonlinear) solve_full_model(m, data, linear, options, fit);
+  for (int k = 0; k < kStandardCount; ++k) fit.pi[k] = m.pi_block[k];
+  fit.beta = linear.base.K * Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(m.pi_block);
+  std::copy(m.eta_f, m.eta_f + kFrictionCount, fit.friction_log.begin());
+  fit.efficiency_log = m.eta_g[0];
+  fit.friction = m.friction_now();
+  fit.efficiency = std::exp(m.eta_g[0]);
+  fit.friction_free = m.problem.free;
+  fit.friction_fixed = m.problem.fixed;
+  fit.residual_weight = m.problem.inv_sigma;
+  fit.rod_com_bound_m = m.rod_com_bound;
+  fit.seconds = seconds_since(t_start);
+  return fit;
+}
+
+CovarianceEstimate estimate_covariance(const IdentificationData& data, const LinearEstimate& linear,
+                                       const FullModelFit& fit, const IdentificationOptions& options) {
+  const Clock::time_point t_start = Clock::now();
+  const BaseParameters& base = linear.base;
+  CovarianceEstimate covariance;
+  if (!options.nonlinear) {
+    covariance.available = true;
+    covariance.base = linear.covariance.topLeftCorner(base.rank, base.rank);
+    return covariance;
+  }
+  constexpr int kAll = kStandardCount + kFrictionCount + kGain;
+  Eigen::Matrix<double, kAll, kAll, Eigen::RowMajor> C = Eigen::Matrix<double, kAll, kAll, Eigen::RowMajor>::Zero();
+  if (options.covariance) {
+    FullModelProblem m(data, linear, options);
+    m.restore(fit);
+    const std::unique_ptr<ceres::Problem> cp = m.build(1).first;
+    ceres::Covariance ceres_covariance(covariance_options(options));
+    const std::vector<const double*> blocks{m.pi_block, m.eta_f, m.eta_g};
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (const double* a : blocks) {
+      for (const double* b : blocks) pairs.emplace_back(a, b);
+    }
+    if (ceres_covariance.Compute(pairs, cp.get())) {
+      covariance.available = ceres_covariance.GetCovarianceMatrix(blocks, C.data());
+    }
+  }
+  // β = K π: Cov_β = K C_π Kᵀ.
+  covariance.base = base.K * C.topLeftCorner(kStandardCount, kStandardCount) * base.K.transpose();
+  covariance.full = C;
+  covariance.seconds = seconds_since(t_start);
+  return covariance;
+}
+
+ConsistentBodies fit_consistent_bodies(const IdentificationData& data, const LinearEstimate& linear,
+                                       const FullModelFit& fit, const CovarianceEstimate& covariance) {
+  const BaseParameters& base = linear.base;
+  const int r = base.rank;
+  const Eigen::Matrix<double, kStandardCount, 1>& pi_init = linear.pi_start;
+  const double rod_length_m = data.guess.rod_length_m;
+  ConsistentBodies bodies;
+  bodies.pi = fit.pi;
   // The full π that reproduces β̂ (within its σ) closest to the initial guess in
   // the unseen directions, with every body's pseudo-inertia ≻ 0 by construction.
-  double pi_hat[kStandardCount];
-  problem.inertial(beta_block, pi_hat);
-  {
-    double theta_P[kThetaPlatform], theta_L[kThetaRod], extra[kExtra];
-    double th[10];
-    double rod10[10] = {pi_init[10], pi_init[11], 0, 0, pi_init[12], pi_init[13],
-                        pi_init[14], pi_init[15], pi_init[16], pi_init[17]};
-    const bool ok_P = log_cholesky_from_standard(pi_init.data(), theta_P);
-    const bool ok_L = log_cholesky_from_standard(rod10, th);
-    for (int k = 0; k < kThetaRod; ++k) theta_L[k] = th[k];
-    extra[0] = std::log(pi_init[kSliderIndex]);
-    extra[1] = pi_init[kRotorIndex];
-    if (ok_P && ok_L) {
-      // Log-diagonal floors and pulls from the initial guess (below), the start
-      // from stage 2's π clipped onto the consistent set (clip_to_consistent)
-      // when that is consistent (and the guess). Floor: 1e-6 of the guess's
-      // smallest COM second moment per kg.
-      double d_guess[6];
-      bool have_stage2_start = false;
-      double theta_P2[kThetaPlatform], theta_L2[kThetaRod], extra2[kExtra];
-      for (int k = 0; k < 3; ++k) {
-        d_guess[k] = theta_P[1 + k];
-        d_guess[3 + k] = theta_L[1 + k];
-      }
-      const double alpha_guess[2] = {theta_P[0], theta_L[0]};  // ½ log m of the guess
-      {
-        double P_start[10], L_start[10], thP[10], thL[10];
-        const double rod_hat[10] = {pi_hat[10], pi_hat[11], 0, 0, pi_hat[12], pi_hat[13],
-                                    pi_hat[14], pi_hat[15], pi_hat[16], pi_hat[17]};
-        auto smallest_moment = [](const double* body) {
-          const Vec3<double> h(body[1], body[2], body[3]);
-          Mat3<double> I_O;
-          I_O << body[4], body[7], body[8], body[7], body[5], body[9], body[8], body[9], body[6];
-          const Mat3<double> sc = 0.5 * I_O.trace() * Mat3<double>::Identity() - I_O - h * h.transpose() / body[0];
-          return Eigen::SelfAdjointEigenSolver<Mat3<double>>(sc).eigenvalues()[0] / body[0];
-        };
-        // Masses the free fit left ≤ 0 (the split is weakly seen) start at a
-        // tenth of the guess's; the fit moves them.
-        double P_hat[10], L_hat[10];
-        std::copy(pi_hat, pi_hat + 10, P_hat);
-        std::copy(rod_hat, rod_hat + 10, L_hat);
-        P_hat[0] = std::max(P_hat[0], 0.1 * pi_init[kPlatformOffset]);
-        L_hat[0] = std::max(L_hat[0], 0.1 * pi_init[kRodOffset]);
-        clip_to_consistent(P_hat, 1e-6 * smallest_moment(pi_init.data()), P_start);
-        clip_to_consistent(L_hat, 1e-6 * smallest_moment(rod10), L_start);
-        L_start[1] = std::clamp(L_start[1], 0.0, robot.rod_length_m * L_start[0]);
-        if (log_cholesky_from_standard(P_start, thP) &&
-            log_cholesky_from_standard(L_start, thL)) {
-          have_stage2_start = true;
-          for (int k = 0; k < kThetaPlatform; ++k) theta_P2[k] = thP[k];
-          for (int k = 0; k < kThetaRod; ++k) theta_L2[k] = thL[k];
-          extra2[0] = std::log(std::max(pi_hat[kSliderIndex], 0.1 * pi_init[kSliderIndex]));
-          extra2[1] = pi_hat[kRotorIndex];
-        }
-      }
-      auto fit = std::make_unique<ConsistentFit>();
-      Eigen::VectorXd sb(r);
-      for (int b = 0; b < r; ++b) {
-        const double sd = cov_beta.rows() == r ? std::sqrt(std::max(cov_beta(b, b), 0.0)) : 0.0;
-        sb[b] = std::max(sd, 1e-9 * std::max(std::abs(beta_hat[b]), 1e-12));
-      }
-      // Misfit in the data's metric: A = C_β^{-1/2} K, b = C_β^{-1/2} β̂, so
-      // ‖A π − b‖² = (Kπ − β̂)ᵀ C_β⁻¹ (Kπ − β̂) ≈ the rise of the force χ² the
-      // consistent point costs (Gauss–Newton: C_β = (JᵀJ)⁻¹ in β; Wensing et
-      // al. 2018 §III, the likelihood view of consistent identification).
-      // Per-β σ alone (a diagonal metric) ignores the strong correlations of
-      // the weakly seen β and let the fit miss them by ~18 σ along directions
-      // the forces see (huang2025 30 s: held-out 1.55× noise).
-      // Computed on the correlation matrix (diag 1) with an eigenvalue floor
-      // 1e-6 (so the metric stretches no direction by more than 10³ over the
-      // per-β σ: at 1e-12, chen2021's near-collinear β drove LM to NaN).
-      Eigen::MatrixXd whiten = sb.cwiseInverse().asDiagonal();
-      if (cov_beta.rows() == r) {
-        const Eigen::MatrixXd corr = sb.cwiseInverse().asDiagonal() * cov_beta * sb.cwiseInverse().asDiagonal();
-        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(corr);
-        const double floor = 1e-6 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-        const Eigen::VectorXd inv_sqrt = eig.eigenvalues().cwiseMax(floor).cwiseSqrt().cwiseInverse();
-        whiten = inv_sqrt.asDiagonal() * eig.eigenvectors().transpose() * sb.cwiseInverse().asDiagonal();
-      }
-      fit->A = whiten * base.K;
-      fit->beta = whiten * beta_hat;
-      fit->P = Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - Ks_pinv * Ks;
-      fit->P = 1e-3 * fit->P * S.cwiseInverse().asDiagonal();
-      // The directions K does not see are pulled to stage 2's π, which load-
-      // dependent friction does see (weakly), not to the initial guess.
-      fit->pi0 = Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>>(pi_hat);
-      fit->rank = r;
-      for (int k = 0; k < 6; ++k) fit->d0[k] = d_guess[k];
-      // The fit from one start (θ moved inside the floors and the COM bound:
-      // Ceres refuses an infeasible start); returns the final cost.
-      auto fit_from = [&](double* thP, double* thL, double* ex) {
-        constexpr double kStartShrink = 6.9;  // just inside ln 1000, below
-        for (int k = 0; k < 3; ++k) {
-          thP[1 + k] = std::max(thP[1 + k], d_guess[k] - kStartShrink);
-          thL[1 + k] = std::max(thL[1 + k], d_guess[3 + k] - kStartShrink);
-        }
-        thL[7] = std::clamp(thL[7], 0.0, robot.rod_length_m);
-        thP[0] = std::max(thP[0], alpha_guess[0] + 0.5 * std::log(0.1) + 1e-9);
-        thL[0] = std::max(thL[0], alpha_guess[1] + 0.5 * std::log(0.1) + 1e-9);
-        ex[0] = std::max(ex[0], std::log(pi_init[kSliderIndex]) + std::log(0.1) + 1e-9);
-        ceres::Problem cq;
-        cq.AddResidualBlock(new ceres::AutoDiffCostFunction<ConsistentFit, ceres::DYNAMIC, kThetaPlatform, kThetaRod,
-                                                            kExtra>(new ConsistentFit(*fit), r + kStandardCount + 6),
-                            nullptr, thP, thL, ex);
-        // No body may degenerate into a plane or a line (d → −∞, J only
-        // semi-definite: a robot file load_robot rejects, parameter_check.hpp):
-        // each log-diagonal stays within ln 1000 of the initial guess's, i.e. each
-        // Cholesky factor ≥ 1e-3 of the guess's and Σ_kk ≥ 1e-6 of it.
-        constexpr double kMaxShrink = 6.907755278982137;  // ln 1000
-        for (int k = 0; k < 3; ++k) {
-          cq.SetParameterLowerBound(thP, 1 + k, d_guess[k] - kMaxShrink);
-          cq.SetParameterLowerBound(thL, 1 + k, d_guess[3 + k] - kMaxShrink);
-        }
-        // No body lighter than a tenth of its guess (m = exp(2α); the slider's
-        // exp(extra₀)): the masses are split only through friction, and on
-        // chen2021 one seed's fit otherwise slid the platform and rod masses to
-        // ~1e-9 kg, a COM 80 m away and a pseudo-inertia lost to round-off.
-        const double kMinMassLog = std::log(0.1);
-        cq.SetParameterLowerBound(thP, 0, alpha_guess[0] + 0.5 * kMinMassLog);
-        cq.SetParameterLowerBound(thL, 0, alpha_guess[1] + 0.5 * kMinMassLog);
-        cq.SetParameterLowerBound(ex, 0, std::log(pi_init[kSliderIndex]) + kMinMassLog);
-        // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
-        cq.SetParameterLowerBound(thL, 7, 0.0);
-        cq.SetParameterUpperBound(thL, 7, robot.rod_length_m);
-        ceres::Solver::Options so;
-        so.max_num_iterations = 500;
-        so.function_tolerance = 1e-16;
-        so.gradient_tolerance = 1e-20;
-        so.parameter_tolerance = 1e-16;
-        ceres::Solver::Summary summary;
-        ceres::Solve(so, &cq, &summary);
-        if (summary.termination_type == ceres::FAILURE) {
-          throw std::runtime_error("identify: the physically consistent fit failed: " + summary.message);
-        }
-        return std::isfinite(summary.final_cost) ? summary.final_cost : std::numeric_limits<double>::infinity();
-      };
-      // The problem is not convex in θ: fit from the guess and from stage 2's
-      // clipped π, keep the lower cost.
-      const double cost_guess = fit_from(theta_P, theta_L, extra);
-      const double cost_stage2 = have_stage2_start ? fit_from(theta_P2, theta_L2, extra2) : INFINITY;
-      if (have_stage2_start && cost_stage2 < cost_guess) {
-        std::copy(theta_P2, theta_P2 + kThetaPlatform, theta_P);
-        std::copy(theta_L2, theta_L2 + kThetaRod, theta_L);
-        std::copy(extra2, extra2 + kExtra, extra);
-      }
-      double pi_c[kStandardCount];
-      inertial_from_blocks(theta_P, theta_L, extra, pi_c);
-      // Accept when it reproduces β̂ to a tenth of its σ; else keep π(β̂) and say so.
-      const Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>> pc(pi_c);
-      const Eigen::VectorXd miss = (base.K * pc - beta_hat).cwiseQuotient(sb);
-      result.consistency_miss_sigma = miss.cwiseAbs().maxCoeff();
-      for (int k = 0; k < kStandardCount; ++k) pi_hat[k] = pi_c[k];
-      result.physically_consistent = true;
-    }
+  const std::array<double, 10> rod_init = rod_as_body(pi_init.data());
+  const std::optional<LogCholeskyBodies> guess =
+      log_cholesky_bodies(pi_init.data(), rod_init.data(), std::log(pi_init[kSliderIndex]), pi_init[kRotorIndex]);
+  if (!guess) return bodies;
+  // Log-diagonal floors and pulls from the initial guess, the start from
+  // stage 2's π clipped onto the consistent set when that is consistent.
+  const std::optional<LogCholeskyBodies> stage2_start = clipped_stage2_start(fit.pi.data(), pi_init, rod_length_m);
+  const Eigen::VectorXd& beta_hat = fit.beta;
+  const Eigen::MatrixXd& cov_beta = covariance.base;
+  Eigen::VectorXd sb(r);
+  for (int b = 0; b < r; ++b) {
+    const double sd = cov_beta.rows() == r ? std::sqrt(std::max(cov_beta(b, b), 0.0)) : 0.0;
+    sb[b] = std::max(sd, 1e-9 * std::max(std::abs(beta_hat[b]), 1e-12));
   }
-  result.parameters = robot;
-  apply_standard_parameters(pi_hat, result.parameters);
-  result.parameters.friction = friction_from_values(structure, f_hat);
-  result.smoothing_velocity_m_s = result.parameters.friction.prismatic.smoothing_velocity_m_s;
-  if (gain_identifiable) result.parameters.actuator.efficiency = eff_hat;
+  ConsistentFit cost;
+  const Eigen::MatrixXd whiten = data_metric(cov_beta, sb);
+  cost.A = whiten * base.K;
+  cost.beta = whiten * beta_hat;
+  const RelativeBaseMap map = relative_base_map(base, pi_init);
+  cost.P = Eigen::MatrixXd::Identity(kStandardCount, kStandardCount) - map.Ks_pinv * map.Ks;
+  cost.P = 1e-3 * cost.P * map.S.cwiseInverse().asDiagonal();
+  // The directions K does not see are pulled to stage 2's π, which load-
+  // dependent friction does see (weakly), not to the initial guess.
+  cost.pi0 = fit.pi;
+  cost.rank = r;
+  for (int k = 0; k < 3; ++k) {
+    cost.d0[static_cast<std::size_t>(k)] = guess->platform[1 + k];
+    cost.d0[static_cast<std::size_t>(3 + k)] = guess->rod[1 + k];
+  }
+  // The problem is not convex in θ: fit from the guess and from stage 2's
+  // clipped π, keep the lower cost.
+  LogCholeskyBodies from_guess = *guess;
+  const double cost_guess = fit_consistent_from(cost, *guess, rod_length_m, from_guess);
+  LogCholeskyBodies from_stage2{};
+  if (stage2_start) from_stage2 = *stage2_start;
+  const double cost_stage2 = stage2_start ? fit_consistent_from(cost, *guess, rod_length_m, from_stage2) : INFINITY;
+  const LogCholeskyBodies& best = stage2_start && cost_stage2 < cost_guess ? from_stage2 : from_guess;
+  double pi_c[kStandardCount];
+  inertial_from_blocks(best.platform, best.rod, best.extra, pi_c);
+  // How far (in σ) the consistent bodies are from β̂.
+  const Eigen::Map<const Eigen::Matrix<double, kStandardCount, 1>> pc(pi_c);
+  const Eigen::VectorXd miss = (base.K * pc - beta_hat).cwiseQuotient(sb);
+  bodies.miss_sigma = miss.cwiseAbs().maxCoeff();
+  for (int k = 0; k < kStandardCount; ++k) bodies.pi[k] = pi_c[k];
+  bodies.physically_consistent = true;
+  return bodies;
+}
 
+IdentificationResult make_report(const IdentificationData& data, const LinearEstimate& linear,
+                                 const FullModelFit& fit, const CovarianceEstimate& covariance,
+                                 const ConsistentBodies& bodies, const IdentificationOptions& options) {
+  IdentificationResult result;
+  result.samples = static_cast<int>(data.regressors.size());
+  result.base = linear.base;
+  result.condition_number = linear.condition_number;
+  result.smoothing_velocity_resolved = linear.smoothing_velocity_resolved;
+  result.not_identifiable = linear.not_identifiable;
+  result.not_identifiable.insert(result.not_identifiable.end(), fit.not_identifiable.begin(),
+                                 fit.not_identifiable.end());
+  result.noise_sigma_N = fit.noise_sigma_N;
+  result.ceres_iterations = fit.iterations;
+  result.ceres_report = fit.report;
+  result.converged = fit.converged;
+  result.base_covariance = covariance.base;
+  result.base_estimates = base_estimates(data, linear, fit, covariance, options);
+  if (options.nonlinear) {
+    result.friction_estimates = friction_estimates(data, linear, fit, covariance, result.not_identifiable);
+    if (linear.drive_gain_identifiable) result.efficiency = efficiency_estimate(data, linear, fit, covariance);
+  }
+  result.physically_consistent = bodies.physically_consistent;
+  result.consistency_miss_sigma = bodies.miss_sigma;
+  const prs3::FrictionParameters<double> friction = friction_from_values(linear.friction_structure, fit.friction.data());
+  result.parameters = data.guess;
+  apply_standard_parameters(bodies.pi.data(), result.parameters);
+  result.parameters.friction = friction;
+  result.smoothing_velocity_m_s = result.parameters.friction.prismatic.smoothing_velocity_m_s;
+  if (linear.drive_gain_identifiable) result.parameters.actuator.efficiency = fit.efficiency;
   // Identifiability by relative σ (essential parameters: %σ ≤ 30 %).
   for (ParameterEstimate& e : result.base_estimates) {
     e.identifiable = !(e.relative_sigma() > 0.3);
     if (!e.identifiable) result.not_identifiable.push_back(e.name + ": weakly excited (σ/|value| > 30 %)");
   }
-
-  if (torque && options.identify_drive_gain && !gain_identifiable) {
+  if (data.torque && options.identify_drive_gain && !linear.drive_gain_identifiable) {
     result.not_identifiable.push_back(
         "actuator.efficiency: the drive gain scales every parameter; it needs a second log with a known, "
         "different payload (held at the robot file's value)");
   }
-  {
-    const Vec3<double> ss = residual_ss();
-    for (int i = 0; i < 3; ++i) result.rms_residual_N[i] = std::sqrt(ss[i] / static_cast<double>(N));
-  }
-  result.total_seconds = seconds_since(t_start);
+  // RMS residual of stage 2's model (π̂, not the consistent bodies).
+  const Vec3<double> ss =
+      residual_sum_of_squares(data, fit.pi.data(), friction, gain_per_efficiency(data.guess) * fit.efficiency);
+  for (int i = 0; i < 3; ++i) result.rms_residual_N[i] = std::sqrt(ss[i] / static_cast<double>(result.samples));
+  result.stage1_seconds = data.seconds + linear.seconds;
+  result.stage2_seconds = fit.seconds;
+  result.covariance_seconds = covariance.seconds;
   return result;
 }
 

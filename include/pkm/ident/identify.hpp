@@ -129,7 +129,8 @@ struct Experiment {
 
 /// Identifies one machine from one or more experiments (all with forces, or
 /// all with torques). `robot` gives the geometry, friction laws and the
-/// initial guess; its payload is what the identified robot carries.
+/// initial guess; its payload is what the identified robot carries. Runs the
+/// stages of identify_stages.hpp in order.
 IdentificationResult identify(const prs3::Parameters<double>& robot, const std::vector<Experiment>& experiments,
                               const IdentificationOptions& options = {});
 
