@@ -6,6 +6,7 @@ pkm_add_test(pkm_ident_tests SOURCES
   motion_data_test.cpp
   excitation_test.cpp
   identify_test.cpp
+  identify_stages_test.cpp
   robot_writer_test.cpp
   LIBS pkm_ident pkm_io Ceres::ceres)
 
