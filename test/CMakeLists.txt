@@ -30,7 +30,7 @@ endfunction()
 # of scripts/test.sh builds the ones that handle raw memory, threads, sockets
 # and C libraries (README.md, scripts/test.sh). `sim_math` has no directory of
 # its own: the header-only DAE math tests in test/sim.
-set(PKM_ALL_TEST_AREAS prs3 control delta io apps sim sim_math can rt timing ident)
+set(PKM_ALL_TEST_AREAS core prs3 control delta io apps sim sim_math can rt runs timing ident)
 set(PKM_TEST_AREAS "${PKM_ALL_TEST_AREAS}" CACHE STRING "Test areas to build (subset of: ${PKM_ALL_TEST_AREAS})")
 foreach(area IN LISTS PKM_TEST_AREAS)
   if(NOT area IN_LIST PKM_ALL_TEST_AREAS)
@@ -49,7 +49,7 @@ if(PKM_BUILD_TESTS)
     if(area STREQUAL "apps" AND NOT TARGET pkm)
       continue()
     endif()
-    if(area MATCHES "^(prs3|control|delta)$" OR TARGET pkm_io)
+    if(area MATCHES "^(core|prs3|control|delta)$" OR TARGET pkm_io)
       add_subdirectory(${area})
     endif()
   endforeach()

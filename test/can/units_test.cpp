@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "pkm/io/robot_file.hpp"
+#include "pkm/prs3/joint_space_dynamics.hpp"
 #include "test_data.hpp"
 
 namespace pkm::can {

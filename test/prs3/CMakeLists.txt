@@ -1,5 +1,4 @@
 pkm_add_test(pkm_prs3_tests SOURCES
-  rotation_test.cpp
   parasitic_motion_test.cpp
   inverse_kinematics_test.cpp
   velocity_kinematics_test.cpp
@@ -11,7 +10,7 @@ pkm_add_test(pkm_prs3_tests SOURCES
   dynamics_test.cpp
   joint_reactions_test.cpp
   joint_space_dynamics_test.cpp
-  friction_test.cpp
+  holding_forces_test.cpp
   allocation_test.cpp)
 find_package(Ceres REQUIRED)
 target_link_libraries(pkm_prs3_tests PRIVATE Ceres::ceres)

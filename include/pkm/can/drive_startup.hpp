@@ -27,6 +27,7 @@
 
 #include "pkm/can/can_drives.hpp"
 #include "pkm/can/clock.hpp"
+#include "pkm/core/actuator.hpp"
 
 namespace pkm::can {
 
@@ -53,6 +54,17 @@ struct StartupReport {
 /// TPDO, each cycle until the drives run): slider forces in `force_N`; false
 /// when there is none (the drives then enable with zero torque).
 using HoldForce = std::function<bool(const DriveSensors& sensors, Vec3<double>& force_N)>;
+
+/// The preload of any mechanism (core/actuator.hpp, HoldingForceModel): the
+/// slider forces that hold it at rest at the heights the encoders report, from
+/// `model` (the controller's; it must outlive the returned function), as the
+/// simulated plant starts at rest holding its start pose.
+template <HoldingForceModel Model>
+HoldForce holding_force_preload(const Model& model) {
+  return [&model](const DriveSensors& sensors, Vec3<double>& force_N) {
+    return compute_holding_forces(model, sensors.h_m, force_N) == KinematicsStatus::kOk;
+  };
+}
 
 /// Runs the start-up to kRunning (see the file comment). Throws DriveStartupError.
 StartupReport start_drives(CanDrives& drives, const DriveCycleOptions& options = {}, const HoldForce& hold = {});

@@ -1,17 +1,17 @@
 #pragma once
 /// \file units.hpp
-/// Drive units ⇄ SI for one ball-screw axis: slider force ⇄ motor torque by
-/// screw lead P and efficiency η (Huang 2025 eq. (56), τ = F P / (2π η), via
-/// pkm::prs3::motor_torque_from_force) ⇄ per-mille of the rated torque
-/// (CiA 402 0x6071 target torque / 0x6077 torque actual, INT16, ‰ of 0x6076);
-/// encoder counts (0x6064, INT32) ⇄ slider position h = counts · P / counts_per_rev
-/// + offset. Built once from the robot file; the conversions are O(1), noexcept.
+/// Drive units ⇄ SI for one ball-screw axis, from the shared actuator block
+/// (pkm/core/actuator.hpp): slider force ⇄ motor torque by screw lead P and
+/// efficiency η (Huang 2025 eq. (56), τ = F P / (2π η)) ⇄ per-mille of the
+/// rated torque (CiA 402 0x6071 target torque / 0x6077 torque actual, INT16,
+/// ‰ of 0x6076); encoder counts (0x6064, INT32) ⇄ slider position
+/// h = counts · P / counts_per_rev + offset. Mechanism-independent: built once
+/// from any robot's actuator block; the conversions are O(1), noexcept.
 
 #include <cmath>
 #include <cstdint>
 
-#include "pkm/prs3/joint_space_dynamics.hpp"
-#include "pkm/prs3/model.hpp"
+#include "pkm/core/actuator.hpp"
 
 namespace pkm::can {
 
@@ -22,15 +22,18 @@ class DriveUnits {
   /// rated_torque_Nm, encoder_counts_per_rev). `max_torque_permille` is the
   /// 0x6072 limit the commands are clamped to; `h_offset_m` is the slider
   /// position at 0 counts.
-  explicit DriveUnits(const prs3::Model<double>& model, std::uint16_t max_torque_permille = 1000,
+  explicit DriveUnits(const ActuatorParameters<double>& actuator, std::uint16_t max_torque_permille = 1000,
                       double h_offset_m = 0.0)
-      : h_offset_m_(h_offset_m), max_permille_(max_torque_permille) {
-    const auto& a = model.parameters().actuator;
-    // τ/F is constant (Huang 2025 eq. (56)), so one evaluation gives the factor.
-    torque_per_force_m_ = prs3::motor_torque_from_force(model, 1.0);
-    rated_torque_Nm_ = a.rated_torque_Nm;
-    metres_per_count_ = a.screw_lead_m / a.encoder_counts_per_rev;
-  }
+      : torque_per_force_m_(pkm::torque_per_force_m(actuator)),  // τ/F, Huang 2025 eq. (56)
+        rated_torque_Nm_(actuator.rated_torque_Nm),
+        metres_per_count_(pkm::metres_per_count(actuator)),
+        h_offset_m_(h_offset_m),
+        max_permille_(max_torque_permille) {}
+  /// From any mechanism's model (3-PRS or delta): its parameters' actuator block.
+  template <class MechanismModel>
+    requires requires(const MechanismModel& m) { m.parameters().actuator; }
+  explicit DriveUnits(const MechanismModel& model, std::uint16_t max_torque_permille = 1000, double h_offset_m = 0.0)
+      : DriveUnits(model.parameters().actuator, max_torque_permille, h_offset_m) {}
 
   double torque_from_force_Nm(double force_N) const { return force_N * torque_per_force_m_; }
   double force_from_torque_N(double torque_Nm) const { return torque_Nm / torque_per_force_m_; }
@@ -45,11 +48,16 @@ class DriveUnits {
   }
   /// The smallest 0x6072 limit (‰ of rated) that passes |F| ≤ force_max_N:
   /// ⌈1000 τ(F)/τ_rated⌉ in 1..32767 (an infinite limit gives 32767).
-  static std::uint16_t permille_limit_for_force(const prs3::Model<double>& model, double force_max_N) {
-    const DriveUnits u(model);
+  static std::uint16_t permille_limit_for_force(const ActuatorParameters<double>& actuator, double force_max_N) {
+    const DriveUnits u(actuator);
     const double pm = std::ceil(1000.0 * u.torque_from_force_Nm(std::abs(force_max_N)) / u.rated_torque_Nm_ - 1e-9);
     if (!(pm < 32767.0)) return 32767;
     return static_cast<std::uint16_t>(pm < 1.0 ? 1.0 : pm);
+  }
+  template <class MechanismModel>
+    requires requires(const MechanismModel& m) { m.parameters().actuator; }
+  static std::uint16_t permille_limit_for_force(const MechanismModel& model, double force_max_N) {
+    return permille_limit_for_force(model.parameters().actuator, force_max_N);
   }
   /// Slider force for a torque in ‰ of rated (0x6077 torque actual).
   double force_from_permille(std::int16_t permille) const {

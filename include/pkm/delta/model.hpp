@@ -6,24 +6,25 @@
 ///
 /// Frames and signs as for the 3-PRS (docs/conventions.md): base origin at the
 /// centre of the column circle, Z up, hᵢ slider height along +Z, Fᵢ along +Z.
-/// The paper's slider coordinate dᵢ is a depth: dᵢ = −hᵢ (002 eq. (12)).
+/// The paper's slider coordinate dᵢ is a depth: dᵢ = −hᵢ (Minh 2020 eq. (12)).
 
 #include <array>
 #include <cmath>
 #include <numbers>
 
+#include "pkm/core/actuator.hpp"
 #include "pkm/core/types.hpp"
-#include "pkm/prs3/model.hpp"  // SliderBranch, ActuatorParameters, Limits
 
 namespace pkm::delta {
 
-using prs3::ActuatorParameters;
-using prs3::Limits;
-using prs3::SliderBranch;
+// Shared by every mechanism (pkm/core/actuator.hpp); reachable as delta::… too.
+using pkm::ActuatorParameters;
+using pkm::Limits;
+using pkm::SliderBranch;
 
 template <class Scalar>
 struct Parameters {
-  SliderBranch slider_branch{SliderBranch::kAbove};  ///< sliders above the platform (002)
+  SliderBranch slider_branch{SliderBranch::kAbove};  ///< sliders above the platform (Minh 2020)
   Scalar base_radius_m{0};      ///< R
   Scalar platform_radius_m{0};  ///< r
   Scalar rod_length_m{0};       ///< l (parallelogram length)
@@ -35,7 +36,7 @@ struct Parameters {
   Scalar slider_mass_kg{0};     ///< m₁
   Scalar leg_mass_kg{0};        ///< m₂, one parallelogram leg
   /// Leg (bar) inertia about its COM in the leg frame, x along the bar
-  /// (002 Model 1: diag(0, m l²/12, m l²/12)).
+  /// (Minh 2020 Model 1: diag(0, m l²/12, m l²/12)).
   Mat3<Scalar> leg_inertia_com_L{Mat3<Scalar>::Zero()};
   ActuatorParameters<Scalar> actuator{};
   Limits<Scalar> limits{};
@@ -64,12 +65,11 @@ struct Parameters {
 /// each slider (Wang 2016 eq. (21)); it adds inertia, not weight.
 template <class Scalar>
 Scalar reflected_rotor_mass_kg(const Parameters<Scalar>& p) {
-  const Scalar ratio = Scalar(2 * std::numbers::pi) / p.actuator.screw_lead_m;
-  return p.actuator.rotor_inertia_kgm2 * ratio * ratio;
+  return pkm::reflected_rotor_mass_kg(p.actuator);
 }
 
 /// Immutable model with per-leg constants: uᵢ radial unit vector and the
-/// offset cᵢ = (R − r) uᵢ of the sphere centres (002 eq. (4)).
+/// offset cᵢ = (R − r) uᵢ of the sphere centres (Minh 2020 eq. (4)).
 template <class Scalar>
 class Model {
  public:
@@ -82,7 +82,7 @@ class Model {
       u_W_[i] << cos(phi), sin(phi), Scalar(0);
       offset_W_[i] = (parameters_.base_radius_m - parameters_.platform_radius_m) * u_W_[i];
     }
-    branch_sign_ = parameters_.slider_branch == SliderBranch::kAbove ? Scalar(1) : Scalar(-1);
+    branch_sign_ = pkm::branch_sign<Scalar>(parameters_.slider_branch);
   }
   const Parameters<Scalar>& parameters() const { return parameters_; }
   const Vec3<Scalar>& column_direction(int i) const { return u_W_[i]; }

@@ -1,7 +1,7 @@
 #pragma once
 /// \file parameter_check.hpp
 /// Consistency checks on linear-delta parameters (Minh & Quyen 2020), the
-/// counterpart of pkm/prs3/parameter_check.hpp, shared by every loader.
+/// counterpart of pkm/prs3/parameter_check.hpp (shared parts: core/parameter_check.hpp), shared by every loader.
 /// Setup-time only (builds strings); returns the first problem found, naming
 /// the key in the robot-file spelling (docs/robot-format.md).
 
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "pkm/delta/model.hpp"
-#include "pkm/prs3/parameter_check.hpp"  // ParameterProblem, detail::check_inertia
+#include "pkm/core/parameter_check.hpp"
 
 namespace pkm {
 

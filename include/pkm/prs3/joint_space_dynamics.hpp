@@ -46,15 +46,13 @@ Vec3<Scalar> inertia_coupling_index(const Mat3<Scalar>& M_I) {
 /// Motor torque for a slider force: τ = F P / (2π η) (Huang 2025 eq. (56)).
 template <class Scalar>
 Scalar motor_torque_from_force(const Model<Scalar>& model, const Scalar& force_N) {
-  const ActuatorParameters<Scalar>& a = model.parameters().actuator;
-  return force_N * a.screw_lead_m / (Scalar(2 * std::numbers::pi) * a.efficiency);
+  return pkm::motor_torque_from_force(model.parameters().actuator, force_N);
 }
 
 /// Slider force for a motor torque, the inverse of motor_torque_from_force.
 template <class Scalar>
 Scalar force_from_motor_torque(const Model<Scalar>& model, const Scalar& torque_Nm) {
-  const ActuatorParameters<Scalar>& a = model.parameters().actuator;
-  return torque_Nm * Scalar(2 * std::numbers::pi) * a.efficiency / a.screw_lead_m;
+  return pkm::force_from_motor_torque(model.parameters().actuator, torque_Nm);
 }
 
 }  // namespace pkm::prs3

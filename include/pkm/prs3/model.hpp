@@ -14,6 +14,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "pkm/core/actuator.hpp"
 #include "pkm/core/friction.hpp"
 #include "pkm/core/rigid_body.hpp"
 #include "pkm/core/rotation.hpp"
@@ -22,11 +23,11 @@
 
 namespace pkm::prs3 {
 
-/// Where the slider sits relative to the platform joint it drives.
-enum class SliderBranch {
-  kAbove,  ///< hᵢ = B_iz + √(l² − ρᵢ²)  (Huang 2025 eq. (9))
-  kBelow,  ///< hᵢ = B_iz − √(l² − ρᵢ²)  (Wang 2016 eq. (5))
-};
+// The actuator, its limits and the slider branch are shared by every mechanism
+// (pkm/core/actuator.hpp); the names stay reachable as prs3::… too.
+using pkm::ActuatorParameters;
+using pkm::Limits;
+using pkm::SliderBranch;
 
 template <class Scalar>
 struct RodInertia {
@@ -35,38 +36,6 @@ struct RodInertia {
   /// About the COM in the rod frame: x along the rod (A→B), y along the hinge axis tᵢ,
   /// z = x × y.
   Mat3<Scalar> inertia_com_L{Mat3<Scalar>::Zero()};
-};
-
-template <class Scalar>
-struct ActuatorParameters {
-  Scalar screw_lead_m{0.005};            ///< slider travel per motor revolution, m
-  Scalar efficiency{1};                  ///< screw efficiency η (Huang 2025 eq. (56))
-  Scalar rotor_inertia_kgm2{0};          ///< motor + screw inertia about the screw axis
-  Scalar rated_torque_Nm{1};             ///< for per-mille torque units (CiA 402 0x6071)
-  Scalar encoder_counts_per_rev{131072};  ///< motor encoder resolution
-  Scalar encoder_noise_counts{0};        ///< standard deviation of the encoder noise, counts
-
-  template <class NewScalar>
-  ActuatorParameters<NewScalar> cast() const {
-    return {NewScalar(screw_lead_m),       NewScalar(efficiency),
-            NewScalar(rotor_inertia_kgm2), NewScalar(rated_torque_Nm),
-            NewScalar(encoder_counts_per_rev), NewScalar(encoder_noise_counts)};
-  }
-};
-
-template <class Scalar>
-struct Limits {
-  Scalar slider_min_m{-INFINITY};
-  Scalar slider_max_m{INFINITY};
-  Scalar rod_angle_max_rad{std::numbers::pi / 2};  ///< |rod angle from the column|
-  Scalar force_max_N{INFINITY};                    ///< |Fᵢ| saturation
-  Scalar min_jacobian_rcond{1e-6};                 ///< below: reported as near-singular
-
-  template <class NewScalar>
-  Limits<NewScalar> cast() const {
-    return {NewScalar(slider_min_m), NewScalar(slider_max_m), NewScalar(rod_angle_max_rad), NewScalar(force_max_N),
-            NewScalar(min_jacobian_rcond)};
-  }
 };
 
 /// Friction per joint type (Chen 2021 §2, §3.5); the same law in all three legs.
@@ -170,7 +139,7 @@ class Model {
     const Scalar phi0 = p.column_azimuth_rad[0];
     cos_3phi0_ = cos(Scalar(3) * phi0);
     sin_3phi0_ = sin(Scalar(3) * phi0);
-    branch_sign_ = p.slider_branch == SliderBranch::kAbove ? Scalar(1) : Scalar(-1);
+    branch_sign_ = pkm::branch_sign<Scalar>(p.slider_branch);
 
     // Platform and payload as one rigid body (parallel-axis theorem about the
     // combined COM, platform frame).
@@ -185,9 +154,7 @@ class Model {
     platform_body_.mass_kg = m;
     platform_body_.com_B_m = com;
     platform_body_.inertia_com_B = shifted(p.platform) + shifted(p.payload);
-    // Rotor inertia seen at the slider: θ = 2π h / P (Wang 2016 eq. (21)).
-    const Scalar ratio = Scalar(2 * std::numbers::pi) / p.actuator.screw_lead_m;
-    reflected_rotor_mass_kg_ = p.actuator.rotor_inertia_kgm2 * ratio * ratio;
+    reflected_rotor_mass_kg_ = pkm::reflected_rotor_mass_kg(p.actuator);
   }
 
   /// Platform plus payload as one body: mass, COM and inertia about it, frame P.
