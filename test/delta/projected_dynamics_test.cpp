@@ -2,7 +2,7 @@
 // Φ R = 0 and Ṙ exact; the Model-2 closed forms against the general products;
 // M̄ symmetric positive definite; Ṁ̄ − 2C̄ skew; C̄ ḣ both ways; Model 1 against
 // an independent rigid-body model; Model 2 against Model 1 with the equivalent
-// bar inertia; the 002 circle; task-space form; forward ∘ inverse; Jets; no heap.
+// bar inertia; the Minh 2020 circle; task-space form; forward ∘ inverse; Jets; no heap.
 #include "pkm/delta/projected_dynamics.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -16,6 +16,7 @@
 #include "allocation_counter.hpp"
 #include "delta_dynamics_fixtures.hpp"
 #include "delta_rigid_body_reference.hpp"
+#include "pkm/delta/minh2020_disturbance.hpp"
 
 namespace pkm::delta {
 namespace {
@@ -197,7 +198,7 @@ TEST(DeltaProjectedDynamics, ModelDifferenceOnThe002CircleIsTheMissingBarInertia
   }
   EXPECT_LE(worst, 1e-13);
   EXPECT_GT(max_diff, 0.0);
-  std::cout << "[ measured ] 002 circle at z = -0.2 m: max |F2 - F1| = " << max_diff << " N, max |F1| = " << max_F
+  std::cout << "[ measured ] Minh 2020 circle at z = -0.2 m: max |F2 - F1| = " << max_diff << " N, max |F1| = " << max_F
             << " N, max |F1 - g_bar| (inertial part) = " << max_dyn << " N\n";
 }
 
@@ -318,6 +319,65 @@ TEST(DeltaProjectedDynamics, HotPathDoesNotAllocate) {
   auto* leak = new Eigen::MatrixXd(4, 4);
   delete leak;
   EXPECT_GT(counter.allocations(), 0u);
+}
+
+static_assert(HoldingForceModel<Model<double>>, "the delta fills in the shared holding-force interface");
+
+/// Model 1's potential energy at the position forward kinematics finds for h.
+double potential_at_heights(const Model<double>& model, const Vec3<double>& h) {
+  DeltaDynamicsData<double> data;
+  EXPECT_EQ(compute_projected_dynamics_at_joints(model, DeltaDynamicsModel::kModel1RigidBars, h,
+                                                 Vec3<double>(Vec3<double>::Zero()), data),
+            KinematicsStatus::kOk);
+  return model1_potential_energy(model, data.model1, data.state);
+}
+
+TEST(DeltaProjectedDynamics, HoldingForcesAreTheGradientOfThePotentialEnergy) {
+  // F·δh = δV at rest (virtual work): an independent route to ḡ = Rᵀ g, by
+  // central differences of V through forward kinematics; both models agree.
+  std::mt19937_64 rng(77);
+  for (int robot = 0; robot < test::test_volume(10); ++robot) {
+    const Model<double> model(test::random_dynamic_parameters(rng, test::BarInertia::kGeneral));
+    MotionState<double> state;
+    ASSERT_EQ(compute_motion_state_at_position(model, test::random_position(rng, -0.2, 0.05),
+                                               Vec3<double>(Vec3<double>::Zero()), state),
+              KinematicsStatus::kOk);
+    const Vec3<double> h = state.config.h_m;
+    Vec3<double> F1 = Vec3<double>::Zero(), F2 = Vec3<double>::Zero();
+    DeltaDynamicsData<double> data;
+    ASSERT_EQ(compute_holding_forces(model, h, F1), KinematicsStatus::kOk);
+    ASSERT_EQ(compute_holding_forces(model, DeltaDynamicsModel::kModel2PointMasses, h, data, F2), KinematicsStatus::kOk);
+    const double eps = 1e-6;
+    for (int i = 0; i < 3; ++i) {
+      Vec3<double> hp = h, hm = h;
+      hp[i] += eps;
+      hm[i] -= eps;
+      const double dV_dh = (potential_at_heights(model, hp) - potential_at_heights(model, hm)) / (2 * eps);
+      EXPECT_NEAR(F1[i], dV_dh, 1e-6 * (1 + F1.norm())) << "robot " << robot << " slider " << i;
+    }
+    EXPECT_LT((F1 - F2).norm(), 1e-9 * (1 + F1.norm()));  // gravity is linear in the mass positions
+  }
+}
+
+TEST(DeltaProjectedDynamics, DisturbanceProjectionIsTheVirtualPowerOfD) {
+  // Rᵀ d · ḣ = d · ṡ for every ḣ (ṡ = R ḣ): the projection keeps d's power.
+  std::mt19937_64 rng(78);
+  const Model<double> model(test::random_dynamic_parameters(rng, test::BarInertia::kGeneral));
+  const Vec3<double> hd(0.2, -0.1, 0.35);
+  for (DeltaDynamicsModel which : kModels) {
+    MotionState<double> state;
+    ASSERT_EQ(compute_motion_state_at_position(model, test::random_position(rng, -0.2, 0.05),
+                                               Vec3<double>(Vec3<double>::Zero()), state),
+              KinematicsStatus::kOk);
+    DeltaDynamicsData<double> data;
+    ASSERT_EQ(compute_projected_dynamics_at_joints(model, which, state.config.h_m, hd, data), KinematicsStatus::kOk);
+    const Vec12<double> d = minh2020_disturbance(0.37, 2.0);
+    const Vec3<double> d_bar = project_disturbance(which, data, d);
+    const double power = which == DeltaDynamicsModel::kModel1RigidBars
+                             ? d.dot(data.model1.R * hd)
+                             : d.head<6>().dot(data.model2.R * hd);
+    EXPECT_NEAR(d_bar.dot(hd), power, 1e-12 * (1 + std::abs(power)));
+  }
 }
 
 }  // namespace

@@ -5,12 +5,12 @@
 /// ṡ = R ḣ (Φ R = 0) and s̈ = R ḧ + Ṙ ḣ, Rᵀ × eq. (15) removes λ (Rᵀ Φᵀ = 0)
 /// and Rᵀ τ = F (R's slider rows are the identity):
 ///
-///   M̄ ḧ + C̄ ḣ + ḡ = F                                         (002 eq. (20))
-///   M̄ = Rᵀ M R,   C̄ = Rᵀ (M Ṙ + C R),   ḡ = Rᵀ g               (002 eq. (21))
+///   M̄ ḧ + C̄ ḣ + ḡ = F                                         (Minh 2020 eq. (20))
+///   M̄ = Rᵀ M R,   C̄ = Rᵀ (M Ṙ + C R),   ḡ = Rᵀ g               (Minh 2020 eq. (21))
 ///
 /// in slider coordinates h (F along +Z, N). With C the Christoffel matrix of
 /// M(s), Ṁ̄ − 2C̄ = ṘᵀMR − RᵀMṘ + Rᵀ(Ṁ − 2C)R is skew-symmetric (the property
-/// 002 §4 uses). C̄ ḣ is also kept as a vector, Rᵀ(M Ṙ ḣ + C ṡ), from the
+/// Minh 2020 §4 uses). C̄ ḣ is also kept as a vector, Rᵀ(M Ṙ ḣ + C ṡ), from the
 /// virtual-power C ṡ. Task-space form in p, with ḣ = J_h_p ṗ,
 /// ḧ = J_h_p p̈ + ḧ_bias:
 ///   M_x p̈ + c_x + g_x = J_h_pᵀ F,  M_x = J_h_pᵀ M̄ J_h_p,
@@ -19,6 +19,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "pkm/core/actuator.hpp"
 #include "pkm/core/status.hpp"
 #include "pkm/core/types.hpp"
 #include "pkm/delta/dynamics_model1.hpp"
@@ -30,8 +31,8 @@ namespace pkm::delta {
 
 /// Which of 002's mechanical models to project.
 enum class DeltaDynamicsModel {
-  kModel1RigidBars,    ///< rigid bars with inertia (002 eq. (6)–(14))
-  kModel2PointMasses,  ///< half the leg mass at each end (002 eq. (2)–(5))
+  kModel1RigidBars,    ///< rigid bars with inertia (Minh 2020 eq. (6)–(14))
+  kModel2PointMasses,  ///< half the leg mass at each end (Minh 2020 eq. (2)–(5))
 };
 
 template <class Scalar>
@@ -58,7 +59,7 @@ void fill_task_space(const MotionState<Scalar>& state, ProjectedDynamics<Scalar>
 }
 }  // namespace detail
 
-/// Model 1 projected (002 eq. (21)), general products over the 12 coordinates.
+/// Model 1 projected (Minh 2020 eq. (21)), general products over the 12 coordinates.
 template <class Scalar>
 void project_model1_dynamics(const MotionState<Scalar>& state, const Model1Dynamics<Scalar>& dyn,
                              ProjectedDynamics<Scalar>& out) {
@@ -93,7 +94,7 @@ void project_model2_dynamics(const MotionState<Scalar>& state, const Model2Dynam
   detail::fill_task_space(state, out);
 }
 
-/// Slider forces of the minimal form: F = M̄ ḧ + C̄ ḣ + ḡ (002 eq. (20)) [N].
+/// Slider forces of the minimal form: F = M̄ ḧ + C̄ ḣ + ḡ (Minh 2020 eq. (20)) [N].
 template <class Scalar>
 Vec3<Scalar> joint_space_forces(const ProjectedDynamics<Scalar>& pd, const Vec3<Scalar>& hdd) {
   return pd.M_bar * hdd + pd.C_bar_hd + pd.g_bar;
@@ -106,7 +107,7 @@ Vec3<Scalar> joint_space_accelerations(const ProjectedDynamics<Scalar>& pd, cons
   return pd.M_bar.llt().solve(rhs);
 }
 
-/// Everything the 002 controllers read, for one model: kinematic state, the
+/// Everything the Minh 2020 controllers read, for one model: kinematic state, the
 /// constrained model terms and the projection. Preallocated; one per thread.
 /// A call for one model leaves the other model's terms as they were (stale).
 template <class Scalar>
@@ -133,7 +134,7 @@ void project(const Model<Scalar>& model, DeltaDynamicsModel which, DeltaDynamics
 /// At measured slider heights and rates (h, ḣ): FK, kinematics, model terms,
 /// M̄, C̄, ḡ into `data.projected`. Returns the kinematics status.
 template <class Scalar>
-KinematicsStatus compute_projected_dynamics_at_joints(const Model<Scalar>& model, DeltaDynamicsModel which,
+[[nodiscard]] KinematicsStatus compute_projected_dynamics_at_joints(const Model<Scalar>& model, DeltaDynamicsModel which,
                                                       const Vec3<Scalar>& h_m, const Vec3<Scalar>& hd,
                                                       DeltaDynamicsData<Scalar>& data) {
   const KinematicsStatus status = compute_motion_state_at_joints(model, h_m, hd, data.state);
@@ -144,7 +145,7 @@ KinematicsStatus compute_projected_dynamics_at_joints(const Model<Scalar>& model
 
 /// At a platform state (p, ṗ): IK, kinematics, model terms and projection.
 template <class Scalar>
-KinematicsStatus compute_projected_dynamics_at_position(const Model<Scalar>& model, DeltaDynamicsModel which,
+[[nodiscard]] KinematicsStatus compute_projected_dynamics_at_position(const Model<Scalar>& model, DeltaDynamicsModel which,
                                                         const Vec3<Scalar>& p_WP, const Vec3<Scalar>& pd,
                                                         DeltaDynamicsData<Scalar>& data) {
   const KinematicsStatus status = compute_motion_state_at_position(model, p_WP, pd, data.state);
@@ -153,10 +154,44 @@ KinematicsStatus compute_projected_dynamics_at_position(const Model<Scalar>& mod
   return KinematicsStatus::kOk;
 }
 
+/// A generalised force d in the redundant coordinates s (e.g. the disturbance
+/// of Minh 2020 §5, minh2020_disturbance.hpp) seen at the sliders: Rᵀ d [N]
+/// (Model 1: all 12 entries; Model 2: the first 6), at the state of the last
+/// compute_projected_dynamics_* call for the same model. It enters the minimal
+/// form as M̄ ḧ + C̄ ḣ + ḡ = F + Rᵀ d (Minh 2020 eq. (20) with the disturbance).
+template <class Scalar>
+Vec3<Scalar> project_disturbance(DeltaDynamicsModel which, const DeltaDynamicsData<Scalar>& data,
+                                 const Vec12<Scalar>& d) {
+  if (which == DeltaDynamicsModel::kModel1RigidBars) return data.model1.R.transpose() * d;
+  return data.model2.R.transpose() * d.template head<6>();
+}
+
+/// Slider forces F [N, along +Z] that hold the delta at rest at slider heights
+/// h [m]: forward kinematics, then F = ḡ (ḣ = ḧ = 0 in eq. (20)).
+template <class Scalar>
+[[nodiscard]] KinematicsStatus compute_holding_forces(const Model<Scalar>& model, DeltaDynamicsModel which,
+                                                     const Vec3<Scalar>& h_m, DeltaDynamicsData<Scalar>& data,
+                                                     Vec3<Scalar>& F_N) {
+  const KinematicsStatus status =
+      compute_projected_dynamics_at_joints(model, which, h_m, Vec3<Scalar>(Vec3<Scalar>::Zero()), data);
+  if (status != KinematicsStatus::kOk) return status;
+  F_N = data.projected.g_bar;
+  return KinematicsStatus::kOk;
+}
+
+/// The delta side of the mechanism-generic HoldingForceModel (core/actuator.hpp),
+/// on Model 1 (the rigid-bar model the simulated plant integrates).
+template <class Scalar>
+[[nodiscard]] KinematicsStatus compute_holding_forces(const Model<Scalar>& model, const Vec3<Scalar>& h_m,
+                                                     Vec3<Scalar>& F_N) {
+  DeltaDynamicsData<Scalar> data;
+  return compute_holding_forces(model, DeltaDynamicsModel::kModel1RigidBars, h_m, data, F_N);
+}
+
 /// Inverse dynamics along a platform trajectory (p, ṗ, p̈): the slider forces
 /// F = M̄ (J_h_p p̈ + ḧ_bias) + C̄ ḣ + ḡ [N, along +Z].
 template <class Scalar>
-KinematicsStatus compute_inverse_dynamics(const Model<Scalar>& model, DeltaDynamicsModel which,
+[[nodiscard]] KinematicsStatus compute_inverse_dynamics(const Model<Scalar>& model, DeltaDynamicsModel which,
                                           const Vec3<Scalar>& p_WP, const Vec3<Scalar>& pd,
                                           const Vec3<Scalar>& pdd, DeltaDynamicsData<Scalar>& data,
                                           Vec3<Scalar>& F_N) {
