@@ -4,6 +4,8 @@
 
 #include "pkm/io/dynamics_table.hpp"
 
+#include "pkm/control/trajectory.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -110,7 +112,7 @@ TableResult compute_inverse_dynamics_table(const RobotDescription& robot, const 
     std::string failure;
     const prs3::WorkspaceCheck check = prs3::check_pose(model, q, config, vel);
     if (!check.reachable()) {
-      failure = describe_pose_check(check);
+      failure = prs3::describe(check);
     } else if (!qd.allFinite() || !qdd.allFinite()) {
       failure = "non-finite rate or acceleration";
     } else {
@@ -175,9 +177,10 @@ CsvTable generate_trajectory(TrajectoryKind kind, double duration_s, double rate
     const double s = std::sin(w * t), co = std::cos(w * t);
     double z = 0, zd = 0, zdd = 0, a, ad, add, b, bd, bdd;
     if (kind == TrajectoryKind::kChen2021) {
-      // Chen 2021 eq. (1): α = 0.3 sin(0.4πt), β = 0.3 cos(0.4πt), z = 0.
-      a = 0.3 * s, ad = 0.3 * w * co, add = -0.3 * w * w * s;
-      b = 0.3 * co, bd = -0.3 * w * s, bdd = -0.3 * w * w * co;
+      // Chen 2021 eq. (1), the one definition in control/trajectory.hpp.
+      const control::TrajectorySample c = control::Chen2021Cone{}.sample(t);
+      a = c.q[1], ad = c.qd[1], add = c.qdd[1];
+      b = c.q[2], bd = c.qd[2], bdd = c.qdd[2];
     } else {
       // test/data/ID1.json: z = 0.02 sin(πt), α = 0.1 sin(0.4πt), β = 0.1 cos(0.4πt) − 0.1.
       z = 0.02 * std::sin(kPi * t), zd = 0.02 * kPi * std::cos(kPi * t),
@@ -217,7 +220,7 @@ TableResult compute_ici_map(const RobotDescription& robot, const IciScan& scan,
         const prs3::WorkspaceCheck check = prs3::check_pose(model, q, config, vel);
         std::string failure;
         if (!check.reachable()) {
-          failure = describe_pose_check(check);
+          failure = prs3::describe(check);
         } else {
           const KinematicsStatus status = prs3::compute_dynamics_terms(model, q, at_rest, data);
           if (status != KinematicsStatus::kOk) failure = std::string(to_string(status));

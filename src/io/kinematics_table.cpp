@@ -19,13 +19,6 @@ namespace pkm::io {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-
-std::string format(const char* pattern, double a, double b) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, pattern, a, b);
-  return buffer;
-}
 
 /// Appends `names` to `table` (or finds them) and returns their indices.
 std::vector<std::size_t> add_columns(CsvTable& table, const std::vector<std::string>& names) {
@@ -43,25 +36,6 @@ Vec3<double> row_vector(const std::vector<double>& row, const std::vector<std::s
   return Vec3<double>(row[in[0]], row[in[1]], row[in[2]]);
 }
 
-/// The same for the linear delta's checks.
-std::string describe(const delta::WorkspaceCheck& check) {
-  std::string text(delta::to_string(check.reason));
-  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
-  switch (check.reason) {
-    case delta::Reachability::kSliderBelowStroke:
-      return text + " (" + leg + format("h = %.6g m < %.6g m", check.value, check.limit) + ")";
-    case delta::Reachability::kSliderAboveStroke:
-      return text + " (" + leg + format("h = %.6g m > %.6g m", check.value, check.limit) + ")";
-    case delta::Reachability::kLegAngleLimit:
-      return text + " (" + leg +
-             format("%.6g deg > %.6g deg", check.value * kDegPerRad, check.limit * kDegPerRad) + ")";
-    case delta::Reachability::kIllConditioned:
-      return text + " (" + format("rcond %.3g < %.3g", check.value, check.limit) + ")";
-    default:
-      return leg.empty() ? text : text + " (" + leg.substr(0, leg.size() - 2) + ")";
-  }
-}
-
 void require_known(const RobotDescription& robot) {
   if (robot.mechanism != Mechanism::kPrs3 && robot.mechanism != Mechanism::kLinearDelta3) {
     throw std::invalid_argument(robot.source_path + ": unknown mechanism");
@@ -69,27 +43,6 @@ void require_known(const RobotDescription& robot) {
 }
 
 }  // namespace
-
-std::string describe_pose_check(const prs3::WorkspaceCheck& check) {
-  std::string text(prs3::to_string(check.reason));
-  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
-  switch (check.reason) {
-    case prs3::Reachability::kSliderBelowStroke:
-      return text + " (" + leg + format("h = %.6g m < %.6g m", check.value, check.limit) + ")";
-    case prs3::Reachability::kSliderAboveStroke:
-      return text + " (" + leg + format("h = %.6g m > %.6g m", check.value, check.limit) + ")";
-    case prs3::Reachability::kRodAngleLimit:
-      return text + " (" + leg +
-             format("|theta| = %.6g deg > %.6g deg", std::abs(check.value) * kDegPerRad,
-                    check.limit * kDegPerRad) +
-             ")";
-    case prs3::Reachability::kIllConditioned:
-      return text + " (" + format("rcond %.3g < %.3g", check.value, check.limit) + ")";
-    default:
-      return text;
-  }
-}
-
 
 std::vector<std::string> ik_input_columns(Mechanism mechanism) {
   if (mechanism == Mechanism::kLinearDelta3) return {"x", "y", "z"};
@@ -118,7 +71,7 @@ TableResult compute_ik_table(const RobotDescription& robot, const CsvTable& pose
       row[reachable_column] = check.reachable() ? 1 : 0;
       if (!check.reachable()) {
         set_nan(row, c);
-        result.failures.push_back({k + 1, describe_pose_check(check)});
+        result.failures.push_back({k + 1, prs3::describe(check)});
         continue;
       }
       const Vec3<double> theta = prs3::compute_rod_angles(model, config);
@@ -141,7 +94,7 @@ TableResult compute_ik_table(const RobotDescription& robot, const CsvTable& pose
       row[reachable_column] = check.reachable() ? 1 : 0;
       if (!check.reachable()) {
         set_nan(row, c);
-        result.failures.push_back({k + 1, describe(check)});
+        result.failures.push_back({k + 1, delta::describe(check)});
         continue;
       }
       for (int j = 0; j < 3; ++j) {
@@ -181,7 +134,7 @@ TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& slid
       std::string failure;
       if (report.status != KinematicsStatus::kOk) {
         failure = std::string(to_string(report.status)) +
-                  format(" (residual %.3g m after %.0f iterations)", report.residual_m,
+                  detail::format_pair(" (residual %.3g m after %.0f iterations)", report.residual_m,
                          double(report.iterations));
       } else if (!report.platform_upright) {
         failure = "platform upside down (the other assembly mode)";
@@ -189,7 +142,7 @@ TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& slid
         // The solved pose must also respect the limits, as for ik.
         const Vec3<double> q = config.q;
         const prs3::WorkspaceCheck check = prs3::check_pose(model, q, config, vel);
-        if (!check.reachable()) failure = describe_pose_check(check);
+        if (!check.reachable()) failure = prs3::describe(check);
       }
       if (!failure.empty()) {
         row[reachable_column] = 0;
@@ -225,7 +178,7 @@ TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& slid
         // The solved position must also respect the limits, as for ik.
         const Vec3<double> p_WP = config.p_WP;
         const delta::WorkspaceCheck check = delta::check_position(model, p_WP, config, vel);
-        if (!check.reachable()) failure = describe(check);
+        if (!check.reachable()) failure = delta::describe(check);
       }
       if (!failure.empty()) {
         row[reachable_column] = 0;
@@ -289,7 +242,7 @@ TableResult compute_workspace_map(const RobotDescription& robot, const Workspace
   for (const GridAxis* axis : {&scan.first, &scan.second}) {
     if (axis->count < 1 || !std::isfinite(axis->start) || !std::isfinite(axis->stop)) {
       throw std::invalid_argument("workspace grid axis needs a count >= 1 and finite bounds (got " +
-                                  format("%g:%g:", axis->start, axis->stop) +
+                                  detail::format_pair("%g:%g:", axis->start, axis->stop) +
                                   std::to_string(axis->count) + ")");
     }
   }

@@ -1,7 +1,55 @@
 /// \file control_loop.cpp
 #include "pkm/rt/control_loop.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace pkm::rt {
+
+namespace {
+
+void require(bool ok, const std::string& key, const std::string& reason) {
+  if (!ok) throw std::invalid_argument("controller." + key + ": " + reason);
+}
+
+}  // namespace
+
+void validate_loop_config(const LoopConfig& c, std::string_view mechanism, bool supports_task_space_laws) {
+  require(c.period_ns > 0, "rate", "the period must be > 0");
+  require(c.stall_timeout_ns > 0, "watchdog_timeout", "must be > 0");
+  if (!supports_task_space_laws && needs_task_space_model(c.controller)) {
+    require(false, "type",
+            "'" + std::string(to_string(c.controller)) + "' is implemented for the 3-PRS only; the " +
+                std::string(mechanism) + " takes joint_pid or computed_torque");
+  }
+  switch (c.controller) {
+    case ControllerKind::kComputedTorque:
+      if (const auto why = control::check_hurwitz(c.computed_torque)) {
+        require(false, "gains", "not Hurwitz: " + *why);
+      }
+      break;
+    case ControllerKind::kSlidingMode:
+      for (int i = 0; i < 3; ++i) {
+        const std::string axis = " (axis " + std::to_string(i + 1) + ")";
+        require(c.sliding_mode.c[i] > 0, "c", "must be > 0" + axis);
+        require(c.sliding_mode.epsilon[i] >= 0, "epsilon", "must be >= 0" + axis);
+        require(c.sliding_mode.kappa[i] >= 0, "kappa", "must be >= 0" + axis);
+        require(c.sliding_mode.boundary_layer[i] >= 0, "boundary_layer", "must be >= 0" + axis);
+      }
+      break;
+    case ControllerKind::kJointPid:
+      for (int i = 0; i < 3; ++i) {
+        const auto& g = c.pid[i];
+        const std::string axis = " (slider " + std::to_string(i + 1) + ")";
+        require(g.kp >= 0 && g.ki >= 0 && g.kd >= 0, "pid", "gains must be >= 0" + axis);
+        require(g.kp > 0 || g.ki > 0 || g.kd > 0, "pid", "all gains are zero" + axis);
+      }
+      break;
+    case ControllerKind::kDecoupling:
+      require(c.virtual_input.allFinite(), "virtual_input", "must be finite");
+      break;
+  }
+}
 
 std::string_view to_string(ControllerKind kind) {
   switch (kind) {

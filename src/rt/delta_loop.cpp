@@ -1,34 +1,22 @@
 /// \file delta_loop.cpp
+/// The linear-delta control cycle; equations in delta_loop.hpp and docs/control.md.
 #include "pkm/rt/delta_loop.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <numbers>
-#include <stdexcept>
 
 #include "pkm/delta/workspace.hpp"
 
 namespace pkm::rt {
 
 DeltaControlLoop::DeltaControlLoop(const delta::Model<double>& controller_model, const LoopConfig& config,
-                                   DeltaDynamicsModel dynamics)
-    : ControlLoop(config), model_(controller_model), dynamics_(dynamics) {
-  if (config.period_ns <= 0) throw std::invalid_argument("controller.rate: the period must be > 0");
-  if (config.controller == ControllerKind::kSlidingMode || config.controller == ControllerKind::kDecoupling) {
-    throw std::invalid_argument("controller.type: '" + std::string(to_string(config.controller)) +
-                                "' is implemented for the 3-PRS only; use joint_pid or computed_torque");
-  }
-  if (config.controller == ControllerKind::kComputedTorque) {
-    if (const auto why = control::check_hurwitz(config.computed_torque)) {
-      throw std::invalid_argument("controller.gains: not Hurwitz: " + *why);
-    }
-  }
+                                   delta::DeltaDynamicsModel dynamics)
+    : ControlLoop(config, controller_model.parameters().actuator),
+      model_(controller_model),
+      dynamics_(dynamics),
+      filter_(config.estimator.bandwidth_rad_s) {
+  validate_loop_config(config, "linear delta", /*supports_task_space_laws=*/false);
   pid_ = control::JointPid(config.pid);
   outer_ = control::JointSpaceOuterLoop(config.computed_torque);
-  const auto& a = model_.parameters().actuator;
-  lead_m_ = a.screw_lead_m;
-  counts_per_rev_ = a.encoder_counts_per_rev;
-  torque_per_force_m_ = a.screw_lead_m / (2 * std::numbers::pi * a.efficiency);  // Huang 2025 eq. (56)
 }
 
 std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(double duration_s) const {
@@ -39,15 +27,7 @@ std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(do
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
     const delta::WorkspaceCheck w = delta::check_position(model_, config_.trajectory.sample(t).q, cfg, vel);
-    if (!w.reachable()) {
-      std::string why(delta::to_string(w.reason));
-      if (w.leg >= 0) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, " on leg %d: %.6g vs limit %.6g", w.leg + 1, w.value, w.limit);
-        why += buf;
-      }
-      return TrajectoryViolation{t, why};
-    }
+    if (!w.reachable()) return TrajectoryViolation{t, delta::describe(w)};
   }
   return std::nullopt;
 }
@@ -56,41 +36,28 @@ void DeltaControlLoop::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
   reset_common(t0_ns);
   pid_.reset();
   outer_.reset();
-  h_filt_ = heights(sensors, lead_m_, counts_per_rev_);
-  hd_filt_.setZero();
-  if (!h_filt_.allFinite()) stop_reason_ |= kStopNonFiniteInput;
+  filter_.reset(heights(sensors));
+  if (!filter_.position().allFinite()) stop_reason_ |= kStopNonFiniteInput;
 }
 
 const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanoseconds now_ns) {
-  const double dt = begin_cycle(now_ns);
-  const double t = to_seconds(now_ns - t0_ns_);
+  const auto [dt, t] = begin_step(now_ns);
   CycleRecord& r = record_;
-  r.cycle = cycle_ - 1;
-  r.t_s = t;
-  r.limit_flags = 0;
   const control::TrajectorySample ref = config_.trajectory.sample(t);
   r.q_ref = ref.q;
   if (stopped()) return output_stopped();
 
-  const Vec3<double> h = heights(sensors, lead_m_, counts_per_rev_);
-  r.h_m = h;
-  if (!h.allFinite() || (sensors.use_rates && !sensors.hd_m_s.allFinite())) {
-    stop_reason_ |= kStopNonFiniteInput;
-    return output_stopped();
-  }
-  // α–β filter on h (state_estimator.hpp: poles at e^{−ω dt}).
-  const double pole = std::exp(-config_.estimator.bandwidth_rad_s * dt);
-  const double a = 1 - pole * pole, b = (1 - pole) * (1 - pole);
-  const Vec3<double> predicted = h_filt_ + hd_filt_ * dt;
-  const Vec3<double> residual = h - predicted;
-  h_filt_ = predicted + a * residual;
-  hd_filt_ += (b / dt) * residual;
-  const Vec3<double> hd = sensors.use_rates ? sensors.hd_m_s : hd_filt_;
+  Vec3<double> h;
+  if (!measure_heights(sensors, h)) return output_stopped();
+  filter_.update(h, dt);
+  const Vec3<double> hd = sensors.use_rates ? sensors.hd_m_s : filter_.rate();
 
-  if (compute_delta_joint_model(model_, dynamics_, h, hd, data_, jm_) != KinematicsStatus::kOk) {
+  // Forward kinematics and the projected model at the measured state.
+  if (delta::compute_projected_dynamics_at_joints(model_, dynamics_, h, hd, data_) != KinematicsStatus::kOk) {
     stop_reason_ |= kStopEstimator;
     return output_stopped();
   }
+  const delta::ProjectedDynamics<double>& pd = data_.projected;
   p_ = data_.state.config.p_WP;
   r.q = p_;
   r.error = p_ - ref.q;
@@ -104,25 +71,14 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
   r.h_ref_m = h_ref;
 
   Vec3<double> F;
-  const Mat3<double> B_inv_T = jm_.B.transpose().inverse();
   if (config_.controller == ControllerKind::kJointPid) {
-    const Vec3<double> ff = config_.gravity_feedforward ? Vec3<double>(B_inv_T * jm_.g_bar) : Vec3<double>::Zero();
+    const Vec3<double> ff = config_.gravity_feedforward ? pd.g_bar : Vec3<double>::Zero();
     F = pid_.update(h_ref, hd_ref, h, ff, dt);
   } else {
-    const Vec3<double> v = outer_.update(h, hd, h_ref, hd_ref, hdd_ref, dt);
-    // Minh 2020 eq. (24)/(31) on the projected model.
-    F = B_inv_T * (jm_.M_bar * v + jm_.Cbar_hd + jm_.g_bar);
+    // Minh 2020 eq. (24)/(31) on the projected model: F = M̄ v + C̄ ḣ + ḡ.
+    F = delta::joint_space_forces(pd, outer_.update(h, hd, h_ref, hd_ref, hdd_ref, dt));
   }
-  if (!F.allFinite()) {
-    stop_reason_ |= kStopNonFiniteOutput;
-    return output_stopped();
-  }
-  r.limit_flags = limiter_.apply(F, h, dt);
-  command_ = F;
-  r.force_N = F;
-  r.torque_Nm = torque_per_force_m_ * F;
-  r.stop_reason = stop_reason_;
-  return command_;
+  return finish_step(F, h, dt);
 }
 
 }  // namespace pkm::rt

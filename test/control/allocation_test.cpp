@@ -38,7 +38,7 @@ TEST(ControlAllocation, EveryUpdateIsAllocationFree) {
     Vec3<double> F = feedback_linearizing_forces(data, smc.update(estimator.q(), estimator.qd(), r.q, r.qd, r.qdd, 1e-3));
     F += prs3_joint_space_forces(data, ct.update(estimator.h(), estimator.hd(), c.h_m, r2.qd, r2.qdd, 1e-3));
     F += pid.update(c.h_m, Vec3<double>::Zero(), estimator.h(), Vec3<double>::Zero(), 1e-3);
-    limiter.apply(F, estimator.h(), 1e-3);
+    EXPECT_EQ(limiter.apply(F, estimator.h(), 1e-3) & kLimitNonFinite, 0);
   }
   EXPECT_EQ(counter.allocations(), 0u);
 }

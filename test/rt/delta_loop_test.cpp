@@ -1,4 +1,5 @@
-// Linear-delta computed torque on the projected model, against the RK4 delta plant.
+// Linear-delta computed torque on the projected model, against the RK4 delta
+// plant (sim::DeltaPlant through runs::DeltaSimPlantAdapter).
 #include "pkm/rt/delta_loop.hpp"
 
 #include <gtest/gtest.h>
@@ -7,7 +8,8 @@
 
 #include "allocation_counter.hpp"
 #include "pkm/io/robot_file.hpp"
-#include "pkm/rt/delta_plant.hpp"
+#include "pkm/runs/sim_plant_adapter.hpp"
+#include "pkm/sim/delta_plant.hpp"
 #include "test_data.hpp"
 
 namespace pkm::rt {
@@ -15,7 +17,7 @@ namespace {
 
 delta::Parameters<double> minh() { return io::load_robot(test::source_path("config/robots/minh2020.yaml")).delta; }
 
-double max_error(ControlLoop& loop, DeltaOdePlant& plant, const control::Trajectory& traj, int n, int skip) {
+double max_error(ControlLoop& loop, Plant& plant, const control::Trajectory& traj, int n, int skip) {
   SensorFrame s;
   plant.read(s);
   loop.start(s, 0);
@@ -30,19 +32,20 @@ double max_error(ControlLoop& loop, DeltaOdePlant& plant, const control::Traject
 }
 
 TEST(DeltaLoop, ProjectedModelMatchesTheRedundantDaeMultipliers) {
-  // Independent check of M̄ ḧ + C̄ḣ + ḡ against Model 2's multiplier solve (002 eq. (3)).
+  // Independent check of M̄ ḧ + C̄ḣ + ḡ against Model 2's multiplier solve (Minh 2020 eq. (3)).
   const delta::Model<double> model(minh());
-  DeltaJointModelData data;
-  DeltaJointModel jm;
+  delta::DeltaDynamicsData<double> data;
   delta::MotionState<double> st;
   const Vec3<double> p(0.01, -0.02, -0.2), pd(0.1, 0.05, -0.02);
   ASSERT_EQ(delta::compute_motion_state_at_position(model, p, pd, st), KinematicsStatus::kOk);
   const Vec3<double> h = st.config.h_m, hd = st.rates.hd, hdd(0.3, -0.7, 1.1);
-  ASSERT_EQ(compute_delta_joint_model(model, DeltaDynamicsModel::kModel2, h, hd, data, jm), KinematicsStatus::kOk);
+  ASSERT_EQ(delta::compute_projected_dynamics_at_joints(model, delta::DeltaDynamicsModel::kModel2PointMasses, h, hd,
+                                                        data),
+            KinematicsStatus::kOk);
   Vec6<double> sdd;
   Vec3<double> lambda, F_dae;
-  delta::compute_model2_multipliers(data.m2, hdd, sdd, lambda, F_dae);
-  const Vec3<double> F_proj = jm.B.transpose().inverse() * (jm.M_bar * hdd + jm.Cbar_hd + jm.g_bar);
+  delta::compute_model2_multipliers(data.model2, hdd, sdd, lambda, F_dae);
+  const Vec3<double> F_proj = delta::joint_space_forces(data.projected, hdd);
   EXPECT_LT((F_proj - F_dae).norm(), 1e-10 * (1 + F_dae.norm()));
 }
 
@@ -52,8 +55,9 @@ TEST(DeltaLoop, ComputedTorqueTracksTheCircleWithTheExactModel) {
   c.controller = ControllerKind::kComputedTorque;
   c.trajectory.kind = control::Minh2020Circle{0.05, 1.0, -0.2};
   DeltaControlLoop loop(delta::Model<double>(par), c);
-  DeltaOdePlant plant(par, {DeltaDynamicsModel::kModel1, 1.0, 0.0, 1, true});
-  ASSERT_TRUE(plant.reset(c.trajectory.sample(0).q));
+  sim::DeltaPlant sim_plant(par, {delta::DeltaDynamicsModel::kModel1RigidBars, 1.0, 0.0, 1, true});
+  ASSERT_TRUE(sim_plant.reset(c.trajectory.sample(0).q));
+  runs::DeltaSimPlantAdapter plant(sim_plant);
   // The plant starts at rest while the circle starts at 0.31 m/s: skip that
   // transient (1 s); then with the exact model and exact sensors only the
   // zero-order hold is left.
@@ -72,8 +76,9 @@ double mismatch_error(double kp, double kd, double ki, double bandwidth, std::si
   c.estimator.bandwidth_rad_s = bandwidth;
   c.trajectory.kind = control::Minh2020Circle{0.05, 1.0, -0.2};
   DeltaControlLoop loop(delta::Model<double>(par), c);
-  DeltaOdePlant plant(par, {DeltaDynamicsModel::kModel1, 1.2, 1.0, 1, false});
-  EXPECT_TRUE(plant.reset(c.trajectory.sample(0).q));
+  sim::DeltaPlant sim_plant(par, {delta::DeltaDynamicsModel::kModel1RigidBars, 1.2, 1.0, 1, false});
+  EXPECT_TRUE(sim_plant.reset(c.trajectory.sample(0).q));
+  runs::DeltaSimPlantAdapter plant(sim_plant);
   SensorFrame s;
   plant.read(s);
   loop.start(s, 0);
@@ -82,7 +87,7 @@ double mismatch_error(double kp, double kd, double ki, double bandwidth, std::si
   for (int k = 0; k < 10000; ++k) {
     plant.read(s);
     plant.write(loop.step(s, k * 1'000'000LL));
-    plant.advance(1e-3);
+    EXPECT_EQ(plant.advance(1e-3), PlantStatus::kOk);
     if (k > 2000) worst = std::max(worst, (plant.true_pose() - c.trajectory.sample((k + 1) * 1e-3).q).norm());
   }
   allocations = counter.allocations();

@@ -113,7 +113,7 @@ TEST(Prs3Loop, ZeroAllocationsOverTenThousandCycles) {
     for (int k = 0; k < 10000; ++k) {
       plant.read(s);
       plant.write(loop.step(s, k * 1'000'000LL));
-      plant.advance(1e-3);
+      ASSERT_EQ(plant.advance(1e-3), PlantStatus::kOk);
     }
     EXPECT_EQ(counter.allocations(), 0u) << to_string(kind);
     EXPECT_FALSE(loop.stopped()) << to_string(kind);

@@ -20,8 +20,7 @@ class Rk4Plant final : public rt::Plant {
     q_ = q0;
     qd_ = qd0;
     F_.setZero();
-    faulted_ = false;
-    update_sensors();
+    faulted_ = !update_sensors();
   }
   void read(rt::SensorFrame& s) override {
     const auto& a = model_.parameters().actuator;
@@ -51,7 +50,10 @@ class Rk4Plant final : public rt::Plant {
       q_ += h / 6 * (qd_ + 2 * v2 + 2 * v3 + v4);
       qd_ += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
     }
-    update_sensors();
+    if (!update_sensors()) {
+      faulted_ = true;
+      return rt::PlantStatus::kFault;
+    }
     return rt::PlantStatus::kOk;
   }
   Vec3<double> true_pose() const override { return q_; }
@@ -63,10 +65,12 @@ class Rk4Plant final : public rt::Plant {
     return prs3::compute_forward_dynamics(model_, q, qd, F_, prs3::PlatformWrench<double>{}, data_, qdd) ==
            KinematicsStatus::kOk;
   }
-  void update_sensors() {
-    prs3::compute_dynamics_terms(model_, q_, qd_, data_);
+  /// h, ḣ at the current state; false when the state has left the workspace.
+  bool update_sensors() {
+    if (prs3::compute_dynamics_terms(model_, q_, qd_, data_) != KinematicsStatus::kOk) return false;
     h_ = data_.config.h_m;
     hd_ = data_.vel.J_h_q * qd_;
+    return true;
   }
 
   prs3::Model<double> model_;

@@ -19,14 +19,13 @@ struct ActuatorLimitsConfig {
   double slider_max_m{INFINITY};
 };
 
-/// Bit flags of what a limiter pass changed or decided.
-enum LimitFlags : std::uint8_t {
-  kLimitNone = 0,
-  kLimitSaturated = 1 << 0,
-  kLimitSlewed = 1 << 1,
-  kLimitStroke = 1 << 2,
-  kLimitNonFinite = 1 << 3,  ///< safe stop: the output is zero torque
-};
+/// What a limiter pass changed or decided: bit flags in a std::uint8_t word
+/// (named constants of the word's type, not an unscoped enum).
+inline constexpr std::uint8_t kLimitNone = 0;
+inline constexpr std::uint8_t kLimitSaturated = 1 << 0;
+inline constexpr std::uint8_t kLimitSlewed = 1 << 1;
+inline constexpr std::uint8_t kLimitStroke = 1 << 2;
+inline constexpr std::uint8_t kLimitNonFinite = 1 << 3;  ///< safe stop: the output is zero torque
 
 class ActuatorLimiter {
  public:
@@ -36,7 +35,7 @@ class ActuatorLimiter {
   void reset(const Vec3<double>& last_output = Vec3<double>::Zero()) { last_ = last_output; }
 
   /// Limits `command` in place given the measured slider heights; returns the flags.
-  std::uint8_t apply(Vec3<double>& command, const Vec3<double>& h_m, double dt) {
+  [[nodiscard]] std::uint8_t apply(Vec3<double>& command, const Vec3<double>& h_m, double dt) {
     std::uint8_t flags = kLimitNone;
     if (!command.allFinite() || !h_m.allFinite()) {
       command.setZero();

@@ -7,8 +7,11 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
+#include <string>
 #include <string_view>
 
+#include "pkm/core/message_format.hpp"
 #include "pkm/core/scalar.hpp"
 #include "pkm/core/status.hpp"
 #include "pkm/core/types.hpp"
@@ -44,7 +47,7 @@ constexpr std::string_view to_string(Reachability r) {
   return "unknown";
 }
 
-struct WorkspaceCheck {
+struct [[nodiscard]] WorkspaceCheck {
   Reachability reason{Reachability::kReachable};
   int leg{-1};               ///< the leg that failed (0-based), −1 if none / not leg-specific
   double value{0};           ///< the offending value (m, rad or rcond)
@@ -110,6 +113,29 @@ inline WorkspaceCheck check_position(const Model<double>& model, const Vec3<doub
     check.limit = lim.min_jacobian_rcond;
   }
   return check;
+}
+
+/// The failure of a check as a sentence, e.g. "slider below stroke (leg 2:
+/// h = -0.21 m < -0.2 m)": the one workspace-failure message of the delta, used
+/// by the loop's pre-run check and the kinematics tables. Setup-time (builds a string).
+inline std::string describe(const WorkspaceCheck& check) {
+  using pkm::detail::format_pair;
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  const std::string text(to_string(check.reason));
+  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
+  switch (check.reason) {
+    case Reachability::kSliderBelowStroke:
+      return text + " (" + leg + format_pair("h = %.6g m < %.6g m", check.value, check.limit) + ")";
+    case Reachability::kSliderAboveStroke:
+      return text + " (" + leg + format_pair("h = %.6g m > %.6g m", check.value, check.limit) + ")";
+    case Reachability::kLegAngleLimit:
+      return text + " (" + leg +
+             format_pair("%.6g deg > %.6g deg", check.value * kDegPerRad, check.limit * kDegPerRad) + ")";
+    case Reachability::kIllConditioned:
+      return text + " (" + format_pair("rcond %.3g < %.3g", check.value, check.limit) + ")";
+    default:
+      return leg.empty() ? text : text + " (" + leg.substr(0, leg.size() - 2) + ")";
+  }
 }
 
 }  // namespace pkm::delta

@@ -93,10 +93,6 @@ WorkspaceScan default_workspace_scan(const RobotDescription& robot);
 /// What workspace `reason` code `code` means for `mechanism` ("rod too short", ...).
 std::string reachability_name(Mechanism mechanism, int code);
 
-/// Why a 3-PRS pose was refused, with the leg and the numbers:
-/// "slider above stroke (leg 2: h = 1.02 m > 1 m)" and the like.
-std::string describe_pose_check(const prs3::WorkspaceCheck& check);
-
 /// Called with the number of cells done and the total.
 using ProgressCallback = std::function<void(std::size_t done, std::size_t total)>;
 

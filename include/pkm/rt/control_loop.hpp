@@ -10,11 +10,19 @@
 ///
 /// Safe stop: any non-finite sensor value or controller output, an estimator
 /// failure, a stall longer than stall_timeout (two calls further apart than
-/// that), or request_stop() latches a StopReason; from then on step() returns
-/// zero force (torque off) until start() is called again.
+/// that), or request_stop() latches a stop reason (cycle_record.hpp); from then
+/// on step() returns zero force (torque off) until start() is called again.
+///
+/// ControlLoop is the skeleton both mechanisms share (Prs3ControlLoop,
+/// DeltaControlLoop): the configuration check, the watchdog and time
+/// bookkeeping, counts → heights, and the tail of every cycle (non-finite
+/// check, ActuatorLimiter, torque, record). A mechanism's step() fills in
+/// only the estimate, the model terms and the law.
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 #include "pkm/control/actuator_limits.hpp"
 #include "pkm/control/computed_torque.hpp"
@@ -22,6 +30,7 @@
 #include "pkm/control/sliding_mode.hpp"
 #include "pkm/control/state_estimator.hpp"
 #include "pkm/control/trajectory.hpp"
+#include "pkm/core/actuator.hpp"
 #include "pkm/core/types.hpp"
 #include "pkm/rt/cycle_record.hpp"
 #include "pkm/rt/plant.hpp"
@@ -37,6 +46,12 @@ enum class ControllerKind : std::uint8_t {
 };
 
 std::string_view to_string(ControllerKind kind);
+
+/// Whether a control law needs a task-space model of the mechanism (the
+/// 3-PRS's feedback linearisation); the joint-space laws serve every mechanism.
+constexpr bool needs_task_space_model(ControllerKind kind) {
+  return kind == ControllerKind::kSlidingMode || kind == ControllerKind::kDecoupling;
+}
 
 struct LoopConfig {
   Nanoseconds period_ns{1'000'000};
@@ -56,8 +71,24 @@ struct LoopConfig {
   control::Trajectory trajectory{};
 };
 
+/// The first time a reference leaves the workspace (the pre-run check).
+struct TrajectoryViolation {
+  double t_s{0};
+  std::string reason;  ///< the mechanism's describe(WorkspaceCheck), e.g. "rod angle limit (leg 2: …)"
+};
+
+/// Checks `config` for a loop on a mechanism named `mechanism` ("3-PRS",
+/// "linear delta") that supports the task-space laws or not: a positive period
+/// and watchdog, Hurwitz computed-torque gains (Minh 2020 eq. (37)), positive
+/// sliding-mode gains, non-negative PID gains, a finite virtual input. Throws
+/// std::invalid_argument naming the run-file key ("controller.gains: …").
+/// The one gain validation of every mechanism's loop.
+void validate_loop_config(const LoopConfig& config, std::string_view mechanism, bool supports_task_space_laws);
+
 class ControlLoop {
  public:
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
   virtual ~ControlLoop() = default;
 
   /// (Re)starts at `t0_ns` with the first sensor frame (initialises the
@@ -79,10 +110,20 @@ class ControlLoop {
   const LoopConfig& config() const { return config_; }
 
  protected:
-  explicit ControlLoop(const LoopConfig& config) : config_(config), limiter_(config.limits) {}
+  /// `actuator`: the controller model's actuator block (counts → h, F → τ).
+  ControlLoop(const LoopConfig& config, const ActuatorParameters<double>& actuator)
+      : config_(config), actuator_(actuator), limiter_(config.limits),
+        torque_per_force_m_(pkm::torque_per_force_m(actuator)) {}
 
-  /// Common entry of step(): stall watchdog and time bookkeeping. Returns dt (s).
-  double begin_cycle(Nanoseconds now_ns) {
+  /// Where a cycle is in time: dt since the previous step (the period on the first), t since start().
+  struct CycleTime {
+    double dt_s;
+    double t_s;
+  };
+
+  /// The head of every step(): watchdog and time bookkeeping, the record's
+  /// cycle, time and cleared per-cycle fields.
+  CycleTime begin_step(Nanoseconds now_ns) {
     double dt = to_seconds(config_.period_ns);
     if (has_previous_) {
       const Nanoseconds gap = now_ns - previous_ns_;
@@ -92,7 +133,11 @@ class ControlLoop {
     has_previous_ = true;
     previous_ns_ = now_ns;
     ++cycle_;
-    return dt;
+    record_.cycle = cycle_ - 1;
+    record_.t_s = to_seconds(now_ns - t0_ns_);
+    record_.limit_flags = 0;
+    record_.surface.setZero();
+    return {dt, record_.t_s};
   }
   void reset_common(Nanoseconds t0_ns) {
     t0_ns_ = t0_ns;
@@ -103,15 +148,42 @@ class ControlLoop {
     limiter_.reset();
     record_ = {};
   }
-  /// h from the sensor frame; lead and counts/rev from the controller's model.
-  Vec3<double> heights(const SensorFrame& s, double lead_m, double counts_per_rev) const {
+  /// h from the sensor frame: the heights given, or the encoder counts through
+  /// the controller model's actuator and the configured offsets (core/actuator.hpp).
+  Vec3<double> heights(const SensorFrame& s) const {
     if (s.use_heights) return s.h_m;
     Vec3<double> h;
     for (int i = 0; i < 3; ++i) {
-      h[i] = control::slider_height_from_counts(s.encoder_counts[i], lead_m, counts_per_rev,
-                                                config_.encoder_offset_m[i]);
+      h[i] = slider_height_from_counts(s.encoder_counts[i], actuator_, config_.encoder_offset_m[i]);
     }
     return h;
+  }
+  /// The measured heights into `h` and the record; false (and kStopNonFiniteInput
+  /// latched) when a height or a given rate is not finite.
+  bool measure_heights(const SensorFrame& sensors, Vec3<double>& h) {
+    h = heights(sensors);
+    record_.h_m = h;
+    if (!h.allFinite() || (sensors.use_rates && !sensors.hd_m_s.allFinite())) {
+      stop_reason_ |= kStopNonFiniteInput;
+      return false;
+    }
+    return true;
+  }
+  /// The tail of every step(): a non-finite force latches kStopNonFiniteOutput
+  /// (zero force); otherwise the limiter (saturation, slew, stroke at the
+  /// measured h), the motor torque τ = F P / (2π η) (Huang 2025 eq. (56)) and
+  /// the record. Returns the command.
+  const Vec3<double>& finish_step(Vec3<double> F, const Vec3<double>& h, double dt) {
+    if (!F.allFinite()) {
+      stop_reason_ |= kStopNonFiniteOutput;
+      return output_stopped();
+    }
+    record_.limit_flags = limiter_.apply(F, h, dt);
+    command_ = F;
+    record_.force_N = F;
+    record_.torque_Nm = torque_per_force_m_ * F;
+    record_.stop_reason = stop_reason_;
+    return command_;
   }
   /// Safe stop output: zero force; the record keeps the stop reason.
   const Vec3<double>& output_stopped() {
@@ -123,7 +195,9 @@ class ControlLoop {
   }
 
   LoopConfig config_;
+  ActuatorParameters<double> actuator_;
   control::ActuatorLimiter limiter_;
+  double torque_per_force_m_;
   CycleRecord record_{};
   Vec3<double> command_{Vec3<double>::Zero()};
   Nanoseconds t0_ns_{0};

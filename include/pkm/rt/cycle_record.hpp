@@ -13,17 +13,17 @@
 
 namespace pkm::rt {
 
-/// Why the loop is in safe stop (bit flags; 0 = running).
-enum StopReason : std::uint16_t {
-  kStopNone = 0,
-  kStopNonFiniteInput = 1 << 0,   ///< a sensor value was NaN/inf
-  kStopNonFiniteOutput = 1 << 1,  ///< the controller produced NaN/inf
-  kStopEstimator = 1 << 2,        ///< forward kinematics failed on the measured heights
-  kStopWatchdog = 1 << 3,         ///< the loop stalled longer than the watchdog timeout
-  kStopOverrun = 1 << 4,          ///< overrun policy kStop
-  kStopPlant = 1 << 5,            ///< the (simulated) plant reported a fault
-  kStopRequested = 1 << 6,        ///< an operator / API stop
-};
+/// Why the loop is in safe stop: bit flags in a std::uint16_t word (0 =
+/// running). Named constants of the flag word's type, not an unscoped enum,
+/// so a reason set never converts silently to or from another enum.
+inline constexpr std::uint16_t kStopNone = 0;
+inline constexpr std::uint16_t kStopNonFiniteInput = 1 << 0;   ///< a sensor value was NaN/inf
+inline constexpr std::uint16_t kStopNonFiniteOutput = 1 << 1;  ///< the controller produced NaN/inf
+inline constexpr std::uint16_t kStopEstimator = 1 << 2;        ///< forward kinematics failed on the measured heights
+inline constexpr std::uint16_t kStopWatchdog = 1 << 3;         ///< the loop stalled longer than the watchdog timeout
+inline constexpr std::uint16_t kStopOverrun = 1 << 4;          ///< overrun policy kStop
+inline constexpr std::uint16_t kStopPlant = 1 << 5;            ///< the (simulated) plant reported a fault
+inline constexpr std::uint16_t kStopRequested = 1 << 6;        ///< an operator / API stop
 
 /// Human-readable list of the bits in `reasons` ("watchdog, plant fault").
 std::string_view stop_reason_name(std::uint16_t single_bit);

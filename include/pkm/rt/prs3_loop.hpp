@@ -14,19 +14,17 @@
 ///   → motor torque τ = F P / (2π η)  (Huang 2025 eq. (56)).
 
 #include <optional>
-#include <string>
 
+#include "pkm/control/computed_torque.hpp"
+#include "pkm/control/pid.hpp"
+#include "pkm/control/sliding_mode.hpp"
+#include "pkm/control/state_estimator.hpp"
+#include "pkm/control/trajectory.hpp"
 #include "pkm/prs3/dynamics.hpp"
 #include "pkm/prs3/model.hpp"
 #include "pkm/rt/control_loop.hpp"
 
 namespace pkm::rt {
-
-/// The first time the reference leaves the workspace.
-struct TrajectoryViolation {
-  double t_s{0};
-  std::string reason;  ///< e.g. "rod angle limit on leg 2: 1.02 rad > 0.87 rad"
-};
 
 class Prs3ControlLoop final : public ControlLoop {
  public:
@@ -38,10 +36,12 @@ class Prs3ControlLoop final : public ControlLoop {
   const Vec3<double>& step(const SensorFrame& sensors, Nanoseconds now_ns) override;
 
   /// The reference at time t from the start (the trajectory, or q₀ + ½ v t² for kDecoupling).
-  control::TrajectorySample reference(double t_s) const;
+  control::TrajectorySample reference(double t_s) const { return reference(t_s, q0_); }
+  /// The same from the start pose q0 (the decoupling reference starts there).
+  control::TrajectorySample reference(double t_s, const Vec3<double>& q0) const;
 
   /// Samples the reference at the control rate over [0, duration] and checks
-  /// every pose with prs3::check_pose; the first failure, or nothing.
+  /// every pose with prs3::check_pose; the first failure (prs3::describe), or nothing.
   /// `q0` is the start pose (used by kDecoupling).
   std::optional<TrajectoryViolation> find_workspace_violation(double duration_s, const Vec3<double>& q0) const;
 
@@ -57,7 +57,6 @@ class Prs3ControlLoop final : public ControlLoop {
   prs3::DynamicsData<double> data_{};
   prs3::DynamicsData<double> data_ref_{};
   Vec3<double> q0_{Vec3<double>::Zero()};
-  double lead_m_{0}, counts_per_rev_{1}, torque_per_force_m_{0};
 };
 
 }  // namespace pkm::rt
