@@ -17,8 +17,8 @@ target_compile_definitions(pkm PRIVATE
 target_link_libraries(pkm PRIVATE pkm_sim)
 # `pkm drive-sim` (drive_sim.cpp): simulated CiA 402 drives over socketcand.
 target_link_libraries(pkm PRIVATE pkm_can)
-# `pkm run` (run.cpp): the control loop and the simulated plant.
-target_link_libraries(pkm PRIVATE pkm_rt pkm_sim)
+# `pkm run` (run.cpp): the run-assembly layer (loop, plants, CAN rig).
+target_link_libraries(pkm PRIVATE pkm_runs pkm_rt pkm_sim)
 if(TARGET pkm_ident)
   target_link_libraries(pkm PRIVATE pkm_ident)
   target_compile_definitions(pkm PRIVATE PKM_HAVE_IDENT=1)

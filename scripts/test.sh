@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds and runs every pkmcore test (what CI runs: .ci/run). Installs what is
 # missing first (Debian 12, apt). Stages, each timed:
-#   1. ci        Release, warnings as errors, everything; ctest runs every test
-#                (unit, timing, …; the `package` test is stage 4)
+#   1. ci        Release, warnings as errors, everything; every public header of
+#                the compiled libraries alone; ctest runs every test (unit,
+#                timing, …; the `package` test is stage 4)
 #   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build of the areas
 #                that handle raw memory, threads, sockets, C libraries; unit tests
 #   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
@@ -63,6 +64,16 @@ if wanted ci; then
   stage ci
   cmake --preset ci -B "$ci_dir"
   cmake --build "$ci_dir" -j"$jobs"
+  # Every public header of the compiled libraries on its own, against only the
+  # dependencies its library declares (VERIFY_INTERFACE_HEADER_SETS; the core
+  # headers are checked in the firmware stage, with -fno-exceptions -fno-rtti).
+  verify_targets=()
+  for lib in io sim rt can runs ident; do
+    if ninja -C "$ci_dir" -t targets all 2>/dev/null | grep -q "^pkm_${lib}_verify_interface_header_sets:"; then
+      verify_targets+=("pkm_${lib}_verify_interface_header_sets")
+    fi
+  done
+  cmake --build "$ci_dir" -j"$jobs" --target "${verify_targets[@]}"
   # Everything but the `package` label (stage 4 runs that check itself), one
   # test at a time (some tests use fixed scratch paths); then the timing tests,
   # alone.

@@ -11,6 +11,7 @@
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/runs/run_setup_error.hpp"
 
 #ifndef PKM_VERSION
 #define PKM_VERSION "unknown"
@@ -57,6 +58,8 @@ int main(int argc, char** argv) {
     } catch (const pkm::io::PlotError& e) {
       std::cerr << name << ": " << e.what() << "\n";
     } catch (const pkm::app::UsageError& e) {
+      std::cerr << name << ": " << e.what() << "\n";
+    } catch (const pkm::runs::RunSetupError& e) {
       std::cerr << name << ": " << e.what() << "\n";
     } catch (const std::exception& e) {
       std::cerr << name << ": error: " << e.what() << "\n";

@@ -1,11 +1,12 @@
 /// \file run.cpp
 /// `pkm run`: a closed-loop run from a run file (config/runs/*.yaml,
 /// docs/control.md): the 1 kHz loop (pkm::rt) against the simulated plant
-/// (pkm::sim for the 3-PRS, the projected-model RK4 plant for the delta) or,
-/// with --plant can --can URL, against three CiA 402 slider drives over CAN
-/// (pkm::can: `pkm drive-sim` over socketcand, or a real bus; docs/canopen.md),
-/// in lock-step or real time; one CSV row per cycle, a summary on stdout, and
-/// the tracking plot.
+/// (pkm::sim) or, with --plant can --can URL, against three CiA 402 slider
+/// drives over CAN (pkm::can: `pkm drive-sim` over socketcand, or a real bus;
+/// docs/canopen.md), in lock-step or real time; one CSV row per cycle, a
+/// summary on stdout, and the tracking plot. The run itself is assembled and
+/// executed by pkm::runs (run_assembly.hpp); this file parses the flags and
+/// prints.
 
 #include <cmath>
 #include <cstdio>
@@ -18,23 +19,13 @@
 #include <string>
 
 #include "commands.hpp"
-#include "pkm/can/can_drives.hpp"
-#include "pkm/can/drive_startup.hpp"
-#include "pkm/can/rt_plant.hpp"
-#include "pkm/can/socketcand_transport.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
-#include "pkm/io/run_config.hpp"
-#include "pkm/prs3/dynamics.hpp"
-#include "pkm/prs3/forward_kinematics.hpp"
-#include "pkm/rt/delta_loop.hpp"
-#include "pkm/rt/delta_plant.hpp"
-#include "pkm/rt/prs3_loop.hpp"
 #include "pkm/rt/session.hpp"
-#include "pkm/rt/sim_plant_adapter.hpp"
 #include "pkm/rt/telemetry_csv.hpp"
 #include "pkm/rt/tracking_summary.hpp"
-#include "pkm/sim/plant.hpp"
+#include "pkm/runs/run_assembly.hpp"
+#include "pkm/runs/run_config.hpp"
 
 namespace pkm::app {
 
@@ -52,69 +43,7 @@ struct RunArgs {
   std::string can_url;
 };
 
-/// The CAN plant of --plant can: the link, the master with its three
-/// drives, and the adapter the loop sees.
-struct CanRig {
-  std::string url;
-  std::unique_ptr<can::Transport> transport;
-  std::unique_ptr<can::CanDrives> drives;
-  std::unique_ptr<can::CanDrivesPlant> plant;
-  can::DriveCycleOptions cycle;
-  can::StartupReport startup;
-};
-
-/// Opens `url`, starts the drives (NMT, SDO scripts, CiA 402 enable with the
-/// holding-force preload) and returns the rig with the drives in Operation
-/// enabled. Throws TransportError / DriveStartupError (bounded: 2 s connect,
-/// 10 s start-up) and UsageError for a loop the master cannot run.
-std::unique_ptr<CanRig> open_can_rig(const io::RunConfig& cfg, const prs3::Model<double>& model,
-                                     const std::string& url, bool lockstep) {
-  auto rig = std::make_unique<CanRig>();
-  rig->url = url;
-  can::MasterConfig mc;
-  mc.cycle_us = static_cast<std::uint32_t>(std::llround(static_cast<double>(cfg.loop.period_ns) * 1e-3));
-  // 0x6072 just above the loop's force limit, so the drive clamps where the limiter saturates.
-  const std::uint16_t limit = can::DriveUnits::permille_limit_for_force(model, cfg.loop.limits.force_max_N);
-  for (int i = 0; i < 3; ++i) mc.drives[i].max_torque_permille = limit;
-  const can::ConfigCheck check = can::validate(mc);
-  if (!check.ok) throw UsageError(cfg.source_path + ": the CAN master cannot run this loop: " + check.message);
-  const Vec3<double>& offset = cfg.loop.encoder_offset_m;  // h = counts · lead / cpr + offset, as the loop reads it
-  const std::array<can::DriveUnits, 3> units{can::DriveUnits(model, limit, offset[0]),
-                                             can::DriveUnits(model, limit, offset[1]),
-                                             can::DriveUnits(model, limit, offset[2])};
-  try {
-    rig->transport = can::open_transport(url);
-  } catch (const can::TransportError& e) {
-    throw can::TransportError(std::string("--can ") + url + ": " + e.what() +
-                              " (is the bus there? e.g. `pkm drive-sim --listen 127.0.0.1:PORT` for socketcand)");
-  }
-  rig->drives = std::make_unique<can::CanDrives>(mc, *rig->transport, units);
-  rig->cycle.lockstep = lockstep;
-  // Enable preload: the slider forces that hold the pose the encoders report
-  // (inverse dynamics at rest on the controller's model), as the simulated
-  // plant starts at rest holding its start pose.
-  const can::HoldForce hold = [&model](const can::DriveSensors& s, Vec3<double>& F) {
-    prs3::Configuration<double> config;
-    Mat3<double> J_h_q;
-    const Vec3<double> guess = prs3::forward_kinematics_cold_start(model, s.h_m);
-    if (prs3::compute_forward_kinematics(model, s.h_m, guess, config, J_h_q).status != KinematicsStatus::kOk) {
-      return false;
-    }
-    prs3::DynamicsData<double> data;
-    const Vec3<double> zero = Vec3<double>::Zero();
-    return prs3::compute_inverse_dynamics(model, config.q, zero, zero, prs3::PlatformWrench<double>{},
-                                          data, F) == KinematicsStatus::kOk;
-  };
-  rig->startup = can::start_drives(*rig->drives, rig->cycle, hold);
-  can::CanPlantOptions po;
-  po.clock = &can::monotonic_us;
-  po.lockstep = lockstep;
-  po.feedback_timeout_us = rig->cycle.feedback_timeout_us;
-  rig->plant = std::make_unique<can::CanDrivesPlant>(*rig->drives, 0, po);
-  return rig;
-}
-
-void print_can_summary(const CanRig& rig, const rt::SessionResult& res, bool realtime, bool stopped,
+void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bool realtime, bool stopped,
                        const Vec3<double>& q_start, const Vec3<double>& initial_pose) {
   const can::CanPlantCounters& c = rig.plant->counters();
   const can::CanopenMaster& m = rig.drives->master();
@@ -229,7 +158,7 @@ void draw_plots(const std::string& csv_path, const std::string& png, bool is_del
   if (r1.rendered) std::cout << "plots: " << png << ", " << err_png << "\n";
 }
 
-void print_summary(const io::RunConfig& cfg, const rt::SessionResult& res, const rt::TrackingSummary& ts,
+void print_summary(const runs::RunConfig& cfg, const rt::SessionResult& res, const rt::TrackingSummary& ts,
                    bool is_delta, bool realtime) {
   const std::array<const char*, 3> ax = is_delta ? std::array<const char*, 3>{"x", "y", "z"}
                                                  : std::array<const char*, 3>{"z", "alpha", "beta"};
@@ -288,7 +217,7 @@ int run_command(const RunArgs& a) {
                      "`pkm drive-sim --listen`, or socketcan://IFACE)");
   }
   if (!can_plant && !a.can_url.empty()) throw UsageError("--can URL is used only with --plant can");
-  io::RunConfig cfg = io::load_run_config(a.config, robot_dirs());
+  runs::RunConfig cfg = runs::load_run_config(a.config, robot_dirs());
   if (a.duration) {
     if (!(*a.duration > 0)) throw UsageError("--duration must be > 0");
     cfg.duration_s = *a.duration;
@@ -299,104 +228,34 @@ int run_command(const RunArgs& a) {
     }
     cfg.loop.virtual_input = parse_vec3(a.virtual_input, "--virtual-input");
   }
+  runs::RunOptions options;
+  options.realtime = a.realtime;
+  options.can_url = a.can_url;
   if (!a.plant_method.empty()) {
     if (a.plant_method == "ida") {
-      cfg.plant.method = io::PlantMethod::kIda;
+      options.plant = runs::PlantChoice::kIda;
     } else if (a.plant_method == "ode") {
-      cfg.plant.method = io::PlantMethod::kOde;
-    } else if (!can_plant) {
+      options.plant = runs::PlantChoice::kOde;
+    } else if (can_plant) {
+      options.plant = runs::PlantChoice::kCan;
+    } else {
       throw UsageError("--plant must be ida, ode or can");
     }
   }
   if (can_plant && cfg.robot.mechanism != io::Mechanism::kPrs3) {
     throw UsageError("--plant can drives the three slider drives of a 3-PRS; " + cfg.robot.name + " is not one");
   }
+  if (!a.plot.empty() && a.out.empty()) {
+    throw UsageError("--plot needs --out (the plot is drawn from the telemetry CSV)");
+  }
   const bool realtime = a.realtime;
   const bool is_delta = cfg.robot.mechanism == io::Mechanism::kLinearDelta3;
+  // IDA plant on a delta run: the run file's delta plant, as before.
+  if (is_delta && (options.plant == runs::PlantChoice::kIda || options.plant == runs::PlantChoice::kOde)) {
+    options.plant = runs::PlantChoice::kFromRunFile;
+  }
 
-  rt::SessionOptions so;
-  so.mode = realtime ? rt::ClockMode::kRealtime : rt::ClockMode::kLockstep;
-  so.schedule = cfg.schedule;
-  so.duration_s = cfg.duration_s;
-  so.realtime = cfg.realtime;
-  so.plant_watchdog_ns = cfg.loop.stall_timeout_ns;
-
-  std::unique_ptr<rt::ControlLoop> loop;
-  std::unique_ptr<sim::Plant> sim_plant;
-  std::unique_ptr<rt::Plant> sim_adapter;
-  std::unique_ptr<CanRig> can_rig;
-  rt::Plant* plant = nullptr;
-  std::optional<rt::TrajectoryViolation> violation;
-  if (is_delta) {
-    auto l = std::make_unique<rt::DeltaControlLoop>(
-        delta::Model<double>(cfg.robot.delta), cfg.loop,
-        cfg.delta_model2 ? rt::DeltaDynamicsModel::kModel2 : rt::DeltaDynamicsModel::kModel1);
-    violation = l->find_workspace_violation(cfg.duration_s);
-    rt::DeltaPlantOptions po;
-    po.dynamics = rt::DeltaDynamicsModel::kModel1;
-    po.inertia_scale = cfg.plant.mismatch.platform_mass;
-    po.disturbance_scale = cfg.plant.disturbance == io::Disturbance::kMinh2020 ? cfg.plant.disturbance_scale : 0.0;
-    po.substeps = cfg.plant.substeps;
-    auto p = std::make_unique<rt::DeltaOdePlant>(cfg.robot.delta, po);
-    if (!p->reset(cfg.initial_pose)) throw UsageError(cfg.source_path + ": initial_pose is out of reach");
-    sim_adapter = std::move(p);
-    loop = std::move(l);
-  } else if (can_plant) {
-    auto l = std::make_unique<rt::Prs3ControlLoop>(prs3::Model<double>(cfg.robot.prs3), cfg.loop);
-    violation = l->find_workspace_violation(cfg.duration_s, cfg.initial_pose);
-    loop = std::move(l);
-  } else {
-    auto l = std::make_unique<rt::Prs3ControlLoop>(prs3::Model<double>(cfg.robot.prs3), cfg.loop);
-    violation = l->find_workspace_violation(cfg.duration_s, cfg.initial_pose);
-    prs3::Parameters<double> pp = cfg.robot.prs3;
-    pp.actuator.encoder_noise_counts = cfg.plant.encoder_noise_counts;
-    sim::PlantOptions po;
-    po.method = cfg.plant.method == io::PlantMethod::kIda ? sim::Method::kIda : sim::Method::kOde;
-    po.ida = sim::held_command_options();  // the loop's command is a 1 kHz zero-order hold
-    const auto& m = cfg.plant.mismatch;
-    po.mismatch = {m.platform_mass, m.platform_inertia, m.rod_mass, m.rod_inertia, m.slider_mass, m.rotor_inertia};
-    po.friction = cfg.plant.friction;
-    po.encoder_noise = cfg.plant.encoder_noise_counts > 0;
-    po.clamp_force = false;  // the loop's limiter saturates
-    po.seed = cfg.plant.seed;
-    sim_plant = std::make_unique<sim::Plant>(pp, po);
-    // Start at rest holding the start pose (consistent initial accelerations).
-    prs3::DynamicsData<double> data;
-    Vec3<double> F0 = Vec3<double>::Zero();
-    const Vec3<double> zero = Vec3<double>::Zero();
-    prs3::compute_inverse_dynamics(sim_plant->model(), cfg.initial_pose, zero, zero, prs3::PlatformWrench<double>{},
-                                   data, F0);
-    const sim::SimStatus st = sim_plant->reset(cfg.initial_pose, Vec3<double>::Zero(), F0);
-    if (!sim::is_usable(st)) {
-      throw UsageError(cfg.source_path + ": plant cannot start at initial_pose: " + std::string(sim::to_string(st)));
-    }
-    auto adapter = std::make_unique<rt::SimPlantAdapter>(*sim_plant);
-    adapter->prime();
-    // IDA needs consistent start accelerations: restart the plant holding the
-    // loop's first command (the session restarts the loop, which repeats it).
-    rt::SensorFrame first;
-    adapter->read(first);
-    l->start(first, 0);
-    const Vec3<double> F1 = l->step(first, 0);
-    if (!l->stopped() && sim::is_usable(sim_plant->reset(cfg.initial_pose, Vec3<double>::Zero(), F1))) adapter->prime();
-    sim_adapter = std::move(adapter);
-    loop = std::move(l);
-  }
-  if (violation) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3f", violation->t_s);
-    throw UsageError(cfg.source_path + ": the reference leaves the workspace at t = " + buf + " s: " +
-                     violation->reason + " (checked at the control rate before the run)");
-  }
-  if (can_plant) {
-    // Start-up (NMT, SDO scripts, CiA 402 enable) before the loop starts; the
-    // loop then starts from wherever the encoders say the machine is.
-    const auto& l = static_cast<const rt::Prs3ControlLoop&>(*loop);
-    can_rig = open_can_rig(cfg, l.model(), a.can_url, !realtime);
-    plant = can_rig->plant.get();
-  } else {
-    plant = sim_adapter.get();
-  }
+  const std::unique_ptr<runs::AssembledRun> run = runs::assemble_run(cfg, options);
 
   std::unique_ptr<rt::CsvRecordWriter> csv;
   if (!a.out.empty()) {
@@ -405,26 +264,19 @@ int run_command(const RunArgs& a) {
   rt::TrackingSummary summary;
   if (is_delta) summary = rt::TrackingSummary(Vec3<double>::Constant(1e-5), 0.02);
   Vec3<double> q_start = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
-  const rt::SessionResult res = rt::run_session(*loop, *plant, so, [&](const rt::CycleRecord& r) {
+  const runs::RunOutcome outcome = runs::execute_run(*run, [&](const rt::CycleRecord& r) {
     if (summary.count() == 0) q_start = r.q;
     summary.add(r);
     if (csv) csv->write(r);
   });
-  // Bring the drives down (quick stop) whatever ended the run; bounded, never throws.
-  bool drives_stopped = false;
-  if (can_rig) {
-    can::DriveCycleOptions stop = can_rig->cycle;
-    stop.timeout_us = 1'000'000;
-    drives_stopped = can::stop_drives(*can_rig->drives, stop);
-  }
+  const rt::SessionResult& res = outcome.session;
   csv.reset();
   print_summary(cfg, res, summary, is_delta, realtime);
-  if (can_rig) print_can_summary(*can_rig, res, realtime, drives_stopped, q_start, cfg.initial_pose);
-  if (!a.out.empty()) std::printf("telemetry: %s (%zu rows)\n", a.out.c_str(), summary.count());
-  if (!a.plot.empty()) {
-    if (a.out.empty()) throw UsageError("--plot needs --out (the plot is drawn from the telemetry CSV)");
-    draw_plots(a.out, a.plot, is_delta, summary.from_truth());
+  if (const runs::CanRig* rig = run->can_rig()) {
+    print_can_summary(*rig, res, realtime, outcome.drives_stopped, q_start, cfg.initial_pose);
   }
+  if (!a.out.empty()) std::printf("telemetry: %s (%zu rows)\n", a.out.c_str(), summary.count());
+  if (!a.plot.empty()) draw_plots(a.out, a.plot, is_delta, summary.from_truth());
   return res.stop_reason == rt::kStopNone ? kExitOk : kExitRowsFailed;
 }
 

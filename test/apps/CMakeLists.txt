@@ -1,6 +1,5 @@
-# The `pkm` tool and the pkm_io helpers it is built from: CSV tables, gnuplot
-# pictures, kinematics over tables (library tests), and the binary itself run
-# as a user would (cli_test.cpp plus the add_test lines below).
+# The `pkm` tool run as a user would (cli_test.cpp plus the add_test lines
+# below); the pkm_io helpers it is built from are tested in test/io.
 
 # The robot the app tests run against (a cache variable so a build can point
 # at another copy of huang2025).
@@ -8,9 +7,6 @@ set(PKM_APP_TEST_ROBOT "${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml"
     CACHE FILEPATH "huang2025 robot file used by the pkm app tests")
 
 pkm_add_test(pkm_app_tests SOURCES
-  csv_test.cpp
-  plot_test.cpp
-  kinematics_table_test.cpp
   cli_test.cpp
   LIBS pkm_io)
 add_dependencies(pkm_app_tests pkm)
@@ -43,9 +39,8 @@ pkm_cli_test(pkm_cli.missing_input_column 2 "missing column 'alpha'" ik --robot 
   --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused.csv)
 pkm_cli_test(pkm_cli.bad_grid 2 "START:STOP:N" workspace --robot ${PKM_APP_TEST_ROBOT} --alpha 10)
 
-# Dynamics over tables (pkm/io/dynamics_table.hpp) and `pkm id`, `pkm traj`, `pkm ici`.
+# `pkm id`, `pkm traj`, `pkm ici`.
 pkm_add_test(pkm_dynamics_app_tests SOURCES
-  dynamics_table_test.cpp
   dynamics_cli_test.cpp
   LIBS pkm_io)
 add_dependencies(pkm_dynamics_app_tests pkm)
@@ -66,7 +61,7 @@ pkm_cli_test(pkm_cli.id_missing_column 2 "missing columns 'alpha, dz" id --robot
 # its failures (no --can, nothing listening, no drives, drives gone mid-run).
 if(TARGET pkm_can)
   add_executable(pkm_can_run_tests can_run_test.cpp)
-  target_link_libraries(pkm_can_run_tests PRIVATE pkm_test_support GTest::gtest_main pkm_rt pkm_sim pkm_can pkm_io)
+  target_link_libraries(pkm_can_run_tests PRIVATE pkm_test_support GTest::gtest_main pkm_runs)
   pkm_set_warnings(pkm_can_run_tests)
   add_dependencies(pkm_can_run_tests pkm)
   target_compile_definitions(pkm_can_run_tests PRIVATE

@@ -49,11 +49,10 @@
 #include "pkm/can/socketcand_server.hpp"
 #include "pkm/can/units.hpp"
 #include "pkm/io/csv.hpp"
-#include "pkm/io/run_config.hpp"
-#include "pkm/prs3/dynamics.hpp"
-#include "pkm/prs3/forward_kinematics.hpp"
+#include "pkm/prs3/holding_forces.hpp"
 #include "pkm/rt/prs3_loop.hpp"
 #include "pkm/rt/session.hpp"
+#include "pkm/runs/run_config.hpp"
 #include "pkm/sim/plant.hpp"
 #include "run_pkm.hpp"
 #include "test_data.hpp"
@@ -157,7 +156,7 @@ class DriveSim {
 /// pose after the step, i.e. no PDO latency) for the decomposition.
 class DrivePathPlant final : public rt::Plant {
  public:
-  DrivePathPlant(const io::RunConfig& cfg, bool permille, bool latency)
+  DrivePathPlant(const runs::RunConfig& cfg, bool permille, bool latency)
       : controller_(cfg.robot.prs3), permille_(permille), latency_(latency) {
     sim::PlantOptions po;  // = drive_sim.cpp
     po.method = sim::Method::kOde;
@@ -193,7 +192,7 @@ class DrivePathPlant final : public rt::Plant {
  private:
   void step(const Vec3<double>& F, double dt_s = 1e-3) {
     sim::SensorReadings r;
-    plant_->step(F, dt_s, r);
+    if (!sim::is_usable(plant_->step(F, dt_s, r))) ADD_FAILURE() << "the drive-path model plant faulted";
   }
   void sample() {
     for (int i = 0; i < 3; ++i) tpdo_[i] = drive_.counts_from_position(plant_->state().h_m[i]);
@@ -209,17 +208,13 @@ class DrivePathPlant final : public rt::Plant {
     }
     return G;
   }
-  /// = the preload of `pkm run --plant can`: FK of the encoder heights, inverse dynamics at rest.
+  /// = the preload of `pkm run --plant can` (can::holding_force_preload): the
+  /// forces that hold the controller's model at rest at the encoder heights.
   Vec3<double> hold_force() const {
     Vec3<double> h;
     for (int i = 0; i < 3; ++i) h[i] = master_.position_from_counts_m(static_cast<std::int32_t>(tpdo_[i]));
-    prs3::Configuration<double> c;
-    Mat3<double> J;
-    prs3::compute_forward_kinematics(controller_, h, prs3::forward_kinematics_cold_start(controller_, h), c, J);
-    prs3::DynamicsData<double> d;
     Vec3<double> F = Vec3<double>::Zero();
-    const Vec3<double> zero = Vec3<double>::Zero();
-    prs3::compute_inverse_dynamics(controller_, c.q, zero, zero, prs3::PlatformWrench<double>{}, d, F);
+    if (prs3::compute_holding_forces(controller_, h, F) != KinematicsStatus::kOk) F.setZero();
     return F;
   }
 
@@ -231,7 +226,7 @@ class DrivePathPlant final : public rt::Plant {
   Vec3<double> applied_{Vec3<double>::Zero()}, pending_{Vec3<double>::Zero()};
 };
 
-std::vector<rt::CycleRecord> run_model(const io::RunConfig& cfg, bool permille, bool latency) {
+std::vector<rt::CycleRecord> run_model(const runs::RunConfig& cfg, bool permille, bool latency) {
   rt::Prs3ControlLoop loop(prs3::Model<double>(cfg.robot.prs3), cfg.loop);
   DrivePathPlant plant(cfg, permille, latency);
   rt::SessionOptions so;
@@ -264,7 +259,7 @@ Vec3<double> rms_error(const std::vector<rt::CycleRecord>& records) {
 class CanRunLockstep : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    cfg_ = io::load_run_config(kRunFile, {pkm::test::source_path("config/robots")});
+    cfg_ = runs::load_run_config(kRunFile, {pkm::test::source_path("config/robots")});
     const fs::path dir = work_dir("lockstep");
     DriveSim sim(cfg_.initial_pose);
     ASSERT_GT(sim.port(), 0) << "drive-sim did not report its port: " << sim.banner();
@@ -284,11 +279,11 @@ class CanRunLockstep : public ::testing::Test {
     ASSERT_EQ(can_.exit_code, 0) << can_.out << can_.err;
     ASSERT_EQ(sim_.exit_code, 0) << sim_.out << sim_.err;
   }
-  static io::RunConfig cfg_;
+  static runs::RunConfig cfg_;
   static RunResult can_, sim_;
   static io::CsvTable can_csv_, sim_csv_;
 };
-io::RunConfig CanRunLockstep::cfg_;
+runs::RunConfig CanRunLockstep::cfg_;
 RunResult CanRunLockstep::can_, CanRunLockstep::sim_;
 io::CsvTable CanRunLockstep::can_csv_, CanRunLockstep::sim_csv_;
 
@@ -416,7 +411,7 @@ TEST(CanRunFails, WhenTheDrivesGoAwayMidRunWithASafeStopNamingTheDrive) {
                              "initial_pose: {z: 0.001, alpha_deg: 0, beta_deg: 0}\n"
                              "trajectory: {type: hold, pose: [0.001, 0, 0]}\n"
                              "controller: {type: sliding_mode, c: 10, epsilon: 1, kappa: 1}\n";
-  const io::RunConfig cfg = io::load_run_config(run_file, {pkm::test::source_path("config/robots")});
+  const runs::RunConfig cfg = runs::load_run_config(run_file, {pkm::test::source_path("config/robots")});
   DriveSim sim(cfg.initial_pose, {"--duration-s", "0.5"});  // exits 0.5 s after it started
   ASSERT_GT(sim.port(), 0) << sim.banner();
   const RunResult r =

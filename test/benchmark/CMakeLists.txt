@@ -8,13 +8,14 @@ if(TARGET pkm_io)
 endif()
 target_compile_definitions(pkm_benchmarks PRIVATE PKM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pkm_set_warnings(pkm_benchmarks)
-if(TARGET pkm_sim)
-  target_link_libraries(pkm_benchmarks PRIVATE pkm_sim)
-  target_compile_definitions(pkm_benchmarks PRIVATE PKM_BENCH_HAVE_SIM=1)
-endif()
-# rt_benchmarks.cpp: the control loop (pkm::rt) and, with pkm::sim, full lock-step cycles.
+# rt_benchmarks.cpp: the control loop (pkm::rt) and, with pkm::runs (the
+# simulated plants' adapters), full lock-step cycles.
 if(TARGET pkm_rt)
   target_link_libraries(pkm_benchmarks PRIVATE pkm_rt)
+endif()
+if(TARGET pkm_sim AND TARGET pkm_runs)
+  target_link_libraries(pkm_benchmarks PRIVATE pkm_sim pkm_runs)
+  target_compile_definitions(pkm_benchmarks PRIVATE PKM_BENCH_HAVE_SIM=1)
 endif()
 # `ctest -L timing`: every target in targets.csv, median of 3 repetitions,
 # within 2.5× of the target (scripts/check-benchmark-targets.py). The margin

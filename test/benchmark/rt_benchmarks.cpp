@@ -2,11 +2,14 @@
 // counts, and a full lock-step cycle against the simulated plant.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/dynamics.hpp"
+#include "pkm/prs3/holding_forces.hpp"
 #include "pkm/rt/prs3_loop.hpp"
-#if __has_include("pkm/sim/plant.hpp") && defined(PKM_BENCH_HAVE_SIM)
-#include "pkm/rt/sim_plant_adapter.hpp"
+#if defined(PKM_BENCH_HAVE_SIM)
+#include "pkm/runs/sim_plant_adapter.hpp"
 #include "pkm/sim/plant.hpp"
 #endif
 
@@ -26,7 +29,7 @@ rt::LoopConfig smc_config() {
 /// Encoder counts of the pose q (what the loop reads).
 rt::SensorFrame counts_at(const prs3::Model<double>& m, const Vec3<double>& q) {
   prs3::Configuration<double> cfg;
-  prs3::compute_inverse_kinematics(m, q, cfg);
+  if (prs3::compute_inverse_kinematics(m, q, cfg) != KinematicsStatus::kOk) std::abort();  // fixed poses, in reach
   rt::SensorFrame s;
   const auto& a = m.parameters().actuator;
   for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(cfg.h_m[i] / a.screw_lead_m * a.encoder_counts_per_rev);
@@ -52,7 +55,7 @@ void BM_FlIsmcUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_FlIsmcUpdate);
 
-#if __has_include("pkm/sim/plant.hpp") && defined(PKM_BENCH_HAVE_SIM)
+#if defined(PKM_BENCH_HAVE_SIM)
 void lockstep_cycle(benchmark::State& state, sim::Method method) {
   const prs3::Parameters<double> p = huang();
   rt::Prs3ControlLoop loop(prs3::Model<double>(p), smc_config());
@@ -64,10 +67,12 @@ void lockstep_cycle(benchmark::State& state, sim::Method method) {
   prs3::DynamicsData<double> data;
   Vec3<double> F0;
   const Vec3<double> q0(0.001, 0, 0);
-  const Vec3<double> zero = Vec3<double>::Zero();
-  prs3::compute_inverse_dynamics(plant.model(), q0, zero, zero, prs3::PlatformWrench<double>{}, data, F0);
-  plant.reset(q0, Vec3<double>::Zero(), F0);
-  rt::SimPlantAdapter adapter(plant);
+  if (prs3::compute_holding_forces_at_pose(plant.model(), q0, data, F0) != KinematicsStatus::kOk ||
+      !sim::is_usable(plant.reset(q0, Vec3<double>::Zero(), F0))) {
+    state.SkipWithError("plant cannot start at q0");
+    return;
+  }
+  runs::SimPlantAdapter adapter(plant);
   adapter.prime();
   rt::SensorFrame s;
   adapter.read(s);
@@ -85,7 +90,7 @@ void lockstep_cycle(benchmark::State& state, sim::Method method) {
     t += 1'000'000;
     if (++k == 2500) {  // stay inside the 3 s reachable span of the trajectory
       state.PauseTiming();
-      plant.reset(q0, Vec3<double>::Zero(), F0);
+      if (!sim::is_usable(plant.reset(q0, Vec3<double>::Zero(), F0))) ++failures;
       adapter.prime();
       adapter.read(s);
       loop.start(s, 0);

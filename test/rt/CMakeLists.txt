@@ -7,5 +7,4 @@ pkm_add_test(pkm_rt_tests SOURCES
   delta_loop_test.cpp
   session_test.cpp
   tracking_summary_test.cpp
-  run_config_test.cpp
-  LIBS pkm_rt pkm_io)
+  LIBS pkm_rt pkm_io pkm_sim pkm_runs)

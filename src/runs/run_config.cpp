@@ -2,8 +2,10 @@
 /// The run-file loader (docs/control.md §Run files): schema walk with
 /// unknown-key detection; every error names file, line and key.
 
-#include "pkm/io/run_config.hpp"
+#include "pkm/runs/run_config.hpp"
+
 #include "pkm/io/csv.hpp"
+#include "pkm/io/robot_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,9 +15,15 @@
 #include <set>
 #include <sstream>
 
-namespace pkm::io {
+namespace pkm::runs {
 
 namespace {
+
+using io::CsvError;
+using io::CsvTable;
+using io::Mechanism;
+using io::load_robot;
+using io::read_csv;
 
 std::string compose(const std::string& file, const std::string& key, const std::string& reason, int line) {
   std::string m = file;
@@ -448,4 +456,4 @@ RunConfig load_run_config(const std::string& path, const std::vector<std::string
   return load_run_config_from_string(ss.str(), path, std::filesystem::path(path).parent_path().string(), robot_dirs);
 }
 
-}  // namespace pkm::io
+}  // namespace pkm::runs

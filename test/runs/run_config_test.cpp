@@ -1,4 +1,4 @@
-#include "pkm/io/run_config.hpp"
+#include "pkm/runs/run_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "pkm/rt/prs3_loop.hpp"
 #include "test_data.hpp"
 
-namespace pkm::io {
+namespace pkm::runs {
 namespace {
 
 const std::vector<std::string> kRobots{test::source_path("config/robots")};
@@ -22,7 +22,7 @@ TEST(RunConfig, EveryShippedRunFileLoadsBuildsItsLoopAndStaysInTheWorkspace) {
     ++n;
     SCOPED_TRACE(entry.path().string());
     const RunConfig c = load_run_config(entry.path().string(), kRobots);
-    if (c.robot.mechanism == Mechanism::kPrs3) {
+    if (c.robot.mechanism == io::Mechanism::kPrs3) {
       rt::Prs3ControlLoop loop(prs3::Model<double>(c.robot.prs3), c.loop);
       const auto v = loop.find_workspace_violation(c.duration_s, c.initial_pose);
       EXPECT_FALSE(v.has_value()) << (v ? v->reason : "");
@@ -113,4 +113,4 @@ TEST(RunConfig, CsvTrajectoryReadsTheTable) {
 }
 
 }  // namespace
-}  // namespace pkm::io
+}  // namespace pkm::runs

@@ -1,13 +1,16 @@
 #pragma once
 /// \file run_config.hpp
-/// Run files (config/runs/*.yaml, format in docs/control.md): which robot
+/// Run files (config/runs/*.yaml, format in docs/control.md), the first part
+/// of the run-assembly layer pkm::runs (run_assembly.hpp): which robot
 /// (plant and controller model, with inertial mismatch factors), the
 /// controller and its gains, the trajectory, duration, rate, the plant
 /// (method ida|ode, encoder noise, disturbance), limits and timing. Setup
 /// only: allocates and throws RunConfigError ("<file>:<line>: key '<key>': <reason>").
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pkm/core/types.hpp"
 #include "pkm/io/robot_file.hpp"
@@ -15,7 +18,7 @@
 #include "pkm/rt/cycle_scheduler.hpp"
 #include "pkm/rt/linux_runner.hpp"
 
-namespace pkm::io {
+namespace pkm::runs {
 
 class RunConfigError : public std::runtime_error {
  public:
@@ -49,7 +52,7 @@ struct PlantSection {
 struct RunConfig {
   std::string source_path;
   std::string name;                ///< file stem
-  RobotDescription robot;
+  io::RobotDescription robot;
   double duration_s{1};
   double rate_hz{1000};
   Vec3<double> initial_pose{Vec3<double>::Zero()};  ///< (z, α, β) or (x, y, z)
@@ -62,11 +65,11 @@ struct RunConfig {
 };
 
 /// Reads a run file; the robot is resolved relative to the run file, then as
-/// a name in `robot_dirs` (e.g. config/robots). Throws RunConfigError / RobotFileError.
+/// a name in `robot_dirs` (e.g. config/robots). Throws RunConfigError / io::RobotFileError.
 RunConfig load_run_config(const std::string& path, const std::vector<std::string>& robot_dirs = {});
 
 /// Parses run YAML text; `file_label` names it in errors, `base_dir` resolves the robot.
 RunConfig load_run_config_from_string(const std::string& yaml_text, const std::string& file_label,
                                       const std::string& base_dir, const std::vector<std::string>& robot_dirs = {});
 
-}  // namespace pkm::io
+}  // namespace pkm::runs

@@ -1,0 +1,5 @@
+# pkm::runs: run files and the run assembly (loop, plant, consistent start).
+pkm_add_test(pkm_runs_tests SOURCES
+  run_config_test.cpp
+  run_assembly_test.cpp
+  LIBS pkm_runs)
