@@ -95,7 +95,8 @@ SimStatus OdeIntegrator::advance(double t_stop_s, const AppliedLoads<double>& he
     // The terms at the new state: its output and the next first stage. A state
     // the kinematics refuse is not taken (q_, q̇_ and end_ stay consistent).
     if (prs3::compute_dynamics_terms(model_, q_next, qd_next, end_) != KinematicsStatus::kOk) {
-      prs3::compute_dynamics_terms(model_, q_, qd_, end_);
+      // Back to the terms of the current state, which were computed at it before (kOk).
+      (void)prs3::compute_dynamics_terms(model_, q_, qd_, end_);
       return SimStatus::kKinematicsFailure;
     }
     q_ = q_next;

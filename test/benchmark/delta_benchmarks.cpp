@@ -2,6 +2,8 @@
 // above). Each iteration perturbs the input slightly so nothing is hoisted.
 #include <benchmark/benchmark.h>
 
+#include "benchmark_support.hpp"
+
 #include "pkm/delta.hpp"
 
 namespace {
@@ -33,7 +35,8 @@ BENCHMARK(BM_DeltaInverseKinematics);
 void BM_DeltaForwardKinematics(benchmark::State& state) {
   const pkm::delta::Model<double> model = minh2020_model();
   pkm::delta::Configuration<double> config;
-  pkm::delta::compute_inverse_kinematics(model, pkm::Vec3<double>(0.02, -0.03, -0.2), config);
+  pkm::bench::require_ok(pkm::delta::compute_inverse_kinematics(model, pkm::Vec3<double>(0.02, -0.03, -0.2), config),
+                         "delta IK");
   pkm::Vec3<double> h = config.h_m;
   double wiggle = 1e-6;
   for (auto _ : state) {
@@ -52,7 +55,8 @@ void BM_DeltaJacobians(benchmark::State& state) {
   pkm::delta::Configuration<double> config;
   pkm::delta::VelocityKinematics<double> vel;
   pkm::delta::MotionRates<double> rates;
-  pkm::delta::compute_inverse_kinematics(model, pkm::Vec3<double>(0.02, -0.03, -0.2), config);
+  pkm::bench::require_ok(pkm::delta::compute_inverse_kinematics(model, pkm::Vec3<double>(0.02, -0.03, -0.2), config),
+                         "delta IK");
   pkm::Vec3<double> pd(0.1, 0.2, -0.1);
   double wiggle = 1e-6;
   // Velocity kinematics (J_h_p, J_p_h, Model-1/-2 Φ and R, leg Jacobians) plus

@@ -1,8 +1,10 @@
 // Hot-path timing of the linear delta dynamics (minh2020, sliders above):
 // from measured slider heights and rates (h, ḣ) — FK, Jacobians, bias terms,
-// the model's constrained terms and the projection M̄, C̄, C̄ḣ, ḡ (002 eq. (21)) —
-// i.e. what a 002 computed-torque controller evaluates each cycle.
+// the model's constrained terms and the projection M̄, C̄, C̄ḣ, ḡ (Minh 2020 eq. (21)) —
+// i.e. what a Minh 2020 computed-torque controller evaluates each cycle.
 #include <benchmark/benchmark.h>
+
+#include "benchmark_support.hpp"
 
 #include "pkm/delta.hpp"
 
@@ -24,8 +26,9 @@ pkm::delta::Model<double> minh2020_dynamic_model() {
 void run_projected(benchmark::State& state, pkm::delta::DeltaDynamicsModel which) {
   const pkm::delta::Model<double> model = minh2020_dynamic_model();
   pkm::delta::DeltaDynamicsData<double> data;
-  pkm::delta::compute_motion_state_at_position(model, pkm::Vec3<double>(0.02, -0.03, -0.2),
-                                               pkm::Vec3<double>(0.1, 0.2, -0.1), data.state);
+  pkm::bench::require_ok(pkm::delta::compute_motion_state_at_position(model, pkm::Vec3<double>(0.02, -0.03, -0.2),
+                                                                     pkm::Vec3<double>(0.1, 0.2, -0.1), data.state),
+                         "delta motion state");
   pkm::Vec3<double> h = data.state.config.h_m;
   const pkm::Vec3<double> hd = data.state.rates.hd;
   double wiggle = 1e-6;
@@ -53,8 +56,9 @@ BENCHMARK(BM_DeltaModel2ProjectedDynamics);
 void BM_DeltaModel1TermsAndProjection(benchmark::State& state) {
   const pkm::delta::Model<double> model = minh2020_dynamic_model();
   pkm::delta::DeltaDynamicsData<double> data;
-  pkm::delta::compute_motion_state_at_position(model, pkm::Vec3<double>(0.02, -0.03, -0.2),
-                                               pkm::Vec3<double>(0.1, 0.2, -0.1), data.state);
+  pkm::bench::require_ok(pkm::delta::compute_motion_state_at_position(model, pkm::Vec3<double>(0.02, -0.03, -0.2),
+                                                                     pkm::Vec3<double>(0.1, 0.2, -0.1), data.state),
+                         "delta motion state");
   for (auto _ : state) {
     benchmark::DoNotOptimize(data.state);
     pkm::delta::compute_model1_dynamics(model, data.state, data.model1);
@@ -67,9 +71,10 @@ BENCHMARK(BM_DeltaModel1TermsAndProjection);
 void BM_DeltaModel1Multipliers(benchmark::State& state) {
   const pkm::delta::Model<double> model = minh2020_dynamic_model();
   pkm::delta::DeltaDynamicsData<double> data;
-  pkm::delta::compute_projected_dynamics_at_position(model, pkm::delta::DeltaDynamicsModel::kModel1RigidBars,
+  pkm::bench::require_ok(pkm::delta::compute_projected_dynamics_at_position(model, pkm::delta::DeltaDynamicsModel::kModel1RigidBars,
                                                      pkm::Vec3<double>(0.02, -0.03, -0.2),
-                                                     pkm::Vec3<double>(0.1, 0.2, -0.1), data);
+                                                     pkm::Vec3<double>(0.1, 0.2, -0.1), data),
+                         "delta projected dynamics");
   pkm::Vec3<double> hdd(1, 2, 3), F, mu;
   pkm::delta::Vec12<double> sdd;
   pkm::delta::Vec9<double> lambda;

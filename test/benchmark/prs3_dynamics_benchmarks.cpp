@@ -59,7 +59,7 @@ void BM_Prs3InverseDynamics(benchmark::State& state) {
   for (auto _ : state) {
     t += 1e-3;
     const State s = state_at(t);
-    compute_inverse_dynamics(model, s.q, s.qd, s.qdd, PlatformWrench<double>{}, data, F);
+    benchmark::DoNotOptimize(compute_inverse_dynamics(model, s.q, s.qd, s.qdd, PlatformWrench<double>{}, data, F));
     benchmark::DoNotOptimize(F.data());
     benchmark::ClobberMemory();
   }
@@ -77,7 +77,7 @@ void BM_Prs3InverseDynamicsReactions(benchmark::State& state) {
   for (auto _ : state) {
     t += 1e-3;
     const State s = state_at(t);
-    compute_joint_reactions(model, s.q, s.qd, s.qdd, PlatformWrench<double>{}, options, data, jr);
+    benchmark::DoNotOptimize(compute_joint_reactions(model, s.q, s.qd, s.qdd, PlatformWrench<double>{}, options, data, jr));
     benchmark::DoNotOptimize(jr.F_N.data());
     benchmark::ClobberMemory();
   }
@@ -104,7 +104,8 @@ void BM_Prs3InverseDynamicsFriction(benchmark::State& state) {
   for (auto _ : state) {
     t += 1e-3;
     const State s = state_at(t);
-    compute_joint_reactions(model, s.q, s.qd, s.qdd, PlatformWrench<double>{}, ReactionOptions{}, data, jr);
+    benchmark::DoNotOptimize(
+        compute_joint_reactions(model, s.q, s.qd, s.qdd, PlatformWrench<double>{}, ReactionOptions{}, data, jr));
     benchmark::DoNotOptimize(jr.F_N.data());
     benchmark::ClobberMemory();
     iterations += jr.iterations;

@@ -2,6 +2,8 @@
 // issues: keep them). Inputs vary every iteration so nothing is folded away.
 #include <benchmark/benchmark.h>
 
+#include "benchmark_support.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -54,7 +56,7 @@ void BM_Prs3ForwardKinematics(benchmark::State& state) {
   for (int k = 0; k < kSamples; ++k) {
     Configuration<double> c;
     poses[k] = pose_at(1e-3 * k);
-    compute_inverse_kinematics(model, poses[k], c);
+    pkm::bench::require_ok(compute_inverse_kinematics(model, poses[k], c), "IK");
     heights[k] = c.h_m;
   }
   Configuration<double> c;
@@ -73,7 +75,9 @@ BENCHMARK(BM_Prs3ForwardKinematics);
 /// changing inputs without pausing the timer.
 std::vector<Configuration<double>> trajectory_configurations(const Model<double>& model) {
   std::vector<Configuration<double>> configs(1024);
-  for (std::size_t k = 0; k < configs.size(); ++k) compute_inverse_kinematics(model, pose_at(1e-3 * k), configs[k]);
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    pkm::bench::require_ok(compute_inverse_kinematics(model, pose_at(1e-3 * k), configs[k]), "IK");
+  }
   return configs;
 }
 
@@ -117,7 +121,7 @@ void BM_Prs3JacobiansWithIk(benchmark::State& state) {
   double t = 0;
   for (auto _ : state) {
     t += 1e-3;
-    compute_inverse_kinematics(model, pose_at(t), c);
+    benchmark::DoNotOptimize(compute_inverse_kinematics(model, pose_at(t), c));
     const KinematicsStatus s = compute_velocity_kinematics(model, c, v);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(v.J_h_q.data());
@@ -131,8 +135,8 @@ void BM_Prs3MotionRates(benchmark::State& state) {
   Configuration<double> c;
   VelocityKinematics<double> v;
   MotionRates<double> r;
-  compute_inverse_kinematics(model, pose_at(0.3), c);
-  compute_velocity_kinematics(model, c, v);
+  pkm::bench::require_ok(compute_inverse_kinematics(model, pose_at(0.3), c), "IK");
+  pkm::bench::require_ok(compute_velocity_kinematics(model, c, v), "velocity kinematics");
   Vec3<double> qd(0.1, 0.2, 0.3);
   for (auto _ : state) {
     qd[0] += 1e-9;

@@ -33,10 +33,18 @@ void plant_step(benchmark::State& state, pkm::sim::Method method) {
   o.method = method;
   pkm::sim::Plant plant(huang2025(), o);
   const double fs = 9.81 * (4.15 / 3 + 0.646 + 0.578);
-  const pkm::Vec3<double> F(fs + 0.003, fs + 0.005, fs - 0.002);  // paper 000 eq. (32)
-  plant.reset(pkm::Vec3<double>::Zero(), pkm::Vec3<double>::Zero(), F);
+  const pkm::Vec3<double> F(fs + 0.003, fs + 0.005, fs - 0.002);  // Huang 2025 eq. (32)
+  if (!pkm::sim::is_usable(plant.reset(pkm::Vec3<double>::Zero(), pkm::Vec3<double>::Zero(), F))) {
+    state.SkipWithError("plant cannot start at the home pose");
+    return;
+  }
   pkm::sim::SensorReadings r;
-  for (int k = 0; k < 200; ++k) plant.step(F, 1e-3, r);  // warm-up: IDA reaches its order and step
+  for (int k = 0; k < 200; ++k) {  // warm-up: IDA reaches its order and step
+    if (!pkm::sim::is_usable(plant.step(F, 1e-3, r))) {
+      state.SkipWithError("plant step failed in the warm-up");
+      return;
+    }
+  }
   std::vector<double> ns;
   ns.reserve(1 << 20);
   double residual = 0;

@@ -224,7 +224,7 @@ TEST_F(Running, EmergencyAloneQuickStopsAllAxes) {
   Frame emcy = make_frame(0x083, 8);
   put_u16(&emcy.data[0], 0x4310);
   emcy.data[2] = 0x08;
-  rig.bus.endpoint(1).send(emcy);
+  ASSERT_EQ(rig.bus.endpoint(1).send(emcy), TxStatus::kOk);
   rig.cycle();
   for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.master.last_controlword(i), controlword::kQuickStop) << i;
   EXPECT_EQ(rig.master.error().code, MasterErrorCode::kEmergency);

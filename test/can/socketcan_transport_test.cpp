@@ -41,7 +41,7 @@ TEST_F(Pair, SendWritesAStructCanFrame) {
   EXPECT_EQ(cf.data[2], 0x34);
   Frame ext = make_frame(0x18FF1234, 1);
   ext.flags = Frame::kExtended;
-  t->send(ext);
+  ASSERT_EQ(t->send(ext), TxStatus::kOk);
   ASSERT_EQ(::read(fds[1], &cf, sizeof cf), ssize_t(sizeof cf));
   EXPECT_EQ(cf.can_id, 0x18FF1234u | CAN_EFF_FLAG);
 }

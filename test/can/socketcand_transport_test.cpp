@@ -215,10 +215,10 @@ TEST(SocketcandServer, ClientServerRoundTripAndHubForwarding) {
   pkm::test::AllocationCounter counter;
   int received = 0;
   for (int k = 0; k < 500; ++k) {
-    a->send(f);
+    EXPECT_EQ(a->send(f), TxStatus::kOk);
     server.service(0);
     while (server.receive(got, nullptr)) {}
-    server.send(got);
+    EXPECT_EQ(server.send(got), TxStatus::kOk);
     while (a->receive(got, nullptr)) ++received;
     while (b->receive(got, nullptr)) {}
   }

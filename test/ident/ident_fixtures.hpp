@@ -1,6 +1,8 @@
 #pragma once
 // Simulated identification data with known truth: excitation trajectories,
 // drive forces from compute_joint_reactions (friction on), Gaussian force noise.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <random>
 #include <vector>
@@ -92,8 +94,10 @@ inline Data simulate(const prs3::Parameters<double>& truth, const FourierTraject
   prs3::JointReactions<double> out;
   Vec3<double> ss = Vec3<double>::Zero();
   for (const TaskSample& s : d.motion) {
-    prs3::compute_joint_reactions(model, s.q, s.qd, s.qdd, prs3::PlatformWrench<double>{}, prs3::ReactionOptions{},
-                                  data, out);
+    if (prs3::compute_joint_reactions(model, s.q, s.qd, s.qdd, prs3::PlatformWrench<double>{},
+                                      prs3::ReactionOptions{}, data, out) != KinematicsStatus::kOk) {
+      ADD_FAILURE() << "the simulated excitation left the workspace at sample " << d.F_true.size();
+    }
     d.F_true.push_back(out.F_N);
     ss += out.F_N.cwiseAbs2();
   }

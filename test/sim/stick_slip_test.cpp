@@ -4,6 +4,8 @@
 // sliding slider that stops under a force below breakaway stays stopped.
 #include <gtest/gtest.h>
 
+#include "pkm/prs3/holding_forces.hpp"
+
 #include <cmath>
 
 #include "allocation_counter.hpp"
@@ -33,13 +35,11 @@ IdaOptions with_friction() {
   return o;
 }
 
-/// The slider forces that hold the platform at rest at q (inverse dynamics).
+/// The slider forces that hold the platform at rest at q (prs3/holding_forces.hpp).
 Vec3<double> holding_forces(const prs3::Model<double>& model, const Vec3<double>& q) {
   prs3::DynamicsData<double> data;
   Vec3<double> F;
-  const Vec3<double> zero = Vec3<double>::Zero();
-  EXPECT_EQ(prs3::compute_inverse_dynamics(model, q, zero, zero, prs3::PlatformWrench<double>{}, data, F),
-            KinematicsStatus::kOk);
+  EXPECT_EQ(prs3::compute_holding_forces_at_pose(model, q, data, F), KinematicsStatus::kOk);
   return F;
 }
 

@@ -81,7 +81,7 @@ enum class Cia402Target : std::uint8_t {
   kOperationEnabled,  ///< the torque loop runs; resets a fault (edge over two cycles)
 };
 
-enum class Cia402StepStatus : std::uint8_t {
+enum class [[nodiscard]] Cia402StepStatus : std::uint8_t {
   kInProgress,  ///< still moving towards the target
   kReached,     ///< the drive is in the target state
   kTimeout,     ///< no progress for longer than the budget: see stuck_state()

@@ -67,7 +67,7 @@ inline BusTraffic bus_traffic(const MasterConfig& c) {
   return t;
 }
 
-struct ConfigCheck {
+struct [[nodiscard]] ConfigCheck {
   bool ok{true};
   char message[192]{};
 };

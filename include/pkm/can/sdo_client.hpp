@@ -60,7 +60,7 @@ constexpr std::string_view describe_sdo_abort(std::uint32_t code) {
   }
 }
 
-enum class SdoStatus : std::uint8_t {
+enum class [[nodiscard]] SdoStatus : std::uint8_t {
   kIdle,      ///< no transfer started
   kBusy,      ///< waiting for the server
   kDone,      ///< finished; for an upload, size() bytes are in the buffer
@@ -192,7 +192,8 @@ class SdoClient {
     Frame f = request();
     f.data[0] = 0x80;
     put_u32(&f.data[4], code);
-    sink_->send(f);
+    // The transfer ends aborted either way; a failed send is kept in tx_status().
+    tx_status_ = sink_->send(f);
     abort_code_ = code;
     status_ = SdoStatus::kAborted;
   }

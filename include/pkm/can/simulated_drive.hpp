@@ -121,6 +121,10 @@ class SimulatedDrive {
   const std::uint8_t* domain() const { return domain_.data(); }
   std::size_t domain_size() const { return domain_size_; }
 
+ /// Frames the sink refused (a full or broken link): the drive goes on, as a
+  /// real drive whose CAN controller drops a frame does, and counts them.
+  std::uint64_t tx_failures() const { return tx_failures_; }
+
  private:
   static constexpr std::uint8_t kRo = 1, kRw = 0;
   struct Entry {
@@ -221,7 +225,7 @@ class SimulatedDrive {
     f.id = 0x700u + id_;
     f.len = 1;
     f.data[0] = state;
-    sink_->send(f);
+    send(f);
   }
   void send_emcy(std::uint16_t code, std::uint8_t reg) {
     Frame f;
@@ -229,7 +233,7 @@ class SimulatedDrive {
     f.len = 8;
     put_u16(&f.data[0], code);
     f.data[2] = reg;
-    sink_->send(f);
+    send(f);
   }
   void apply_abort_connection() {
     // 0x6007: 1 fault, 2 disable voltage, 3 quick stop (CiA 402 §6.3.1).
@@ -342,7 +346,7 @@ class SimulatedDrive {
       Frame f;
       f.id = cob & 0x7FF;
       f.len = pack(0x1A00 + n, f);
-      sink_->send(f);
+      send(f);
     }
   }
   std::uint8_t pack(std::uint16_t map, Frame& f) const {
@@ -409,7 +413,7 @@ class SimulatedDrive {
     put_u16(&r.data[1], index);
     r.data[3] = sub;
     put_u32(&r.data[4], data);
-    sink_->send(r);
+    send(r);
   }
   void sdo_abort_reply(std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
     seg_active_ = false;
@@ -519,11 +523,16 @@ class SimulatedDrive {
       return sdo_abort_reply(seg_index_, 0, sdo_abort::kCommandSpecifier);
     }
     seg_toggle_ ^= 0x10;
-    sink_->send(r);
+    send(r);
   }
 
   std::uint8_t id_{1};
+  void send(const Frame& f) {
+    if (sink_->send(f) != TxStatus::kOk) ++tx_failures_;
+  }
+
   FrameSink* sink_{nullptr};
+  std::uint64_t tx_failures_{0};
   SimulatedDriveOptions options_{};
   std::array<Entry, kEntries> od_{};
   std::size_t count_{0};

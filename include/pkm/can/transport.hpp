@@ -14,7 +14,7 @@
 
 namespace pkm::can {
 
-enum class TxStatus : std::uint8_t {
+enum class [[nodiscard]] TxStatus : std::uint8_t {
   kOk = 0,
   kWouldBlock,  ///< TX queue full (EAGAIN/ENOBUFS): frame dropped, counted
   kBusOff,      ///< the controller is bus-off: frame dropped

@@ -8,7 +8,7 @@
 
 namespace pkm {
 
-enum class KinematicsStatus : std::uint8_t {
+enum class [[nodiscard]] KinematicsStatus : std::uint8_t {
   kOk = 0,
   kNonFiniteInput,      ///< an input was NaN or infinite; outputs untouched
   kRodTooShort,         ///< the rod cannot span the horizontal distance (pose unreachable)

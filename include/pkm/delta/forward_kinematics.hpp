@@ -2,7 +2,7 @@
 /// \file forward_kinematics.hpp
 /// Forward kinematics of the linear delta: slider heights h → platform
 /// position p, in closed form. p is a common point of the three spheres of
-/// radius l centred at aᵢ = cᵢ + hᵢ e_z (002 eq. (4)). Derivation:
+/// radius l centred at aᵢ = cᵢ + hᵢ e_z (Minh 2020 eq. (4)). Derivation:
 /// docs/delta-kinematics.md §4.
 ///
 /// With b = a₂ − a₁, c = a₃ − a₁ and w = b × c, the points equidistant from the
@@ -35,7 +35,7 @@ namespace pkm::delta {
 /// plane of the sphere centres, J_p_h unbounded) when t ≤ this × l.
 inline constexpr double kForwardSingularTolerance = 1e-7;
 
-struct ForwardKinematicsReport {
+struct [[nodiscard]] ForwardKinematicsReport {
   /// kOk; kNonFiniteInput (config untouched); kRodTooShort (circumradius ρ > l:
   /// the spheres do not meet, config untouched); kConstraintSingular (the
   /// centres are collinear, config untouched; or the two roots coincide,
@@ -67,7 +67,7 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model, c
   const double l_value = value_of(l);
   const Scalar s = model.branch_sign();
 
-  // Sphere centres aᵢ = cᵢ + hᵢ e_z (002 eq. (4), d = −h).
+  // Sphere centres aᵢ = cᵢ + hᵢ e_z (Minh 2020 eq. (4), d = −h).
   Vec3<Scalar> a[3];
   for (int i = 0; i < 3; ++i) {
     a[i] = model.leg_offset(i);

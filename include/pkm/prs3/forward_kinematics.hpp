@@ -25,7 +25,7 @@ struct ForwardKinematicsOptions {
   double max_step_rad{0.2};   ///< step limit on α, β per iteration (z step scaled by l)
 };
 
-struct ForwardKinematicsReport {
+struct [[nodiscard]] ForwardKinematicsReport {
   KinematicsStatus status{KinematicsStatus::kNotConverged};
   int iterations{0};
   double residual_m{0};        ///< max |h(q) − h_measured| at the returned pose

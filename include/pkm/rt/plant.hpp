@@ -26,7 +26,7 @@ struct SensorFrame {
   Vec3<double> hd_m_s{Vec3<double>::Zero()};
 };
 
-enum class PlantStatus : std::uint8_t { kOk = 0, kFault };
+enum class [[nodiscard]] PlantStatus : std::uint8_t { kOk = 0, kFault };
 
 class Plant {
  public:

@@ -9,7 +9,7 @@
 
 namespace pkm::sim {
 
-enum class SimStatus : std::uint8_t {
+enum class [[nodiscard]] SimStatus : std::uint8_t {
   kOk = 0,
   kSliderEndStop,        ///< a slider crossed slider_min/max during the step (IDA root); state valid,
                          ///< the stop is reported, not modelled as an impact
