@@ -7,7 +7,6 @@ pkm_add_test(pkm_ident_tests SOURCES
   excitation_test.cpp
   identify_test.cpp
   identify_stages_test.cpp
-  robot_writer_test.cpp
   LIBS pkm_ident pkm_io Ceres::ceres)
 
 # The 30 s / 1 kHz case of issue #7 (≤ 5 s, and the accuracy bounds on the

@@ -82,7 +82,7 @@ void expect_within_limits(const prs3::Model<double>& model, const Vec3<double>& 
 
 TEST(ShippedRobots, Huang2025LimitsCoverTheSlidingModeScenario) {
   const prs3::Model<double> model(load_shipped("huang2025").prs3);
-  // Paper 000 eq. (52) as read in SPEC.md §4, 0–3 s.
+  // Huang 2025 eq. (52) as read in SPEC.md §4, 0–3 s.
   for (double t = 0; t <= 3.0; t += 0.01) {
     expect_within_limits(model,
                          {0.05 * t * t, std::atan(std::sin(std::numbers::pi * t / 18)),
@@ -142,7 +142,7 @@ TEST(ShippedRobots, Chen2021HasThePaperValuesAndCoversItsTrajectory) {
   EXPECT_EQ(p.slider_mass_kg, 14.513);
   EXPECT_EQ(p.payload.mass_kg, 0.0);
   const prs3::Model<double> model(p);
-  for (double t = 0; t <= 5; t += 0.01) {  // paper 003 eq. (1)
+  for (double t = 0; t <= 5; t += 0.01) {  // Chen 2021 eq. (1)
     expect_within_limits(model, {0, 0.3 * std::sin(0.4 * std::numbers::pi * t), 0.3 * std::cos(0.4 * std::numbers::pi * t)},
                          "t = " + std::to_string(t));
   }
@@ -164,7 +164,7 @@ TEST(ShippedRobots, Minh2020IsALinearDeltaWithThePaperValues) {
   EXPECT_NEAR(p.leg_inertia_com_L(2, 2), bar, 1e-15);
   EXPECT_NEAR(p.column_azimuth_rad[1], 2 * std::numbers::pi / 3, 1e-15);
   // The §5 circle at a height inside the documented band: every slider within the
-  // stroke (002 eq. (4) solved for hᵢ = z + √(l² − ρᵢ²), sliders above).
+  // stroke (Minh 2020 eq. (4) solved for hᵢ = z + √(l² − ρᵢ²), sliders above).
   for (const double z : {-0.41, -0.2, 0.02}) {
     for (double t = 0; t < 1; t += 0.01) {
       const double x = -0.05 * std::cos(2 * std::numbers::pi * t), y = 0.05 * std::sin(2 * std::numbers::pi * t);
