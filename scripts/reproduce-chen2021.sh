@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces Chen et al. 2021 §4.1 (seed paper 003) with the pkm CLI:
+# Reproduces Chen et al. 2021 §4.1 (Chen 2021) with the pkm CLI:
 # inverse dynamics of the trajectory α = 0.3 sin(0.4πt), β = 0.3 cos(0.4πt),
 # z = 0 (eq. (1)) over one period (5 s, 200 Hz) with payloads 30/40/50/60 kg at
 # the platform centre, with and without joint friction; then, at 60 kg, the

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces the inertia-coupling maps of Wang, Wu, Wang, Liu 2016 §3.2 (seed
-# paper 001, Fig. 4–7) with the pkm CLI on config/robots/wang2016.yaml: ICI
+# Wang 2016, Fig. 4–7) with the pkm CLI on config/robots/wang2016.yaml: ICI
 # along α (β = 0, Z = 1.2 m), along β (α = 0, Z = 1.2 m), along Z (α = β = 0)
 # and over the α–β grid (±45°, Z = 1.2 m), and the two values the paper quotes
 # (ICI₃ at α = β = 0 and at α = 20°, β = 0). Results:

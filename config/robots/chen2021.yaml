@@ -1,8 +1,8 @@
-# Chen et al. 2021, "3-PRS dynamics with joint friction" (seed paper 003), Table 1.
+# Chen et al. 2021, "3-PRS dynamics with joint friction" (Chen 2021), Table 1.
 # Format: docs/robot-format.md. Friction parameters are not part of this file yet.
 mechanism: prs3
-rotation_chart: xyz          # R = R(x,α)R(y,β)R(z,γ), paper 003 eq. (3)
-slider_branch: above         # Hᵢ = √(Lᵢ² − N_ix² − N_iy²) + N_iz, paper 003 eq. (9)
+rotation_chart: xyz          # R = R(x,α)R(y,β)R(z,γ), Chen 2021 eq. (3)
+slider_branch: above         # Hᵢ = √(Lᵢ² − N_ix² − N_iy²) + N_iz, Chen 2021 eq. (9)
 base_radius: 0.250           # R, m (eq. (6) prints 3R/2 for M₁: a typo, SPEC.md §1)
 platform_radius: 0.150       # r, m
 rod_length: 0.250            # L, m
@@ -15,7 +15,7 @@ platform:
   inertia: [0.029, 0.0145, 0.0145, 0, 0, 0]
 rod:
   mass: 0.459
-  com_from_slider: 0.125     # L/2, paper 003 eq. (17)
+  com_from_slider: 0.125     # L/2, Chen 2021 eq. (17)
   # I_L printed diag(0.0044, 0.0043, 0.00012); the small moment is the axial one,
   # so in the rod frame (x along the rod first): [0.00012, 0.0044, 0.0043].
   inertia: [0.00012, 0.0044, 0.0043, 0, 0, 0]

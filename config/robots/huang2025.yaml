@@ -1,8 +1,8 @@
-# Huang et al. 2025, "Dynamic decoupling and control of 3-PRS" (seed paper 000), Table 1.
+# Huang et al. 2025, "Dynamic decoupling and control of 3-PRS" (Huang 2025), Table 1.
 # Format: docs/robot-format.md. Frames: base origin at the centre of the column circle, Z up.
 mechanism: prs3
-rotation_chart: zyx          # R = Rz(γ)Ry(β)Rx(α), paper 000 eq. (3)
-slider_branch: above         # hᵢ = B_iz + √(l² − ρᵢ²), paper 000 eq. (9)
+rotation_chart: zyx          # R = Rz(γ)Ry(β)Rx(α), Huang 2025 eq. (3)
+slider_branch: above         # hᵢ = B_iz + √(l² − ρᵢ²), Huang 2025 eq. (9)
 base_radius: 0.310           # R, m
 platform_radius: 0.150       # r, m
 rod_length: 0.300            # l, m
@@ -31,7 +31,7 @@ actuator:
   rated_torque: 0.29         # N·m, IDS57 servo (91 W, 3000 rpm)
   encoder_counts_per_rev: 131072   # 17-bit encoder
 limits:
-  # ASSUMED (the paper gives no stroke): the sliding-mode scenario (paper 000 eq. (52),
+  # ASSUMED (the paper gives no stroke): the sliding-mode scenario (Huang 2025 eq. (52),
   # z = 0.05 t², α = atan(sin(πt/18)), β = atan(cos(πt/18)), 0–3 s) needs
   # h ∈ [0.09, 0.77] m and rod angles up to ≈ 49° from vertical.
   slider_min: -0.2           # m

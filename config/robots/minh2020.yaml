@@ -1,4 +1,4 @@
-# Minh & Quyen 2020, DAE-based tracking control of a linear delta (seed paper 002), §5.
+# Minh & Quyen 2020, DAE-based tracking control of a linear delta (Minh 2020), §5.
 # Format: docs/robot-format.md. The paper's slider coordinate dᵢ is a depth: dᵢ = −hᵢ.
 mechanism: linear_delta3
 base_radius: 0.16            # R, m

@@ -1,8 +1,8 @@
-# Wang, Wu, Wang, Liu 2016, "Inertia coupling of a 3-PRS" (seed paper 001), Table 1.
+# Wang, Wu, Wang, Liu 2016, "Inertia coupling of a 3-PRS" (Wang 2016), Table 1.
 # Format: docs/robot-format.md.
 mechanism: prs3
-rotation_chart: xyz          # R = Rx(α)Ry(β)Rz(γ), paper 001 eq. (2)
-slider_branch: below         # qᵢ = z + a_iz − b_iz − √(…), paper 001 eq. (5)
+rotation_chart: xyz          # R = Rx(α)Ry(β)Rz(γ), Wang 2016 eq. (2)
+slider_branch: below         # qᵢ = z + a_iz − b_iz − √(…), Wang 2016 eq. (5)
 base_radius: 0.22            # R, m
 platform_radius: 0.201       # r, m
 rod_length: 0.487            # l, m

@@ -1,7 +1,7 @@
-# Huang 2025 (000) §3.3, Fig. 6–9: feedback linearisation u = J⁻ᵀ(M v + C q̇ + G)
+# Huang 2025 §3.3, Fig. 6–9: feedback linearisation u = J⁻ᵀ(M v + C q̇ + G)
 # driven by a constant virtual input v = (z̈, α̈, β̈). Fig. 9's input is the default;
 # Fig. 6–8: `pkm run ... --virtual-input 1,0,0` (α̈, β̈ in rad/s²).
-description: "000 Fig. 9: v = [2, π/360, π/180]"
+description: "Huang 2025 Fig. 9: v = [2, π/360, π/180]"
 robot: huang2025
 duration: 0.5                # s (the paper gives no duration; z = ½·2·t² = 0.25 m at 0.5 s)
 rate: 1000

@@ -1,4 +1,4 @@
-# Huang 2025 (000) §5, trajectory (54): α = ½ (6π/180) t², z = β = 0; slider
+# Huang 2025 §5, trajectory (54): α = ½ (6π/180) t², z = β = 0; slider
 # forces from the model (computed torque), motor torque by (56) M = F P / (2π η).
 robot: huang2025
 duration: 3.0                # α reaches 27° at 3 s

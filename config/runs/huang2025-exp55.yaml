@@ -1,4 +1,4 @@
-# Huang 2025 (000) §5, trajectory (55): z = 6 t² mm, α = β = 0; motor torque by (56).
+# Huang 2025 §5, trajectory (55): z = 6 t² mm, α = β = 0; motor torque by (56).
 robot: huang2025
 duration: 3.0                # z reaches 54 mm at 3 s
 rate: 1000

@@ -1,4 +1,4 @@
-# Minh & Quyen 2020 (002) §5: computed-torque PID (31)–(37), gains tuned for 10× the paper’s accuracy on the projected Model 1,
+# Minh & Quyen 2020 §5: computed-torque PID (31)–(37), gains tuned for 10× the paper’s accuracy on the projected Model 1,
 # K_P = 40000, K_I = 1e6, K_D = 400 (paper: 2500, 250, 150); α–β bandwidth 2000 rad/s; circle x = −0.05 cos 2πt, y = 0.05 sin 2πt. Plant:
 # inertias × 1.2 ("20 % model uncertainty") and d = ⅓[sin 20t, cos 20t, …] (on
 # the 12 Model-1 coordinates). The printed z_p = −0.5 m is out of reach with

@@ -1,4 +1,4 @@
-# Minh & Quyen 2020 (002) §5: computed-torque PID (31)–(37) on the projected Model 1,
+# Minh & Quyen 2020 §5: computed-torque PID (31)–(37) on the projected Model 1,
 # K_P = 2500, K_I = 250, K_D = 150; circle x = −0.05 cos 2πt, y = 0.05 sin 2πt. Plant:
 # inertias × 1.2 ("20 % model uncertainty") and d = ⅓[sin 20t, cos 20t, …] (on
 # the 12 Model-1 coordinates). The printed z_p = −0.5 m is out of reach with

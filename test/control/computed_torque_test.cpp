@@ -11,9 +11,9 @@ namespace pkm::control {
 namespace {
 
 TEST(ComputedTorque, HurwitzCheckOfMinh2020Equation37) {
-  ComputedTorqueGains g;  // 002 §5 PD: kp 2500, kd 150
+  ComputedTorqueGains g;  // Minh 2020 §5 PD: kp 2500, kd 150
   EXPECT_FALSE(check_hurwitz(g).has_value());
-  g.ki = Vec3<double>::Constant(250);  // 002 §5 PID
+  g.ki = Vec3<double>::Constant(250);  // Minh 2020 §5 PID
   EXPECT_FALSE(check_hurwitz(g).has_value());
   g.ki[1] = 2500 * 150 + 1;  // kd kp < ki
   ASSERT_TRUE(check_hurwitz(g).has_value());

@@ -28,7 +28,7 @@ TEST(FeedbackLinearization, CommandedAccelerationIsRealisedExactly) {
 }
 
 TEST(FeedbackLinearization, DecouplingInputsOfHuang2025MoveOnlyTheirOwnAxis) {
-  // 000 §3.3: v = [1,0,0], [0,π/180,0], [0,0,π/180], [2,π/360,π/180] from rest at the home pose.
+  // Huang 2025 §3.3: v = [1,0,0], [0,π/180,0], [0,0,π/180], [2,π/360,π/180] from rest at the home pose.
   const prs3::Model<double> model(test::huang2025_reference_parameters());
   const double d = std::numbers::pi / 180;
   const Vec3<double> inputs[] = {{1, 0, 0}, {0, d, 0}, {0, 0, d}, {2, d / 2, d}};

@@ -12,7 +12,7 @@ namespace {
 TEST(SlidingMode, ReachesAndStaysOnTheSurfaceAndTracks) {
   SlidingModeOuterLoop smc{SlidingModeGains{}};  // c = 10, ε = κ = 1 (paper)
   const Trajectory ref{Huang2025SlidingMode{}};
-  Vec3<double> q(1e-3, 0, 0), qd = Vec3<double>::Zero();  // 000 eq. (53)
+  Vec3<double> q(1e-3, 0, 0), qd = Vec3<double>::Zero();  // Huang 2025 eq. (53)
   const double dt = 1e-4;
   // The reaching law ṡ = −ε sgn(s) − κ s reaches s = 0 from s₀ at
   // t* = ln(1 + κ|s₀|/ε)/κ; for β, s₀ = c (0 − π/4) (β̇_d(0) = 0): t* ≈ 2.18 s.

@@ -13,7 +13,7 @@
 
 namespace pkm::delta::test {
 
-/// 002 §5: l 0.242, R 0.16, r 0.029 (m), αᵢ = 0, 2π/3, 4π/3; m₁ 0.12, m₂ 2 × 0.15,
+/// Minh 2020 §5: l 0.242, R 0.16, r 0.029 (m), αᵢ = 0, 2π/3, 4π/3; m₁ 0.12, m₂ 2 × 0.15,
 /// m_p 0.2 (kg); bar inertia diag(0, m l²/12, m l²/12).
 inline Parameters<double> minh2020_parameters(SliderBranch branch = SliderBranch::kAbove) {
   Parameters<double> p;

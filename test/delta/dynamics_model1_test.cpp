@@ -1,5 +1,5 @@
 // Tests for include/pkm/delta/dynamics_model1.hpp (Minh 2020 Model 1, rigid
-// bars): Mᵢ and gᵢ against 002 eq. (9), (11) as printed (mapped to h = −d),
+// bars): Mᵢ and gᵢ against Minh 2020 eq. (9), (11) as printed (mapped to h = −d),
 // M against the kinetic energy of the bodies (general bar tensor), ∂M by Jets,
 // the Christoffel C against the virtual-power C ṡ, Ṁ − 2C skew, g as ∂V/∂s,
 // the nine-constraint system solved for λ and F, and the energy balance.
@@ -30,7 +30,7 @@ MotionState<double> random_state(const Model<double>& model, std::mt19937_64& rn
 }
 
 TEST(DeltaModel1, LegInertiaAndGravityMatchThePrintedEquationsWithSlidersAsDepths) {
-  // 002 eq. (9), (11) in (d, θ, γ) with d = −h: Mᵢ_paper = T Mᵢ T, gᵢ_paper = T gᵢ,
+  // Minh 2020 eq. (9), (11) in (d, θ, γ) with d = −h: Mᵢ_paper = T Mᵢ T, gᵢ_paper = T gᵢ,
   // T = diag(−1, 1, 1); the paper's I_c is diagonal. Random θ, γ, random inertia.
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
@@ -174,7 +174,7 @@ TEST(DeltaModel1, GravityIsTheGradientOfThePotential) {
 
 TEST(DeltaModel1, MultipliersSolveTheNineConstraintSystem) {
   // f(s) ≈ 0 at the IK state; s̈ = R ḧ + Ṙ ḣ satisfies Φ s̈ + Φ̇ ṡ = 0 (Φ̇ by Jets);
-  // with λ (9) and F the twelve rows of 002 eq. (7) hold; F equals the projected
+  // with λ (9) and F the twelve rows of Minh 2020 eq. (7) hold; F equals the projected
   // minimal form; λ splits into axial μᵢ eᵢ plus a part ⊥ eᵢ.
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

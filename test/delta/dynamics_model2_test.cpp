@@ -1,5 +1,5 @@
 // Tests for include/pkm/delta/dynamics_model2.hpp (Minh 2020 Model 2, point
-// masses): M and g against 002 eq. (3) as printed (mapped to h = −d), g as the
+// masses): M and g against Minh 2020 eq. (3) as printed (mapped to h = −d), g as the
 // gradient of the potential, the constrained equations solved for λ and F,
 // the acceleration-level constraint, and the energy balance with exact time
 // derivatives (Jets).
@@ -19,7 +19,7 @@ namespace {
 using test::Jet1;
 
 TEST(DeltaModel2, MassMatrixAndGravityMatchThePrintedEquationsWithSlidersAsDepths) {
-  // 002 eq. (3) in s_paper = (d, p) = T s, T = diag(−1,−1,−1,1,1,1):
+  // Minh 2020 eq. (3) in s_paper = (d, p) = T s, T = diag(−1,−1,−1,1,1,1):
   //   M_paper = T M T, g_paper = T g. The paper prints the platform row of g as
   //   −(m_p + 3m₂/2) g, the sign for a z axis pointing down; with z up (eq. (12):
   //   z_p = −dᵢ − l sθ cγ) it is +(m_p + 3m₂/2) g. We check ours with that sign.
@@ -39,7 +39,7 @@ TEST(DeltaModel2, MassMatrixAndGravityMatchThePrintedEquationsWithSlidersAsDepth
   const Mat6<double> M_mapped = T.asDiagonal() * dyn.M * T.asDiagonal();
   EXPECT_LE((M_mapped - Mat6<double>(M_paper.asDiagonal())).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_LE((T.cwiseProduct(dyn.g) - g_paper).cwiseAbs().maxCoeff(), 1e-14);
-  // Constraint residual of the IK state, 002 eq. (4) as printed with d = −h.
+  // Constraint residual of the IK state, Minh 2020 eq. (4) as printed with d = −h.
   for (int i = 0; i < 3; ++i) {
     const double a = par.column_azimuth_rad[i], d = -state.config.h_m[i];
     const Vec3<double>& p = state.config.p_WP;
@@ -86,8 +86,8 @@ TEST(DeltaModel2, GravityIsTheGradientOfThePotential) {
 TEST(DeltaModel2, MultipliersSolveTheConstrainedEquations) {
   // For random motions (ḣ, ḧ): s̈ = R ḧ + Ṙ ḣ satisfies the acceleration-level
   // constraint Φ s̈ + Φ̇ ṡ = 0 (Φ̇ exactly by Jets in time), and with the
-  // computed λ and F the six rows of 002 eq. (3) hold; F equals the projected
-  // minimal-form force (002 eq. (20)).
+  // computed λ and F the six rows of Minh 2020 eq. (3) hold; F equals the projected
+  // minimal-form force (Minh 2020 eq. (20)).
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double worst_residual = 0, worst_constraint = 0, worst_force = 0;

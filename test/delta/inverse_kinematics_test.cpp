@@ -1,4 +1,4 @@
-// Inverse kinematics of the linear delta: 002 eq. (4) holds in the paper's
+// Inverse kinematics of the linear delta: Minh 2020 eq. (4) holds in the paper's
 // own form (d = −h), the configured branch is taken, joint points are where
 // the model says, and bad input is reported.
 #include "pkm/delta/inverse_kinematics.hpp"
@@ -14,7 +14,7 @@
 namespace pkm::delta {
 namespace {
 
-// 002 eq. (4) exactly as printed: fᵢ = l² − (cos αᵢ (R−r) − x)² − (sin αᵢ (R−r) − y)² − (dᵢ + z)².
+// Minh 2020 eq. (4) exactly as printed: fᵢ = l² − (cos αᵢ (R−r) − x)² − (sin αᵢ (R−r) − y)² − (dᵢ + z)².
 double paper_constraint(const Parameters<double>& par, int i, const Vec3<double>& p, double d) {
   const double a = par.column_azimuth_rad[i];
   const double rr = par.base_radius_m - par.platform_radius_m;

@@ -1,4 +1,4 @@
-// The Model-1 leg chart (002 eq. (12), Fig. 3): the angles from IK reproduce
+// The Model-1 leg chart (Minh 2020 eq. (12), Fig. 3): the angles from IK reproduce
 // eq. (12) as printed (with d = −h), the inverse chart inverts the chart, the
 // derivatives match central finite differences, and the Cardan axes give
 // ė = ω × e.
@@ -31,7 +31,7 @@ TEST(DeltaLegAngles, InverseKinematicsAnglesReproducePaperEquation12) {
           const double a = par.column_azimuth_rad[i];
           const double th = c.theta_rad[i], ga = c.gamma_rad[i];
           const double d = -c.h_m[i];
-          // 002 eq. (12), term by term.
+          // Minh 2020 eq. (12), term by term.
           const double x = (R - r) * std::cos(a) + l * std::cos(a) * std::cos(th) * std::cos(ga) -
                            l * std::sin(a) * std::sin(ga);
           const double y = (R - r) * std::sin(a) + l * std::sin(a) * std::cos(th) * std::cos(ga) +
@@ -99,7 +99,7 @@ TEST(DeltaLegAngles, DerivativesMatchCentralDifferences) {
     const Vec3<double> e_dot = d.e_theta * th_d + d.e_gamma * ga_d;
     const Vec3<double> w = th_d * d.axis_theta + ga_d * d.axis_gamma;
     EXPECT_LT((w.cross(d.e) - e_dot).norm(), 1e-15);
-    // 002 Model-1 kinetic energy structure (M_i in eq. (9)): body-frame ω has
+    // Minh 2020 Model-1 kinetic energy structure (M_i in eq. (9)): body-frame ω has
     // |ω·e|² = θ̇² sin²γ and |ω ⊥ e|² = θ̇² cos²γ + γ̇².
     EXPECT_NEAR(std::pow(w.dot(d.e), 2), th_d * th_d * std::pow(std::sin(ga), 2), 1e-14);
     EXPECT_NEAR((w - w.dot(d.e) * d.e).squaredNorm(),

@@ -1,7 +1,7 @@
 // Velocity kinematics of the linear delta against central finite differences
 // of IK / FK / the paper's constraint functions, written out independently
-// here (002 eq. (4) for Model 2, eq. (12) for Model 1), and the null-space
-// identities Φ_s R = 0 (002 eq. (18)).
+// here (Minh 2020 eq. (4) for Model 2, eq. (12) for Model 1), and the null-space
+// identities Φ_s R = 0 (Minh 2020 eq. (18)).
 #include "pkm/delta/velocity_kinematics.hpp"
 
 #include <gtest/gtest.h>
@@ -55,7 +55,7 @@ Configuration<double> fk(const Model<double>& model, const Vec3<double>& h) {
   return c;
 }
 
-// 002 eq. (4) in our coordinates s = (h₁, h₂, h₃, x, y, z), d = −h.
+// Minh 2020 eq. (4) in our coordinates s = (h₁, h₂, h₃, x, y, z), d = −h.
 VectorXd model2_constraint(const Parameters<double>& par, const VectorXd& s) {
   VectorXd f(3);
   const double rr = par.base_radius_m - par.platform_radius_m, l = par.rod_length_m;
@@ -67,7 +67,7 @@ VectorXd model2_constraint(const Parameters<double>& par, const VectorXd& s) {
   return f;
 }
 
-// 002 eq. (12) as residuals, s = (h₁, θ₁, γ₁, h₂, θ₂, γ₂, h₃, θ₃, γ₃, x, y, z), d = −h.
+// Minh 2020 eq. (12) as residuals, s = (h₁, θ₁, γ₁, h₂, θ₂, γ₂, h₃, θ₃, γ₃, x, y, z), d = −h.
 VectorXd model1_constraint(const Parameters<double>& par, const VectorXd& s) {
   VectorXd f(9);
   const double rr = par.base_radius_m - par.platform_radius_m, l = par.rod_length_m;
@@ -119,7 +119,7 @@ TEST_P(DeltaVelocityKinematics, JacobiansMatchFiniteDifferences) {
                      return ik(model, x).gamma_rad;
                    }, p), "J_gamma_p");
 
-      // Model 2: Φ_s vs 002 eq. (4), Φ_s R = 0 (eq. (18)), R = ∂s/∂h along FK (eq. (19)).
+      // Model 2: Φ_s vs Minh 2020 eq. (4), Φ_s R = 0 (eq. (18)), R = ∂s/∂h along FK (eq. (19)).
       Vec6<double> s6;
       s6 << c.h_m, p;
       expect_close(v.Phi_s, central_difference([&](const VectorXd& s) -> VectorXd {
@@ -132,7 +132,7 @@ TEST_P(DeltaVelocityKinematics, JacobiansMatchFiniteDifferences) {
                      return s;
                    }, c.h_m), "R_s_h");
 
-      // Model 1: Φ vs 002 eq. (12), Φ R = 0, R = ∂s/∂h along FK.
+      // Model 1: Φ vs Minh 2020 eq. (12), Φ R = 0, R = ∂s/∂h along FK.
       const VectorXd s12 = s12_of(c);
       EXPECT_LE(model1_constraint(par, s12).cwiseAbs().maxCoeff(), 1e-15);
       expect_close(v.Phi_s12, central_difference([&](const VectorXd& s) -> VectorXd {

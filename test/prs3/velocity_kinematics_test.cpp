@@ -90,7 +90,7 @@ TEST(VelocityKinematics, EveryJacobianMatchesCentralFiniteDifferences) {
         }
         // The platform's linear velocity is ξ̇'s (ẋ, ẏ, ż).
         EXPECT_LE(relative_error(v.J_V_q.topRows<3>(), Jxi.topRows<3>()), 1e-7);
-        // 001 eq. (8): J_a V = ḣ and J_c V = 0 for every q̇.
+        // Wang 2016 eq. (8): J_a V = ḣ and J_c V = 0 for every q̇.
         EXPECT_LE(relative_error(v.J_a * v.J_V_q, v.J_h_q), 1e-14);
         EXPECT_LE((v.J_c * v.J_V_q).cwiseAbs().maxCoeff(), 1e-14);
         (void)chart;

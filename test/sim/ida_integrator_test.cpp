@@ -1,5 +1,5 @@
 // IDA on the GGL DAE against the independent reference trajectories
-// (test/data/S1.csv, S2.csv: paper 000 eq. (31), (32)), constraint drift and
+// (test/data/S1.csv, S2.csv: Huang 2025 eq. (31), (32)), constraint drift and
 // energy conservation.
 #include "pkm/sim/ida_integrator.hpp"
 

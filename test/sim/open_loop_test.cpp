@@ -36,7 +36,7 @@ TEST(OpenLoop, RunsTheRequestedPeriodsAndSummarises) {
 }
 
 TEST(OpenLoop, TimeVaryingForcesActContinuouslyAndBothMethodsAgree) {
-  // Paper 000 eq. (33): forces quadratic in t. They act inside the integrator as
+  // Huang 2025 eq. (33): forces quadratic in t. They act inside the integrator as
   // the function they are (not held per period): IDA stepping freely and RK4 with
   // 4 substeps per period, each evaluating F(t) at its own stage times, agree.
   const prs3::Parameters<double> p = test::huang2025_with_gravity(9.81);

@@ -19,12 +19,12 @@ inline prs3::Parameters<double> huang2025_with_gravity(double g) {
   return p;
 }
 
-/// g (m_p/3 + m_b + m_l): the static share per slider of paper 000 eq. (32)–(33).
+/// g (m_p/3 + m_b + m_l): the static share per slider of Huang 2025 eq. (32)–(33).
 inline double static_share_N(const prs3::Parameters<double>& p) {
   return -p.gravity_W[2] * (p.platform.mass_kg / 3 + p.slider_mass_kg + p.rod.mass_kg);
 }
 
-/// Paper 000 eq. (31)–(33) slider forces.
+/// Huang 2025 eq. (31)–(33) slider forces.
 inline Vec3<double> force_eq31(double) { return {0.003, 0.005, -0.002}; }
 inline Vec3<double> force_eq32(const prs3::Parameters<double>& p) {
   const double fs = static_share_N(p);

@@ -7,7 +7,7 @@
 ///
 /// which leaves ë + K_D ė + K_P e + K_I ∫e = 0 per axis; the characteristic
 /// polynomial λ³ + k_D λ² + k_P λ + k_I is Hurwitz iff k_D, k_P, k_I > 0 and
-/// k_D k_P > k_I (eq. (37); with K_I = 0, k_D, k_P > 0). Note: 002 prints the
+/// k_D k_P > k_I (eq. (37); with K_I = 0, k_D, k_P > 0). Note: Minh 2020 prints the
 /// differentiated error equation (34)–(35) without the derivative orders; (36)
 /// and (37) are right.
 ///
@@ -25,9 +25,9 @@
 namespace pkm::control {
 
 struct ComputedTorqueGains {
-  Vec3<double> kp{Vec3<double>::Constant(2500)};  ///< 1/s²  (002 §5: 2500)
-  Vec3<double> kd{Vec3<double>::Constant(150)};   ///< 1/s   (002 §5: 150)
-  Vec3<double> ki{Vec3<double>::Zero()};          ///< 1/s³  (002 §5 PID: 250)
+  Vec3<double> kp{Vec3<double>::Constant(2500)};  ///< 1/s²  (Minh 2020 §5: 2500)
+  Vec3<double> kd{Vec3<double>::Constant(150)};   ///< 1/s   (Minh 2020 §5: 150)
+  Vec3<double> ki{Vec3<double>::Zero()};          ///< 1/s³  (Minh 2020 §5 PID: 250)
   double integral_limit_m_s{INFINITY};            ///< bound on |K_I ∫e|, m/s² units of v
 };
 

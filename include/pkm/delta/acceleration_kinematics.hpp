@@ -4,8 +4,8 @@
 /// every acceleration is  a = J ẍ + a_bias(x, ẋ). Two directions:
 ///   task space  ḧ = J_h_p p̈ + ḧ_bias,           ḧ_bias,i = |ṅᵢ|² / n_iz;
 ///   joint space p̈ = J_p_h ḧ + p̈_bias,  p̈_bias = −J_p_h ḧ_bias;
-/// and for the redundant coordinates of 002 Model 2 / Model 1
-///   s̈ = R(s) ḧ + Ṙ ḣ  (002 eq. (19) differentiated, used in (20)–(21)).
+/// and for the redundant coordinates of Minh 2020 Model 2 / Model 1
+///   s̈ = R(s) ḧ + Ṙ ḣ  (Minh 2020 eq. (19) differentiated, used in (20)–(21)).
 /// Derivation: docs/delta-kinematics.md §6.
 
 #include <array>
@@ -48,7 +48,7 @@ struct MotionRates {
 };
 
 namespace detail {
-/// θ̈, γ̈ of one leg for a given n̈ (002 eq. (12) differentiated twice):
+/// θ̈, γ̈ of one leg for a given n̈ (Minh 2020 eq. (12) differentiated twice):
 /// n̈/l = e_θ θ̈ + e_γ γ̈ + e_θθ θ̇² + 2 e_θγ θ̇ γ̇ + e_γγ γ̇².
 template <class Scalar>
 void leg_angle_accelerations(const LegDirection<Scalar>& d, const Scalar& inv_l, const Scalar& cos_gamma,

@@ -5,7 +5,7 @@
 /// Preallocated, fixed size.
 ///
 /// Leg i runs from the slider joint B_i = R uᵢ + hᵢ e_z to the platform joint
-/// D_i = p + r uᵢ (002 Fig. 2 names); its leg vector is
+/// D_i = p + r uᵢ (Minh 2020 Fig. 2 names); its leg vector is
 ///   nᵢ = D_i − B_i = p − cᵢ − hᵢ e_z,  cᵢ = (R − r) uᵢ,  |nᵢ| = l.
 
 #include <array>
@@ -20,11 +20,11 @@ namespace pkm::delta {
 template <class Scalar>
 struct Configuration {
   Vec3<Scalar> p_WP{Vec3<Scalar>::Zero()};  ///< platform centre P = (x_p, y_p, z_p) [m]
-  Vec3<Scalar> h_m{Vec3<Scalar>::Zero()};   ///< slider heights along +Z (002: dᵢ = −hᵢ) [m]
+  Vec3<Scalar> h_m{Vec3<Scalar>::Zero()};   ///< slider heights along +Z (Minh 2020: dᵢ = −hᵢ) [m]
   std::array<Vec3<Scalar>, 3> p_WB{};       ///< slider joint B_i = R uᵢ + hᵢ e_z
   std::array<Vec3<Scalar>, 3> p_WD{};       ///< platform joint D_i = p + r uᵢ
   std::array<Vec3<Scalar>, 3> n_BD_W{};     ///< leg vector nᵢ = D_i − B_i, |nᵢ| = l
-  /// 002 Model-1 Cardan angles of each leg (eq. (12), leg_angles.hpp).
+  /// Minh 2020 Model-1 Cardan angles of each leg (eq. (12), leg_angles.hpp).
   Vec3<Scalar> theta_rad{Vec3<Scalar>::Zero()};
   Vec3<Scalar> gamma_rad{Vec3<Scalar>::Zero()};
   /// Angle between leg i and its column, measured from the direction that
@@ -45,7 +45,7 @@ void update_leg_geometry(const Model<Scalar>& model, int i, Configuration<Scalar
   config.p_WB[i] = par.base_radius_m * u;
   config.p_WB[i][2] = config.h_m[i];
   config.p_WD[i] = config.p_WP + par.platform_radius_m * u;
-  // nᵢ = p − cᵢ − hᵢ e_z (002 eq. (4), d = −h)
+  // nᵢ = p − cᵢ − hᵢ e_z (Minh 2020 eq. (4), d = −h)
   config.n_BD_W[i] = config.p_WD[i] - config.p_WB[i];
   const Vec3<Scalar>& n = config.n_BD_W[i];
   compute_leg_angles(u, n, config.theta_rad[i], config.gamma_rad[i]);

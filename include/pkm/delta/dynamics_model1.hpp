@@ -1,11 +1,11 @@
 #pragma once
 /// \file dynamics_model1.hpp
-/// Model 1 of Minh & Quyen 2020 (002 eq. (6)–(14)): each parallelogram leg is
+/// Model 1 of Minh & Quyen 2020 (Minh 2020 eq. (6)–(14)): each parallelogram leg is
 /// one rigid bar (mass m₂, COM at l/2, inertia I_c about its COM) on a Cardan
 /// joint at its slider, the platform a translating point mass. Redundant
-/// coordinates (002 eq. (6), with dᵢ = −hᵢ):
+/// coordinates (Minh 2020 eq. (6), with dᵢ = −hᵢ):
 ///   s = (h₁, θ₁, γ₁, h₂, θ₂, γ₂, h₃, θ₃, γ₃, x, y, z) ∈ ℝ¹²,
-/// nine constraints (002 eq. (12)) and multipliers λ ∈ ℝ⁹ (eq. (7), (14)):
+/// nine constraints (Minh 2020 eq. (12)) and multipliers λ ∈ ℝ⁹ (eq. (7), (14)):
 ///   M(s) s̈ + C(s, ṡ) ṡ + g(s) + Φᵀ λ = τ = [F₁ 0 0 F₂ 0 0 F₃ 0 0 0 0 0],
 ///   f_{3i..3i+2}(s) = cᵢ + hᵢ e_z + l eᵢ(θᵢ, γᵢ) − p = 0.
 /// λᵢ (3 entries per leg, N) is the force of leg i on the platform; its part
@@ -88,11 +88,11 @@ struct Model1Dynamics {
   Scalar platform_mass_kg{0};  ///< m_P = m_p + payload
   std::array<Model1LegInertia<Scalar>, 3> leg{};  ///< blocks of M and ∂M
   std::array<Mat3<Scalar>, 3> R_WL{};              ///< bar frames [e, ∂e/∂γ, γ axis]
-  Mat12<Scalar> M{Mat12<Scalar>::Zero()};  ///< 002 eq. (9), block diagonal
-  Vec12<Scalar> C_sd{Vec12<Scalar>::Zero()};  ///< C(s, ṡ) ṡ by virtual power (002 eq. (10))
+  Mat12<Scalar> M{Mat12<Scalar>::Zero()};  ///< Minh 2020 eq. (9), block diagonal
+  Vec12<Scalar> C_sd{Vec12<Scalar>::Zero()};  ///< C(s, ṡ) ṡ by virtual power (Minh 2020 eq. (10))
   Mat12<Scalar> C{Mat12<Scalar>::Zero()};  ///< Christoffel matrix, C ṡ = C_sd, Ṁ − 2C skew
-  Vec12<Scalar> g{Vec12<Scalar>::Zero()};  ///< ∂V/∂s (002 eq. (11))
-  Mat912<Scalar> Phi{Mat912<Scalar>::Zero()};  ///< ∂f/∂s (002 eq. (13)) = state.vel.Phi_s12
+  Vec12<Scalar> g{Vec12<Scalar>::Zero()};  ///< ∂V/∂s (Minh 2020 eq. (11))
+  Mat912<Scalar> Phi{Mat912<Scalar>::Zero()};  ///< ∂f/∂s (Minh 2020 eq. (13)) = state.vel.Phi_s12
   Vec9<Scalar> f{Vec9<Scalar>::Zero()};        ///< constraint residual [m] (≈ 0)
   Mat123<Scalar> R{Mat123<Scalar>::Zero()};    ///< ṡ = R ḣ (Φ R = 0)
   Mat123<Scalar> Rd{Mat123<Scalar>::Zero()};   ///< Ṙ (matrix)
@@ -168,7 +168,7 @@ void compute_model1_dynamics(const Model<Scalar>& model, const MotionState<Scala
     dyn.C_sd[o + 1] = m2 * half_l * d.e_theta.dot(a_bias) + d.axis_theta.dot(torque);
     dyn.C_sd[o + 2] = m2 * half_l * d.e_gamma.dot(a_bias) + d.axis_gamma.dot(torque);
 
-    // 002 eq. (11): V = −m₁ g·Bᵢ − m₂ g·(Bᵢ + ½ l eᵢ) (the rotor has no weight).
+    // Minh 2020 eq. (11): V = −m₁ g·Bᵢ − m₂ g·(Bᵢ + ½ l eᵢ) (the rotor has no weight).
     dyn.g[o] = -(par.slider_mass_kg + m2) * gravity[2];
     dyn.g[o + 1] = -m2 * half_l * gravity.dot(d.e_theta);
     dyn.g[o + 2] = -m2 * half_l * gravity.dot(d.e_gamma);
@@ -207,7 +207,7 @@ void compute_model1_dynamics(const Model<Scalar>& model, const MotionState<Scala
   }
 }
 
-/// The multipliers λ and slider forces F of 002 eq. (7) for the motion with
+/// The multipliers λ and slider forces F of Minh 2020 eq. (7) for the motion with
 /// slider accelerations hdd at the state of `dyn`. With s̈ = R ḧ + Ṙ ḣ and
 /// r = M s̈ + C ṡ + g, the rows of eq. (7) read
 ///   platform:  r_p − Σᵢ λᵢ = 0;   leg i, θ and γ:  r_θ + l e_θ·λᵢ = 0,  r_γ + l e_γ·λᵢ = 0;

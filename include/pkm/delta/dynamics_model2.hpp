@@ -1,15 +1,15 @@
 #pragma once
 /// \file dynamics_model2.hpp
-/// Model 2 of Minh & Quyen 2020 (002 eq. (2)–(5)): every parallelogram leg
+/// Model 2 of Minh & Quyen 2020 (Minh 2020 eq. (2)–(5)): every parallelogram leg
 /// is a massless bar with half its mass m₂/2 at each end, so the machine is
 /// four translating point masses in the redundant coordinates
-///   s = (h₁, h₂, h₃, x, y, z) ∈ ℝ⁶   (002: dᵢ = −hᵢ),
-/// with three constraints and multipliers λ (002 eq. (3)–(4)):
+///   s = (h₁, h₂, h₃, x, y, z) ∈ ℝ⁶   (Minh 2020: dᵢ = −hᵢ),
+/// with three constraints and multipliers λ (Minh 2020 eq. (3)–(4)):
 ///   M s̈ + C(s, ṡ) ṡ + g(s) + Φ_sᵀ λ = τ = [F; 0],   f(s) = 0,
-///   M = diag(m_h, m_h, m_h, m_P, m_P, m_P)  constant, so C = 0 (002 eq. (5)),
+///   M = diag(m_h, m_h, m_h, m_P, m_P, m_P)  constant, so C = 0 (Minh 2020 eq. (5)),
 ///   m_h = m₁ + m₂/2 + J_m (2π/P)²  (reflected rotor; inertia, no weight),
 ///   m_P = m_p + m_payload + 3 m₂/2,
-///   fᵢ = l² − |p − cᵢ − hᵢ e_z|²  (002 eq. (4) with dᵢ = −hᵢ).
+///   fᵢ = l² − |p − cᵢ − hᵢ e_z|²  (Minh 2020 eq. (4) with dᵢ = −hᵢ).
 /// Signs: F along +Z (the paper's τ acts along +dᵢ, i.e. down: F = −τ_paper);
 /// keeping the paper's sign of f makes λ equal to the paper's λ. The force of
 /// leg i on the platform is 2 λᵢ nᵢ (λᵢ < 0: the leg pulls the platform toward
@@ -35,7 +35,7 @@ struct Model2Dynamics {
   /// Φ_s = ∂f/∂s (3×6), row i = [2 n_iz eᵢᵀ, −2 nᵢᵀ] (= state.vel.Phi_s).
   Mat36<Scalar> Phi_s{Mat36<Scalar>::Zero()};
   Vec3<Scalar> f{Vec3<Scalar>::Zero()};  ///< constraint residual l² − |nᵢ|² [m²] (≈ 0)
-  /// ṡ = R ḣ, R = [I; J_p_h] (002 eq. (17), (19), derived sign; Φ_s R = 0).
+  /// ṡ = R ḣ, R = [I; J_p_h] (Minh 2020 eq. (17), (19), derived sign; Φ_s R = 0).
   Mat63<Scalar> R{Mat63<Scalar>::Zero()};
   Mat63<Scalar> Rd{Mat63<Scalar>::Zero()};   ///< Ṙ = [0; J̇_p_h]
   Vec6<Scalar> Rd_hd{Vec6<Scalar>::Zero()};  ///< Ṙ ḣ = [0; p̈_bias]
@@ -59,7 +59,7 @@ void compute_model2_dynamics(const Model<Scalar>& model, const MotionState<Scala
     dyn.M(i, i) = dyn.slider_mass_kg;
     dyn.M(3 + i, 3 + i) = dyn.platform_mass_kg;
   }
-  // g = ∂V/∂s, V = −Σ (m₁ + m₂/2) g·Bᵢ − m_P g·p  (002 eq. (3) prints the z row
+  // g = ∂V/∂s, V = −Σ (m₁ + m₂/2) g·Bᵢ − m_P g·p  (Minh 2020 eq. (3) prints the z row
   // with the sign of a downward z; ours is Z up, docs/delta-dynamics.md §5).
   for (int i = 0; i < 3; ++i) dyn.g[i] = -dyn.slider_weight_kg * gravity[2];
   dyn.g.template tail<3>() = -dyn.platform_mass_kg * gravity;
@@ -77,7 +77,7 @@ void compute_model2_dynamics(const Model<Scalar>& model, const MotionState<Scala
   dyn.Rd_hd = state.rates.sdd_bias;
 }
 
-/// The multipliers λ and slider forces F of 002 eq. (3) for the motion with
+/// The multipliers λ and slider forces F of Minh 2020 eq. (3) for the motion with
 /// slider accelerations hdd at the state of `dyn`: s̈ = R ḧ + Ṙ ḣ, then
 ///   platform rows:  m_P p̈ + g_p + Φ_zᵀ λ = 0,  Φ_z = −2 N (rows nᵢᵀ)
 ///   slider rows:    Fᵢ = m_h ḧᵢ + g_hᵢ + 2 n_iz λᵢ.

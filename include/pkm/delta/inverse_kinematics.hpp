@@ -18,7 +18,7 @@ namespace pkm::delta {
 ///
 /// Minh 2020 eq. (4) with dᵢ = −hᵢ:  |p − cᵢ − hᵢ e_z|² = l², so with the
 /// horizontal offset ρᵢ² = |(p − cᵢ)_xy|²
-///   hᵢ = z + s √(l² − ρᵢ²),  s = +1 sliders above the platform (002), −1 below.
+///   hᵢ = z + s √(l² − ρᵢ²),  s = +1 sliders above the platform (Minh 2020), −1 below.
 /// Returns kNonFiniteInput (config untouched) for a NaN/inf input and
 /// kRodTooShort when l ≤ ρᵢ for some leg (config then holds p and the legs
 /// that could be solved; the others are stale).

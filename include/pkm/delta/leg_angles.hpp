@@ -1,6 +1,6 @@
 #pragma once
 /// \file leg_angles.hpp
-/// The leg-direction chart of Minh & Quyen 2020 Model 1 (002 eq. (12), Fig. 3):
+/// The leg-direction chart of Minh & Quyen 2020 Model 1 (Minh 2020 eq. (12), Fig. 3):
 /// two Cardan angles (θᵢ, γᵢ) per leg, the unit leg direction eᵢ(θᵢ, γᵢ), its
 /// first and second partial derivatives, the inverse chart n → (θ, γ) and the
 /// Cardan angular-velocity axes. Derivation: docs/delta-kinematics.md §3.
@@ -8,7 +8,7 @@
 /// With uᵢ = (cos αᵢ, sin αᵢ, 0) (radial), tᵢ = e_z × uᵢ (tangential) and the
 /// leg vector nᵢ = D_i − B_i (platform joint minus slider joint, |nᵢ| = l):
 ///   nᵢ = l eᵢ,  eᵢ = cos θ cos γ uᵢ + sin γ tᵢ − sin θ cos γ e_z.
-/// Projected on x, y, z this is exactly 002 eq. (12) once the slider depth is
+/// Projected on x, y, z this is exactly Minh 2020 eq. (12) once the slider depth is
 /// written as dᵢ = −hᵢ (z_p = −dᵢ − l sin θᵢ cos γᵢ = hᵢ + n_iz).
 /// Sign consequences in our frame: a leg whose slider is above the platform
 /// (n_iz < 0) has sin θᵢ > 0; a leg leaning toward the axis (nᵢ·uᵢ < 0) has

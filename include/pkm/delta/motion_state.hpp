@@ -27,7 +27,7 @@ struct MotionState {
   /// d/dt J_h_p, row i = ṅᵢᵀ / n_iz − nᵢᵀ ṅ_iz / n_iz²  (so J̇_h_p ṗ = ḧ_bias).
   Mat3<Scalar> Jd_h_p{Mat3<Scalar>::Zero()};
   /// d/dt J_p_h = −J_p_h J̇_h_p J_p_h  (so J̇_p_h ḣ = p̈_bias); the p-block of Ṙ
-  /// in both models (002 eq. (21) needs the matrix Ṙ, not only Ṙ ḣ).
+  /// in both models (Minh 2020 eq. (21) needs the matrix Ṙ, not only Ṙ ḣ).
   Mat3<Scalar> Jd_p_h{Mat3<Scalar>::Zero()};
 };
 

@@ -38,18 +38,18 @@ struct VelocityKinematics {
   /// ṗ = J_p_h ḣ = J_h_p⁻¹ ḣ.
   Mat3<Scalar> J_p_h{Mat3<Scalar>::Zero()};
   /// Model 2: Φ_s = ∂f/∂s, s = (h₁, h₂, h₃, x, y, z),
-  /// fᵢ = l² − |p − cᵢ − hᵢ e_z|² (002 eq. (4), d = −h): row i = [2 n_iz eᵢᵀ, −2 nᵢᵀ].
+  /// fᵢ = l² − |p − cᵢ − hᵢ e_z|² (Minh 2020 eq. (4), d = −h): row i = [2 n_iz eᵢᵀ, −2 nᵢᵀ].
   Mat36<Scalar> Phi_s{Mat36<Scalar>::Zero()};
-  /// Model 2 null space ṡ = R ḣ, R = [I; −Φ_z⁻¹ Φ_a] = [I; J_p_h] (002 eq. (17), (19);
+  /// Model 2 null space ṡ = R ḣ, R = [I; −Φ_z⁻¹ Φ_a] = [I; J_p_h] (Minh 2020 eq. (17), (19);
   /// the printed (17) lacks the minus sign that (18) Φ_s R = 0 requires).
   Mat63<Scalar> R_s_h{Mat63<Scalar>::Zero()};
   /// ṅᵢ = J_n_p[i] ṗ = (I − e_z J_h_p.row(i)) ṗ.
   std::array<Mat3<Scalar>, 3> J_n_p{};
   /// Leg angular velocity ω_Lᵢ = nᵢ × ṅᵢ / l² = J_wleg_p[i] ṗ: the part ⊥ nᵢ, which is
   /// all a parallelogram bar has (its bars stay parallel to nᵢ; spin about nᵢ has
-  /// no inertia, I_x = 0 in 002).
+  /// no inertia, I_x = 0 in Minh 2020).
   std::array<Mat3<Scalar>, 3> J_wleg_p{};
-  /// Leg COM (bar midpoint, 002 Model 1) velocity v_Lᵢ = ½(ṗ + ḣᵢ e_z) = J_vleg_p[i] ṗ.
+  /// Leg COM (bar midpoint, Minh 2020 Model 1) velocity v_Lᵢ = ½(ṗ + ḣᵢ e_z) = J_vleg_p[i] ṗ.
   std::array<Mat3<Scalar>, 3> J_vleg_p{};
   /// Model-1 chart at this configuration (e, derivatives, Cardan axes) per leg.
   std::array<LegDirection<Scalar>, 3> leg_direction{};
@@ -61,7 +61,7 @@ struct VelocityKinematics {
   /// its part ⊥ nᵢ equals J_wleg_p[i] ṗ, plus a spin θ̇ sin γ about eᵢ.
   std::array<Mat3<Scalar>, 3> J_wcardan_p{};
   /// Model 1: Φ = ∂f/∂s (9×12), s = (h₁, θ₁, γ₁, h₂, θ₂, γ₂, h₃, θ₃, γ₃, x, y, z),
-  /// f_{3i..3i+2} = cᵢ + hᵢ e_z + l eᵢ(θᵢ, γᵢ) − p (002 eq. (12)–(13), d = −h).
+  /// f_{3i..3i+2} = cᵢ + hᵢ e_z + l eᵢ(θᵢ, γᵢ) − p (Minh 2020 eq. (12)–(13), d = −h).
   Mat912<Scalar> Phi_s12{Mat912<Scalar>::Zero()};
   /// Model 1 null space ṡ = R₁₂ ḣ (12×3).
   Mat123<Scalar> R_s12_h{Mat123<Scalar>::Zero()};
@@ -93,7 +93,7 @@ KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
   // J_p_h = N⁻¹ diag(n_z): inverse of diag(1/n_z) N.
   vel.J_p_h = N.inverse() * n_z.asDiagonal();
 
-  // Model 2 (002 eq. (4), (17)–(19)).
+  // Model 2 (Minh 2020 eq. (4), (17)–(19)).
   vel.Phi_s.setZero();
   vel.R_s_h.setZero();
   for (int i = 0; i < 3; ++i) {
@@ -123,7 +123,7 @@ KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
     vel.J_gamma_p.row(i) = (d.e_gamma.transpose() * vel.J_n_p[i]) * inv_l;
     vel.J_wcardan_p[i] = d.axis_theta * vel.J_theta_p.row(i) + d.axis_gamma * vel.J_gamma_p.row(i);
 
-    // Model 1 constraint Jacobian, rows 3i..3i+2 (002 eq. (12)–(13), d = −h).
+    // Model 1 constraint Jacobian, rows 3i..3i+2 (Minh 2020 eq. (12)–(13), d = −h).
     vel.Phi_s12.template block<3, 1>(3 * i, 3 * i) = e_z;
     vel.Phi_s12.template block<3, 1>(3 * i, 3 * i + 1) = l * d.e_theta;
     vel.Phi_s12.template block<3, 1>(3 * i, 3 * i + 2) = l * d.e_gamma;

@@ -33,7 +33,7 @@ enum class Method : std::uint8_t {
   kOde,  ///< minimal-coordinate ODE, fixed-step RK4 (ode_integrator.hpp)
 };
 
-/// Multipliers on the plant's inertial parameters (paper 002 uses ×1.2).
+/// Multipliers on the plant's inertial parameters (Minh 2020 uses ×1.2).
 struct InertialScaling {
   double platform_mass{1};
   double platform_inertia{1};
