@@ -53,7 +53,8 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
   const Vec3<double> hd = sensors.use_rates ? sensors.hd_m_s : filter_.rate();
 
   // Forward kinematics and the projected model at the measured state.
-  if (delta::compute_projected_dynamics_at_joints(model_, dynamics_, h, hd, data_) != KinematicsStatus::kOk) {
+  if (delta::compute_projected_dynamics_at_joints(model_, dynamics_, h, hd, data_,
+                                                  delta::ProjectedTerms::kJointSpaceForces) != KinematicsStatus::kOk) {
     stop_reason_ |= kStopEstimator;
     return output_stopped();
   }

@@ -359,6 +359,32 @@ TEST(DeltaProjectedDynamics, HoldingForcesAreTheGradientOfThePotentialEnergy) {
   }
 }
 
+TEST(DeltaProjectedDynamics, JointSpaceForcesAloneAreTheSameTermsAsTheFullProjection) {
+  // What the loop and the plant ask for (kJointSpaceForces) is the full
+  // projection's M̄, C̄ ḣ, ḡ to the bit, and F = M̄ ḧ + C̄ ḣ + ḡ from it too.
+  std::mt19937_64 rng(79);
+  for (int robot = 0; robot < test::test_volume(5); ++robot) {
+    const Model<double> model(test::random_dynamic_parameters(rng, test::BarInertia::kGeneral));
+    MotionState<double> state;
+    ASSERT_EQ(compute_motion_state_at_position(model, test::random_position(rng, -0.2, 0.05),
+                                               Vec3<double>(0.2, -0.1, 0.3), state),
+              KinematicsStatus::kOk);
+    for (DeltaDynamicsModel which : kModels) {
+      DeltaDynamicsData<double> all, forces;
+      ASSERT_EQ(compute_projected_dynamics_at_joints(model, which, state.config.h_m, state.rates.hd, all),
+                KinematicsStatus::kOk);
+      ASSERT_EQ(compute_projected_dynamics_at_joints(model, which, state.config.h_m, state.rates.hd, forces,
+                                                     ProjectedTerms::kJointSpaceForces),
+                KinematicsStatus::kOk);
+      EXPECT_EQ(all.projected.M_bar, forces.projected.M_bar);
+      EXPECT_EQ(all.projected.C_bar_hd, forces.projected.C_bar_hd);
+      EXPECT_EQ(all.projected.g_bar, forces.projected.g_bar);
+      EXPECT_LT((all.projected.C_bar * state.rates.hd - forces.projected.C_bar_hd).norm(),
+                1e-10 * (1 + forces.projected.C_bar_hd.norm()));
+    }
+  }
+}
+
 TEST(DeltaProjectedDynamics, DisturbanceProjectionIsTheVirtualPowerOfD) {
   // Rᵀ d · ḣ = d · ṡ for every ḣ (ṡ = R ḣ): the projection keeps d's power.
   std::mt19937_64 rng(78);

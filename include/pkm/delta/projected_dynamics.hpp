@@ -18,6 +18,7 @@
 /// Allocation-free, Scalar-templated. docs/delta-dynamics.md §4.
 
 #include <Eigen/Cholesky>
+#include <cstdint>
 
 #include "pkm/core/actuator.hpp"
 #include "pkm/core/status.hpp"
@@ -29,10 +30,18 @@
 
 namespace pkm::delta {
 
-/// Which of 002's mechanical models to project.
+/// Which of Minh 2020's mechanical models to project.
 enum class DeltaDynamicsModel {
   kModel1RigidBars,    ///< rigid bars with inertia (Minh 2020 eq. (6)–(14))
   kModel2PointMasses,  ///< half the leg mass at each end (Minh 2020 eq. (2)–(5))
+};
+
+/// What a projection computes: everything, or only the minimal form's force
+/// terms M̄, C̄ ḣ, ḡ that a joint-space controller and the simulated plant read
+/// (no C̄ matrix, no task-space form: about a third less work for Model 1).
+enum class ProjectedTerms : std::uint8_t {
+  kAll,             ///< M̄, C̄, C̄ ḣ, ḡ and the task-space M_x, c_x, g_x
+  kJointSpaceForces,  ///< M̄, C̄ ḣ, ḡ only (C̄ and the task-space terms are left as they were)
 };
 
 template <class Scalar>
@@ -62,18 +71,19 @@ void fill_task_space(const MotionState<Scalar>& state, ProjectedDynamics<Scalar>
 /// Model 1 projected (Minh 2020 eq. (21)), general products over the 12 coordinates.
 template <class Scalar>
 void project_model1_dynamics(const MotionState<Scalar>& state, const Model1Dynamics<Scalar>& dyn,
-                             ProjectedDynamics<Scalar>& out) {
+                             ProjectedDynamics<Scalar>& out, ProjectedTerms terms = ProjectedTerms::kAll) {
   const Mat123<Scalar> MR = dyn.M * dyn.R;
   out.M_bar.noalias() = dyn.R.transpose() * MR;
-  Mat123<Scalar> MRd_CR;
-  MRd_CR.noalias() = dyn.M * dyn.Rd;
-  MRd_CR.noalias() += dyn.C * dyn.R;
-  out.C_bar.noalias() = dyn.R.transpose() * MRd_CR;
   Vec12<Scalar> v = dyn.C_sd;
   v.noalias() += dyn.M * dyn.Rd_hd;
   out.C_bar_hd.noalias() = dyn.R.transpose() * v;
   out.g_bar.noalias() = dyn.R.transpose() * dyn.g;
   out.hd = state.rates.hd;
+  if (terms == ProjectedTerms::kJointSpaceForces) return;
+  Mat123<Scalar> MRd_CR;
+  MRd_CR.noalias() = dyn.M * dyn.Rd;
+  MRd_CR.noalias() += dyn.C * dyn.R;
+  out.C_bar.noalias() = dyn.R.transpose() * MRd_CR;
   detail::fill_task_space(state, out);
 }
 
@@ -82,15 +92,16 @@ void project_model1_dynamics(const MotionState<Scalar>& state, const Model1Dynam
 ///   ḡ = g_h + J_p_hᵀ g_p.
 template <class Scalar>
 void project_model2_dynamics(const MotionState<Scalar>& state, const Model2Dynamics<Scalar>& dyn,
-                             ProjectedDynamics<Scalar>& out) {
+                             ProjectedDynamics<Scalar>& out, ProjectedTerms terms = ProjectedTerms::kAll) {
   const Mat3<Scalar>& J = state.vel.J_p_h;
   out.M_bar.noalias() = dyn.platform_mass_kg * (J.transpose() * J);
   out.M_bar.diagonal().array() += dyn.slider_mass_kg;
-  out.C_bar.noalias() = dyn.platform_mass_kg * (J.transpose() * state.Jd_p_h);
   out.C_bar_hd.noalias() = dyn.platform_mass_kg * (J.transpose() * state.rates.pdd_bias);
   out.g_bar = dyn.g.template head<3>();
   out.g_bar.noalias() += J.transpose() * dyn.g.template tail<3>();
   out.hd = state.rates.hd;
+  if (terms == ProjectedTerms::kJointSpaceForces) return;
+  out.C_bar.noalias() = dyn.platform_mass_kg * (J.transpose() * state.Jd_p_h);
   detail::fill_task_space(state, out);
 }
 
@@ -120,26 +131,29 @@ struct DeltaDynamicsData {
 
 namespace detail {
 template <class Scalar>
-void project(const Model<Scalar>& model, DeltaDynamicsModel which, DeltaDynamicsData<Scalar>& data) {
+void project(const Model<Scalar>& model, DeltaDynamicsModel which, DeltaDynamicsData<Scalar>& data,
+             ProjectedTerms terms) {
   if (which == DeltaDynamicsModel::kModel1RigidBars) {
     compute_model1_dynamics(model, data.state, data.model1);
-    project_model1_dynamics(data.state, data.model1, data.projected);
+    project_model1_dynamics(data.state, data.model1, data.projected, terms);
   } else {
     compute_model2_dynamics(model, data.state, data.model2);
-    project_model2_dynamics(data.state, data.model2, data.projected);
+    project_model2_dynamics(data.state, data.model2, data.projected, terms);
   }
 }
 }  // namespace detail
 
 /// At measured slider heights and rates (h, ḣ): FK, kinematics, model terms,
-/// M̄, C̄, ḡ into `data.projected`. Returns the kinematics status.
+/// M̄, C̄, ḡ into `data.projected` (with kJointSpaceForces only M̄, C̄ ḣ, ḡ).
+/// Returns the kinematics status.
 template <class Scalar>
 [[nodiscard]] KinematicsStatus compute_projected_dynamics_at_joints(const Model<Scalar>& model, DeltaDynamicsModel which,
                                                       const Vec3<Scalar>& h_m, const Vec3<Scalar>& hd,
-                                                      DeltaDynamicsData<Scalar>& data) {
+                                                      DeltaDynamicsData<Scalar>& data,
+                                                      ProjectedTerms terms = ProjectedTerms::kAll) {
   const KinematicsStatus status = compute_motion_state_at_joints(model, h_m, hd, data.state);
   if (status != KinematicsStatus::kOk) return status;
-  detail::project(model, which, data);
+  detail::project(model, which, data, terms);
   return KinematicsStatus::kOk;
 }
 
@@ -150,7 +164,7 @@ template <class Scalar>
                                                         DeltaDynamicsData<Scalar>& data) {
   const KinematicsStatus status = compute_motion_state_at_position(model, p_WP, pd, data.state);
   if (status != KinematicsStatus::kOk) return status;
-  detail::project(model, which, data);
+  detail::project(model, which, data, ProjectedTerms::kAll);
   return KinematicsStatus::kOk;
 }
 
@@ -172,8 +186,8 @@ template <class Scalar>
 [[nodiscard]] KinematicsStatus compute_holding_forces(const Model<Scalar>& model, DeltaDynamicsModel which,
                                                      const Vec3<Scalar>& h_m, DeltaDynamicsData<Scalar>& data,
                                                      Vec3<Scalar>& F_N) {
-  const KinematicsStatus status =
-      compute_projected_dynamics_at_joints(model, which, h_m, Vec3<Scalar>(Vec3<Scalar>::Zero()), data);
+  const KinematicsStatus status = compute_projected_dynamics_at_joints(
+      model, which, h_m, Vec3<Scalar>(Vec3<Scalar>::Zero()), data, ProjectedTerms::kJointSpaceForces);
   if (status != KinematicsStatus::kOk) return status;
   F_N = data.projected.g_bar;
   return KinematicsStatus::kOk;

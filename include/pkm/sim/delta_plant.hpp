@@ -119,7 +119,8 @@ class DeltaPlant {
   }
   /// ḧ = M̄⁻¹ (F + Rᵀ d(t) − C̄ ḣ − ḡ) (Minh 2020 eq. (20) with the disturbance).
   bool accel(double t, const Vec3<double>& h, const Vec3<double>& hd, const Vec3<double>& F, Vec3<double>& hdd) {
-    if (delta::compute_projected_dynamics_at_joints(model_, options_.dynamics, h, hd, data_) != KinematicsStatus::kOk) {
+    if (delta::compute_projected_dynamics_at_joints(model_, options_.dynamics, h, hd, data_,
+                                                    delta::ProjectedTerms::kJointSpaceForces) != KinematicsStatus::kOk) {
       return false;
     }
     const delta::ProjectedDynamics<double>& pd = data_.projected;
