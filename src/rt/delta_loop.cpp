@@ -22,14 +22,11 @@ DeltaControlLoop::DeltaControlLoop(const delta::Model<double>& controller_model,
 std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(double duration_s) const {
   delta::Configuration<double> cfg;
   delta::VelocityKinematics<double> vel;
-  const double dt = to_seconds(config_.period_ns);
-  const auto n = static_cast<long>(std::floor(duration_s / dt + 1e-9));
-  for (long k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) * dt;
+  return first_violation(duration_s, [&](double t) -> std::optional<TrajectoryViolation> {
     const delta::WorkspaceCheck w = delta::check_position(model_, config_.trajectory.sample(t).q, cfg, vel);
     if (!w.reachable()) return TrajectoryViolation{t, delta::describe(w)};
-  }
-  return std::nullopt;
+    return std::nullopt;
+  });
 }
 
 void DeltaControlLoop::start(const SensorFrame& sensors, Nanoseconds t0_ns) {

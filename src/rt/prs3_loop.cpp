@@ -35,13 +35,12 @@ std::optional<TrajectoryViolation> Prs3ControlLoop::find_workspace_violation(dou
                                                                              const Vec3<double>& q0) const {
   prs3::Configuration<double> cfg;
   prs3::VelocityKinematics<double> vel;
-  const double dt = to_seconds(config_.period_ns);
-  const auto n = static_cast<long>(std::floor(duration_s / dt + 1e-9));
-  for (long k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) * dt;
+  const auto v = first_violation(duration_s, [&](double t) -> std::optional<TrajectoryViolation> {
     const prs3::WorkspaceCheck w = prs3::check_pose(model_, reference(t, q0).q, cfg, vel);
     if (!w.reachable()) return TrajectoryViolation{t, prs3::describe(w)};
-  }
+    return std::nullopt;
+  });
+  if (v) return v;
   const prs3::WorkspaceCheck w0 = prs3::check_pose(model_, q0, cfg, vel);
   if (!w0.reachable()) return TrajectoryViolation{0.0, "start pose: " + prs3::describe(w0)};
   return std::nullopt;

@@ -3,8 +3,10 @@
 // computed torque (Minh 2020 eq. (24)) → limits.
 #include <benchmark/benchmark.h>
 
+#include "benchmark_support.hpp"
+#include "loop_benchmark_support.hpp"
+
 #include <cmath>
-#include <cstdlib>
 
 #include "pkm/delta/inverse_kinematics.hpp"
 #include "pkm/io/robot_file.hpp"
@@ -17,7 +19,7 @@ using namespace pkm;
 /// Encoder counts of the platform position p (what the loop reads).
 rt::SensorFrame delta_counts_at(const delta::Model<double>& m, const Vec3<double>& p) {
   delta::Configuration<double> cfg;
-  if (delta::compute_inverse_kinematics(m, p, cfg) != KinematicsStatus::kOk) std::abort();  // fixed, in reach
+  bench::require_ok(delta::compute_inverse_kinematics(m, p, cfg), "IK of a benchmark position");
   rt::SensorFrame s;
   const auto& a = m.parameters().actuator;
   for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(cfg.h_m[i] / a.screw_lead_m * a.encoder_counts_per_rev);
@@ -32,14 +34,7 @@ void BM_DeltaLoopComputedTorque(benchmark::State& state) {
   rt::DeltaControlLoop loop(model, c);
   const rt::SensorFrame a = delta_counts_at(model, Vec3<double>(-0.05, 0.0, -0.2));
   const rt::SensorFrame b = delta_counts_at(model, Vec3<double>(-0.0499, 0.0003, -0.2001));
-  loop.start(a, 0);
-  rt::Nanoseconds t = 0;
-  bool flip = false;
-  for (auto _ : state) {
-    t += 1'000'000;
-    flip = !flip;
-    benchmark::DoNotOptimize(loop.step(flip ? b : a, t));
-  }
+  bench::step_alternating(state, loop, a, b);
 }
 BENCHMARK(BM_DeltaLoopComputedTorque);
 

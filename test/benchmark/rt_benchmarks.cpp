@@ -2,7 +2,9 @@
 // counts, and a full lock-step cycle against the simulated plant.
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
+#include "benchmark_support.hpp"
+#include "loop_benchmark_support.hpp"
+
 
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/dynamics.hpp"
@@ -29,7 +31,7 @@ rt::LoopConfig smc_config() {
 /// Encoder counts of the pose q (what the loop reads).
 rt::SensorFrame counts_at(const prs3::Model<double>& m, const Vec3<double>& q) {
   prs3::Configuration<double> cfg;
-  if (prs3::compute_inverse_kinematics(m, q, cfg) != KinematicsStatus::kOk) std::abort();  // fixed poses, in reach
+  bench::require_ok(prs3::compute_inverse_kinematics(m, q, cfg), "IK of a benchmark pose");
   rt::SensorFrame s;
   const auto& a = m.parameters().actuator;
   for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(cfg.h_m[i] / a.screw_lead_m * a.encoder_counts_per_rev);
@@ -44,14 +46,7 @@ void BM_FlIsmcUpdate(benchmark::State& state) {
   // Alternate between two nearby poses so the FK really iterates.
   const rt::SensorFrame a = counts_at(model, Vec3<double>(0.01, 0.05, 0.3));
   const rt::SensorFrame b = counts_at(model, Vec3<double>(0.0101, 0.0501, 0.3002));
-  loop.start(a, 0);
-  rt::Nanoseconds t = 0;
-  bool flip = false;
-  for (auto _ : state) {
-    t += 1'000'000;
-    flip = !flip;
-    benchmark::DoNotOptimize(loop.step(flip ? b : a, t));
-  }
+  bench::step_alternating(state, loop, a, b);
 }
 BENCHMARK(BM_FlIsmcUpdate);
 

@@ -5,6 +5,7 @@
 
 #include "pkm/io/robot_file.hpp"
 #include "pkm/io/robot_writer.hpp"
+#include "identified_robot.hpp"
 #include "test_data.hpp"
 
 namespace pkm::io {
@@ -54,38 +55,13 @@ void expect_same(const prs3::Parameters<double>& a, const prs3::Parameters<doubl
   }
 }
 
-/// What `pkm identify` writes: a shipped robot with an offset COM, products of
-/// inertia, rotor inertia and friction in every joint.
-prs3::Parameters<double> identified_style(const std::string& name) {
-  prs3::Parameters<double> p = load_robot(pkm::test::source_path("config/robots/" + name + ".yaml")).prs3;
-  p.platform.com_B_m = Vec3<double>(0.004, -0.003, 0.012);
-  p.platform.inertia_com_B(0, 1) = p.platform.inertia_com_B(1, 0) = 0.0012;
-  p.platform.inertia_com_B(0, 2) = p.platform.inertia_com_B(2, 0) = -0.0008;
-  p.actuator.rotor_inertia_kgm2 = 2e-6;
-  prs3::FrictionParameters<double>& f = p.friction;
-  f.prismatic = {};
-  f.prismatic.law = FrictionLaw::kCoulombViscous;
-  f.prismatic.coulomb_N = 4.0;
-  f.prismatic.viscous_Ns_per_m = 25.0;
-  f.prismatic.mu = 0.05;
-  f.prismatic.smoothing_velocity_m_s = 1e-3;
-  f.revolute = {};
-  f.revolute.law = FrictionLaw::kCoulomb;
-  f.revolute.mu = 0.05;
-  f.revolute.radius_m = 0.010;
-  f.revolute.smoothing_velocity_m_s = 1e-3;
-  f.spherical = f.revolute;
-  f.spherical.radius_m = 0.0125;
-  return p;
-}
-
 TEST(RobotWriter, LoadOfSaveIsIdentity) {
   for (const char* name : {"huang2025", "chen2021", "wang2016"}) {
     const prs3::Parameters<double> p = load_robot(pkm::test::source_path(std::string("config/robots/") + name + ".yaml")).prs3;
     SCOPED_TRACE(name);
     expect_same(p, load_robot_from_string(robot_yaml(p, "round trip"), "saved.yaml").prs3);
   }
-  prs3::Parameters<double> p = identified_style("huang2025");
+  prs3::Parameters<double> p = pkm::test::identified_style_robot("huang2025");
   p.platform.mass_kg = 4.1234567890123456;  // full precision survives
   const std::string path = ::testing::TempDir() + "identified_robot.yaml";
   save_robot(p, path, "identified\nsecond line");

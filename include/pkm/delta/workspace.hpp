@@ -119,23 +119,15 @@ inline WorkspaceCheck check_position(const Model<double>& model, const Vec3<doub
 /// h = -0.21 m < -0.2 m)": the one workspace-failure message of the delta, used
 /// by the loop's pre-run check and the kinematics tables. Setup-time (builds a string).
 inline std::string describe(const WorkspaceCheck& check) {
-  using pkm::detail::format_pair;
-  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-  const std::string text(to_string(check.reason));
-  const std::string leg = check.leg >= 0 ? "leg " + std::to_string(check.leg + 1) + ": " : "";
+  pkm::detail::CheckValues values = pkm::detail::CheckValues::kNone;
   switch (check.reason) {
-    case Reachability::kSliderBelowStroke:
-      return text + " (" + leg + format_pair("h = %.6g m < %.6g m", check.value, check.limit) + ")";
-    case Reachability::kSliderAboveStroke:
-      return text + " (" + leg + format_pair("h = %.6g m > %.6g m", check.value, check.limit) + ")";
-    case Reachability::kLegAngleLimit:
-      return text + " (" + leg +
-             format_pair("%.6g deg > %.6g deg", check.value * kDegPerRad, check.limit * kDegPerRad) + ")";
-    case Reachability::kIllConditioned:
-      return text + " (" + format_pair("rcond %.3g < %.3g", check.value, check.limit) + ")";
-    default:
-      return leg.empty() ? text : text + " (" + leg.substr(0, leg.size() - 2) + ")";
+    case Reachability::kSliderBelowStroke: values = pkm::detail::CheckValues::kSliderBelow; break;
+    case Reachability::kSliderAboveStroke: values = pkm::detail::CheckValues::kSliderAbove; break;
+    case Reachability::kLegAngleLimit: values = pkm::detail::CheckValues::kAngle; break;
+    case Reachability::kIllConditioned: values = pkm::detail::CheckValues::kRcond; break;
+    default: break;
   }
+  return pkm::detail::describe_check(to_string(check.reason), check.leg, values, check.value, check.limit);
 }
 
 }  // namespace pkm::delta

@@ -20,7 +20,9 @@
 /// only the estimate, the model terms and the law.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -184,6 +186,18 @@ class ControlLoop {
     record_.torque_Nm = torque_per_force_m_ * F;
     record_.stop_reason = stop_reason_;
     return command_;
+  }
+  /// The pre-run check's sampling, shared by both mechanisms: `check(t)` at
+  /// every control instant t = k T of [0, duration]; the first violation it
+  /// returns, or nothing.
+  template <class CheckAt>
+  std::optional<TrajectoryViolation> first_violation(double duration_s, const CheckAt& check) const {
+    const double dt = to_seconds(config_.period_ns);
+    const auto n = static_cast<long>(std::floor(duration_s / dt + 1e-9));
+    for (long k = 0; k <= n; ++k) {
+      if (std::optional<TrajectoryViolation> v = check(static_cast<double>(k) * dt)) return v;
+    }
+    return std::nullopt;
   }
   /// Safe stop output: zero force; the record keeps the stop reason.
   const Vec3<double>& output_stopped() {
