@@ -44,7 +44,7 @@ robot=config/robots/wang2016.yaml
         END { for (k = 4; k <= 6; ++k) printf "%-12s ICI%d min %.5f at (alpha %.2f deg, beta %.2f deg, z %.3f m), max %.5f\n", name, k - 3, lo[k], a[k] * 180 / 3.141592653589793, b[k] * 180 / 3.141592653589793, z[k], hi[k]
               printf "%-12s %d reachable, %d unreachable\n", name, n, bad }' "$out/$f.csv"
   done
-  # Symmetries (SPEC §4): along α, ICI2 = ICI3? along β, ICI1 > ICI2 = ICI3?
+  # Symmetries (docs/paper-readings.md §4): along α, ICI2 = ICI3? along β, ICI1 > ICI2 = ICI3?
   awk -F, 'NR > 1 { d = $5 - $6; if (d < 0) d = -d; if (d > m) m = d; if ($2 == 0 && ($5 > $4 || $6 > $4)) c23++; if ($5 <= $4 && $6 <= $4) c1++ }
     END { printf "along alpha: max |ICI2 - ICI3| = %.3g; rows with max(ICI2, ICI3) > ICI1: %d, with ICI1 >= both: %d\n", m, c23, c1 }' "$out/along-alpha.csv"
   awk -F, 'NR > 1 { d = $5 - $6; if (d < 0) d = -d; if (d > m) m = d; if ($4 > $5) c++; else { nb++; if (!lo_set || $2 < lo) { lo = $2; lo_set = 1 } if ($2 > hi) hi = $2 } }

@@ -3,7 +3,7 @@
 mechanism: prs3
 rotation_chart: xyz          # R = R(x,α)R(y,β)R(z,γ), Chen 2021 eq. (3)
 slider_branch: above         # Hᵢ = √(Lᵢ² − N_ix² − N_iy²) + N_iz, Chen 2021 eq. (9)
-base_radius: 0.250           # R, m (eq. (6) prints 3R/2 for M₁: a typo, SPEC.md §1)
+base_radius: 0.250           # R, m (eq. (6) prints 3R/2 for M₁: a typo, docs/paper-readings.md §2)
 platform_radius: 0.150       # r, m
 rod_length: 0.250            # L, m
 column_azimuths_deg: [0, 120, 240]   # eq. (2): N₁ on +X, N₂ at 120°, N₃ at 240°

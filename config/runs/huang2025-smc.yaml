@@ -1,7 +1,7 @@
 # Huang 2025 §4.1–4.2: feedback linearisation + sliding mode,
 # s = ė + c e, ṡ = −ε sgn(s) − κ s, c = diag(10), ε = κ = diag(1);
 # reference (52) read as z = 0.05 t², α = atan(sin(πt/18)), β = atan(cos(πt/18))
-# (SPEC §4), start disturbed at z = 1 mm, α = β = 0 (53). Paper: z converges
+# (docs/paper-readings.md §1), start disturbed at z = 1 mm, α = β = 0 (53). Paper: z converges
 # by ≈ 2 s, β by ≈ 1.5 s.
 robot: huang2025
 duration: 3.0

@@ -1,5 +1,5 @@
 // Tests for include/pkm/io/robot_file.hpp: the shipped robot files load to
-// the values of SPEC.md §3 (cross-checked against the reference data's own
+// the values of docs/paper-readings.md §5 (cross-checked against the reference data's own
 // parameter record and against the workspaces the papers use), a minimal file
 // loads with the documented defaults, and every error case names the file,
 // the key and the reason.
@@ -82,7 +82,7 @@ void expect_within_limits(const prs3::Model<double>& model, const Vec3<double>& 
 
 TEST(ShippedRobots, Huang2025LimitsCoverTheSlidingModeScenario) {
   const prs3::Model<double> model(load_shipped("huang2025").prs3);
-  // Huang 2025 eq. (52) as read in SPEC.md §4, 0–3 s.
+  // Huang 2025 eq. (52) as docs/paper-readings.md §1 reads it, 0–3 s.
   for (double t = 0; t <= 3.0; t += 0.01) {
     expect_within_limits(model,
                          {0.05 * t * t, std::atan(std::sin(std::numbers::pi * t / 18)),

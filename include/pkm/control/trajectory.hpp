@@ -23,7 +23,7 @@ struct TrajectorySample {
   Vec3<double> q{Vec3<double>::Zero()}, qd{Vec3<double>::Zero()}, qdd{Vec3<double>::Zero()};
 };
 
-/// Huang 2025 eq. (52) as SPEC §4 reads it: z = 0.05 t², α = atan(sin(πt/18)),
+/// Huang 2025 eq. (52) as docs/paper-readings.md §1 reads it: z = 0.05 t², α = atan(sin(πt/18)),
 /// β = atan(cos(πt/18)) (the printed constants atan(sin(π/18)) would start α off
 /// target, contradicting the text; this reading starts α on target, z and β not).
 struct Huang2025SlidingMode {
