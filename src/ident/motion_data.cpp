@@ -1,6 +1,7 @@
 /// \file motion_data.cpp
 /// Log reading, zero-phase filtering, differentiation, h → q.
 
+#include "pkm/core/actuator.hpp"
 #include "pkm/ident/motion_data.hpp"
 
 #include <algorithm>
@@ -101,7 +102,7 @@ MotionLog read_motion_log(const io::CsvTable& table, const prs3::Parameters<doub
     h_cols = table.columns_of({"h1", "h2", "h3"});
   } else if (table.find_column("enc1")) {
     h_cols = table.columns_of({"enc1", "enc2", "enc3"});
-    h_scale = robot.actuator.screw_lead_m / robot.actuator.encoder_counts_per_rev;
+    h_scale = metres_per_count(robot.actuator);  // core/actuator.hpp
   } else {
     throw io::CsvError(table.source, "needs slider positions h1,h2,h3 (m) or encoder counts enc1,enc2,enc3");
   }

@@ -116,17 +116,18 @@ void AssembledRun::assemble_prs3(const RunOptions& options) {
   // command (IDA needs consistent accelerations for the forces it starts with).
   // Without one (the probe stopped, or the plant cannot start with it), the
   // forces that hold the start pose.
-  Vec3<double> F_hold = Vec3<double>::Zero();
-  prs3::DynamicsData<double> data;
-  if (prs3::compute_holding_forces_at_pose(plant.model(), cfg.initial_pose, data, F_hold) != KinematicsStatus::kOk) {
-    F_hold.setZero();
-  }
   Vec3<double> F0;
   sim::SimStatus st = sim::SimStatus::kInconsistentStart;
   if (first_command(controller, cfg.loop, plant.model(), cfg.initial_pose, F0)) {
     st = plant.reset(cfg.initial_pose, Vec3<double>::Zero(), F0);
   }
-  if (!sim::is_usable(st)) st = plant.reset(cfg.initial_pose, Vec3<double>::Zero(), F_hold);
+  if (!sim::is_usable(st)) {
+    prs3::DynamicsData<double> data;
+    if (prs3::compute_holding_forces_at_pose(plant.model(), cfg.initial_pose, data, F0) != KinematicsStatus::kOk) {
+      F0.setZero();
+    }
+    st = plant.reset(cfg.initial_pose, Vec3<double>::Zero(), F0);
+  }
   if (!sim::is_usable(st)) {
     throw RunSetupError(cfg.source_path + ": plant cannot start at initial_pose: " + std::string(sim::to_string(st)));
   }

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "pkm/core/actuator.hpp"
+
 namespace pkm::sim {
 
 namespace {
@@ -118,15 +120,15 @@ SimStatus Plant::step(const Vec3<double>& slider_force_N, double dt_s, SensorRea
 
 void Plant::read_sensors(SensorReadings& readings) {
   const MechanismState& s = state();
-  const prs3::ActuatorParameters<double>& a = model_.parameters().actuator;
-  const double counts_per_m = a.encoder_counts_per_rev / a.screw_lead_m;
+  const ActuatorParameters<double>& a = model_.parameters().actuator;
   const double sigma = options_.encoder_noise ? a.encoder_noise_counts : 0.0;
   readings.t_s = s.t_s;
   for (int i = 0; i < 3; ++i) {
-    double counts = s.h_m[i] * counts_per_m;
+    // counts ⇄ h as the loop reads them (core/actuator.hpp), plus the encoder noise.
+    double counts = encoder_counts_exact(s.h_m[i], a);
     if (sigma > 0) counts += sigma * normal_(rng_);
     readings.encoder_counts[i] = static_cast<std::int64_t>(std::llround(counts));
-    readings.h_measured_m[i] = static_cast<double>(readings.encoder_counts[i]) / counts_per_m;
+    readings.h_measured_m[i] = slider_height_from_counts(readings.encoder_counts[i], a);
   }
   readings.imu_valid = options_.imu.enabled;
   if (options_.imu.enabled) {

@@ -20,10 +20,7 @@ using namespace pkm;
 rt::SensorFrame delta_counts_at(const delta::Model<double>& m, const Vec3<double>& p) {
   delta::Configuration<double> cfg;
   bench::require_ok(delta::compute_inverse_kinematics(m, p, cfg), "IK of a benchmark position");
-  rt::SensorFrame s;
-  const auto& a = m.parameters().actuator;
-  for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(cfg.h_m[i] / a.screw_lead_m * a.encoder_counts_per_rev);
-  return s;
+  return bench::encoder_frame(m.parameters().actuator, cfg.h_m);
 }
 
 void BM_DeltaLoopComputedTorque(benchmark::State& state) {

@@ -32,10 +32,7 @@ rt::LoopConfig smc_config() {
 rt::SensorFrame counts_at(const prs3::Model<double>& m, const Vec3<double>& q) {
   prs3::Configuration<double> cfg;
   bench::require_ok(prs3::compute_inverse_kinematics(m, q, cfg), "IK of a benchmark pose");
-  rt::SensorFrame s;
-  const auto& a = m.parameters().actuator;
-  for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(cfg.h_m[i] / a.screw_lead_m * a.encoder_counts_per_rev);
-  return s;
+  return bench::encoder_frame(m.parameters().actuator, cfg.h_m);
 }
 
 // One Prs3ControlLoop::step with kSlidingMode: counts → h → warm FK → α–β →

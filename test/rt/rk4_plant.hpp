@@ -23,8 +23,7 @@ class Rk4Plant final : public rt::Plant {
     faulted_ = !update_sensors();
   }
   void read(rt::SensorFrame& s) override {
-    const auto& a = model_.parameters().actuator;
-    for (int i = 0; i < 3; ++i) s.encoder_counts[i] = std::llround(h_[i] / a.screw_lead_m * a.encoder_counts_per_rev);
+    for (int i = 0; i < 3; ++i) s.encoder_counts[i] = encoder_counts_from_height(h_[i], model_.parameters().actuator);
     s.use_heights = exact_;
     s.h_m = h_;
     s.use_rates = exact_;

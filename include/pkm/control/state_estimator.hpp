@@ -29,7 +29,7 @@ class Prs3StateEstimator {
  public:
   Prs3StateEstimator() = default;
   Prs3StateEstimator(const prs3::Model<double>& model, const EstimatorConfig& config)
-      : model_(&model), config_(config), filter_(config.bandwidth_rad_s) {}
+      : model_(&model), filter_(config.bandwidth_rad_s) {}
 
   /// Starts the filter at the pose q0 (e.g. the FK of the first reading).
   void reset(const Vec3<double>& h0) {
@@ -63,7 +63,6 @@ class Prs3StateEstimator {
 
  private:
   const prs3::Model<double>* model_{nullptr};
-  EstimatorConfig config_{};
   prs3::Configuration<double> config_fk_{};
   Mat3<double> J_h_q_{Mat3<double>::Identity()};
   prs3::ForwardKinematicsReport last_fk_{};
