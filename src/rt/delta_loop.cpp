@@ -13,7 +13,7 @@ DeltaControlLoop::DeltaControlLoop(const delta::Model<double>& controller_model,
     : ControlLoop(config, controller_model.parameters().actuator),
       model_(controller_model),
       dynamics_(dynamics),
-      filter_(config.estimator.bandwidth_rad_s) {
+      estimator_(config.estimator) {
   validate_loop_config(config, "linear delta", /*supports_task_space_laws=*/false);
   pid_ = control::JointPid(config.pid);
   outer_ = control::JointSpaceOuterLoop(config.computed_torque);
@@ -33,8 +33,9 @@ void DeltaControlLoop::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
   reset_common(t0_ns);
   pid_.reset();
   outer_.reset();
-  filter_.reset(heights(sensors));
-  if (!filter_.position().allFinite()) stop_reason_ |= kStopNonFiniteInput;
+  const Vec3<double> h0 = heights(sensors);
+  estimator_.reset(h0);
+  if (!h0.allFinite()) stop_reason_ |= kStopNonFiniteInput;
 }
 
 const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanoseconds now_ns) {
@@ -46,11 +47,14 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
 
   Vec3<double> h;
   if (!measure_heights(sensors, h)) return output_stopped();
-  filter_.update(h, dt);
-  const Vec3<double> hd = sensors.use_rates ? sensors.hd_m_s : filter_.rate();
+  estimator_.update(h, dt);
+  const Vec3<double> hd = sensors.use_rates ? sensors.hd_m_s : estimator_.hd();
+  // The state: measured heights with the α–β filter, the observer's estimate
+  // (now, across the feedback latency) with the model observer.
+  const Vec3<double> h_state = estimator_.uses_model() ? estimator_.h() : h;
 
-  // Forward kinematics and the projected model at the measured state.
-  if (delta::compute_projected_dynamics_at_joints(model_, dynamics_, h, hd, data_,
+  // Forward kinematics and the projected model at the estimated state.
+  if (delta::compute_projected_dynamics_at_joints(model_, dynamics_, h_state, hd, data_,
                                                   delta::ProjectedTerms::kJointSpaceForces) != KinematicsStatus::kOk) {
     stop_reason_ |= kStopEstimator;
     return output_stopped();
@@ -62,7 +66,7 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
 
   const bool ref_ok =
       delta::compute_motion_state_at_position(model_, ref.q, ref.qd, ref_state_) == KinematicsStatus::kOk;
-  const Vec3<double> h_ref = ref_ok ? ref_state_.config.h_m : h;
+  const Vec3<double> h_ref = ref_ok ? ref_state_.config.h_m : h_state;
   const Vec3<double> hd_ref = ref_ok ? ref_state_.rates.hd : Vec3<double>::Zero();
   const Vec3<double> hdd_ref =
       ref_ok ? Vec3<double>(ref_state_.vel.J_h_p * ref.qdd + ref_state_.rates.hdd_bias) : Vec3<double>::Zero();
@@ -71,12 +75,15 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
   Vec3<double> F;
   if (config_.controller == ControllerKind::kJointPid) {
     const Vec3<double> ff = config_.gravity_feedforward ? pd.g_bar : Vec3<double>::Zero();
-    F = pid_.update(h_ref, hd_ref, h, ff, dt);
+    F = pid_.update(h_ref, hd_ref, h_state, ff, dt);
   } else {
     // Minh 2020 eq. (24)/(31) on the projected model: F = M̄ v + C̄ ḣ + ḡ.
-    F = delta::joint_space_forces(pd, outer_.update(h, hd, h_ref, hd_ref, hdd_ref, dt));
+    F = delta::joint_space_forces(pd, outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt));
   }
-  return finish_step(F, h, dt);
+  const Vec3<double>& command = finish_step(F, h, dt);
+  // The observer predicts the next period with ḧ = M̄⁻¹(F − C̄ḣ − ḡ) (Minh 2020 eq. (20)).
+  if (estimator_.uses_model()) estimator_.set_applied_acceleration(delta::joint_space_accelerations(pd, command));
+  return command;
 }
 
 }  // namespace pkm::rt

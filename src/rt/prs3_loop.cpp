@@ -83,6 +83,9 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
   Vec3<double> qd = estimator_.qd();
   Vec3<double> hd = estimator_.hd();
   if (sensors.use_rates) hd = sensors.hd_m_s;
+  // The joint-space laws act on the measured heights with the α–β filter, on
+  // the estimated ones (now, across the feedback latency) with the observer.
+  const Vec3<double> h_state = estimator_.uses_model() ? estimator_.h() : h;
 
   // 2. Model terms at the estimate and the reference.
   if (prs3::compute_dynamics_terms(model_, q, qd, data_) != KinematicsStatus::kOk) {
@@ -111,11 +114,11 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
     case ControllerKind::kJointPid: {
       Vec3<double> ff = Vec3<double>::Zero();
       if (config_.gravity_feedforward) ff = data_.vel.J_h_q.transpose().inverse() * data_.G;
-      F = pid_.update(h_ref, hd_ref, h, ff, dt);
+      F = pid_.update(h_ref, hd_ref, h_state, ff, dt);
       break;
     }
     case ControllerKind::kComputedTorque: {
-      const Vec3<double> v = outer_.update(h, hd, h_ref, hd_ref, hdd_ref, dt);
+      const Vec3<double> v = outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt);
       F = control::prs3_joint_space_forces(data_, v);
       break;
     }
@@ -135,7 +138,17 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
   }
 
   // 4. Limits, torque, record (non-finite → safe stop).
-  return finish_step(F, h, dt);
+  const Vec3<double>& command = finish_step(F, h, dt);
+
+  // 5. The observer predicts the next period with the model's acceleration
+  // for the command applied (its friction included, at the estimated rates).
+  if (estimator_.uses_model()) {
+    Vec3<double> F_net = command;
+    const auto& fr = model_.parameters().friction.prismatic;
+    for (int i = 0; i < 3; ++i) F_net[i] -= friction_force(fr, hd[i], 0.0);
+    estimator_.set_applied_acceleration(prs3::joint_space_accelerations(data_, F_net));
+  }
+  return command;
 }
 
 }  // namespace pkm::rt

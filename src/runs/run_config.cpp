@@ -315,6 +315,29 @@ void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool
   cfg.delta_model2 = model == "model2";
 }
 
+/// The state estimator: `estimator: {type: alpha_beta | model_observer, bandwidth,
+/// disturbance, latency_periods}` (docs/control.md, "State estimation").
+void read_estimator(const Reader& rd, const YAML::Node& e, control::EstimatorConfig& est) {
+  const std::string p = "estimator.";
+  rd.check_keys(e, "estimator", {"type", "bandwidth", "disturbance", "latency_periods"});
+  const std::string type = rd.text(e, "type", p, "alpha_beta");
+  if (type == "alpha_beta") {
+    est.kind = control::EstimatorKind::kAlphaBeta;
+    for (const char* key : {"disturbance", "latency_periods"}) {
+      if (e[key]) rd.fail(p + key, "applies to type model_observer only", e[key]);
+    }
+  } else if (type == "model_observer") {
+    est.kind = control::EstimatorKind::kModelObserver;
+  } else {
+    rd.fail("estimator.type", "unknown estimator '" + type + "' (alpha_beta, model_observer)", e["type"]);
+  }
+  est.bandwidth_rad_s = rd.positive(e, "bandwidth", p, est.bandwidth_rad_s);
+  est.estimate_disturbance = rd.boolean(e, "disturbance", p, false);
+  const double latency = rd.number(e, "latency_periods", p, 0);
+  if (latency != 0 && latency != 1) rd.fail("estimator.latency_periods", "must be 0 or 1", e["latency_periods"]);
+  est.latency_periods = static_cast<int>(latency);
+}
+
 }  // namespace
 
 RunConfigError::RunConfigError(std::string file, std::string key, std::string reason, int line)
@@ -330,8 +353,8 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
   }
   const Reader rd(file_label);
   if (!root || !root.IsMap()) throw RunConfigError(file_label, "", "a run file must be a YAML mapping");
-  rd.check_keys(root, "", {"robot", "duration", "rate", "initial_pose", "trajectory", "controller", "plant",
-                           "limits", "timing", "description"});
+  rd.check_keys(root, "", {"robot", "duration", "rate", "initial_pose", "trajectory", "controller", "estimator",
+                           "plant", "limits", "timing", "description"});
   RunConfig cfg;
   cfg.source_path = file_label;
   cfg.name = std::filesystem::path(file_label).stem().string();
@@ -360,6 +383,12 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
   cfg.loop.trajectory = read_trajectory(rd, root["trajectory"], is_delta, cfg.trajectory_type, base_dir);
   if (!root["controller"]) rd.fail("controller", "missing", root);
   read_controller(rd, root["controller"], cfg, is_delta);
+  if (const YAML::Node e = root["estimator"]) {
+    if (root["controller"]["estimator_bandwidth"]) {
+      rd.fail("estimator", "controller.estimator_bandwidth is given too (use estimator.bandwidth)", e);
+    }
+    read_estimator(rd, e, cfg.loop.estimator);
+  }
 
   // Limits: default to the robot file's.
   const double robot_force = is_delta ? cfg.robot.delta.limits.force_max_N : cfg.robot.prs3.limits.force_max_N;

@@ -5,5 +5,6 @@ pkm_add_test(pkm_control_tests SOURCES
   sliding_mode_test.cpp
   actuator_limits_test.cpp
   state_estimator_test.cpp
+  model_observer_test.cpp
   trajectory_test.cpp
   allocation_test.cpp)

@@ -66,7 +66,8 @@ TEST(DeltaLoop, ComputedTorqueTracksTheCircleWithTheExactModel) {
 
 /// Max |p − p_d| over t ∈ (2 s, 10 s] against the plant with inertias × 1.2 and
 /// the Minh 2020 disturbance; counts allocations in the loop.
-double mismatch_error(double kp, double kd, double ki, double bandwidth, std::size_t& allocations) {
+double mismatch_error(double kp, double kd, double ki, double bandwidth, std::size_t& allocations,
+                      control::EstimatorKind estimator = control::EstimatorKind::kAlphaBeta, bool disturbance = false) {
   const delta::Parameters<double> par = minh();
   LoopConfig c;
   c.controller = ControllerKind::kComputedTorque;
@@ -74,6 +75,8 @@ double mismatch_error(double kp, double kd, double ki, double bandwidth, std::si
   c.computed_torque.kd = Vec3<double>::Constant(kd);
   c.computed_torque.ki = Vec3<double>::Constant(ki);
   c.estimator.bandwidth_rad_s = bandwidth;
+  c.estimator.kind = estimator;
+  c.estimator.estimate_disturbance = disturbance;
   c.trajectory.kind = control::Minh2020Circle{0.05, 1.0, -0.2};
   DeltaControlLoop loop(delta::Model<double>(par), c);
   sim::DeltaPlant sim_plant(par, {delta::DeltaDynamicsModel::kModel1RigidBars, 1.2, 1.0, 1, false});
@@ -104,6 +107,18 @@ TEST(DeltaLoop, MismatchAndDisturbancePaperGainsAndTunedGains) {
   EXPECT_LT(pid, pd);        // the integral removes part of the gravity-mismatch offset
   EXPECT_GT(pd, 1e-4);       // the mismatch and the disturbance are really there
   EXPECT_LT(tuned, 1e-4);    // ten times better than the paper's ≈ 1e-3 m
+}
+
+TEST(DeltaLoop, TheModelObserverWithItsDisturbanceStateBeatsTheAlphaBetaFilterUnderMismatch) {
+  // The plant's inertias are 1.2× the model's and the Minh 2020 disturbance
+  // acts: the observer's third state estimates the acceleration the model
+  // misses, so its rates stay unbiased; with the paper's PD gains the
+  // tracking error falls. Allocation-free like the α–β loop.
+  std::size_t a_ab = 1, a_mo = 1;
+  const double ab = mismatch_error(2500, 150, 0, 300, a_ab);
+  const double mo = mismatch_error(2500, 150, 0, 300, a_mo, control::EstimatorKind::kModelObserver, true);
+  EXPECT_EQ(a_ab + a_mo, 0u);
+  EXPECT_LT(mo, ab);
 }
 
 TEST(DeltaLoop, SlidingModeIsRejectedForTheDelta) {

@@ -93,12 +93,63 @@ TEST(Prs3Loop, SlidingModeConvergesFromTheDisturbedStart) {
   EXPECT_FALSE(loop.stopped());
 }
 
+/// The largest |ḣ_est − ḣ_true| per slider after `t_from`, with the estimator `est`,
+/// sliding mode with a boundary layer on trajectory (52) started on the reference.
+Vec3<double> worst_rate_error(const control::EstimatorConfig& est, double t_from) {
+  const prs3::Parameters<double> p = huang();
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  c.sliding_mode.boundary_layer = Vec3<double>::Constant(0.01);
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  c.estimator = est;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, /*exact_sensors=*/false);  // 17-bit encoder counts
+  plant.reset(c.trajectory.sample(0).q);
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  Vec3<double> worst = Vec3<double>::Zero();
+  for (int k = 0; k < 3000; ++k) {
+    plant.read(s);  // encoder counts; the frame also carries the true ḣ (unused by the loop)
+    plant.write(loop.step(s, k * 1'000'000LL));
+    if (k * 1e-3 >= t_from) worst = worst.cwiseMax((loop.estimator().hd() - s.hd_m_s).cwiseAbs());
+    EXPECT_EQ(plant.advance(1e-3), PlantStatus::kOk);
+  }
+  EXPECT_FALSE(loop.stopped());
+  return worst;
+}
+
+TEST(Prs3Loop, TheModelObserverRemovesTheRateLagOfTheAlphaBetaFilter) {
+  // Trajectory (52) accelerates (z̈_d = 0.1 m/s², α̈_d, β̈_d ≠ 0): the α–β
+  // filter's rate lags by ≈ 2ḧ/ω; the observer, fed the model's acceleration
+  // for the applied forces, has only the encoders' quantisation left.
+  control::EstimatorConfig ab;
+  control::EstimatorConfig mo;
+  mo.kind = control::EstimatorKind::kModelObserver;
+  const Vec3<double> e_ab = worst_rate_error(ab, 0.5);
+  const Vec3<double> e_mo = worst_rate_error(mo, 0.5);
+  for (int i = 0; i < 3; ++i) {
+    // α–β: ≈ 2ḧ/ω with the sliders' ḧ ≈ 0.1 m/s² of z̈_d = 0.1 m/s² → ≈ 6e-4 m/s.
+    EXPECT_GT(e_ab[i], 5e-4) << "slider " << i + 1;
+    // The observer: quantisation (≈ 3 µm/s) and the zero-order hold's drift of
+    // the acceleration within a period (what the model input holds constant).
+    EXPECT_LT(e_mo[i], 2e-5) << "slider " << i + 1;
+    EXPECT_LT(e_mo[i], 0.05 * e_ab[i]) << "slider " << i + 1;
+  }
+}
+
 TEST(Prs3Loop, ZeroAllocationsOverTenThousandCycles) {
   const prs3::Parameters<double> p = huang();
+  control::EstimatorConfig observer;
+  observer.kind = control::EstimatorKind::kModelObserver;
+  observer.estimate_disturbance = true;
+  observer.latency_periods = 1;
   for (ControllerKind kind : {ControllerKind::kJointPid, ControllerKind::kComputedTorque,
-                              ControllerKind::kSlidingMode, ControllerKind::kDecoupling}) {
+                              ControllerKind::kSlidingMode, ControllerKind::kDecoupling})
+  for (const control::EstimatorConfig& est : {control::EstimatorConfig{}, observer}) {
     LoopConfig c;
     c.controller = kind;
+    c.estimator = est;
     for (auto& g : c.pid) g = {20000, 1000, 400, 0.002, 300, 100};
     c.gravity_feedforward = true;
     c.trajectory.kind = control::Chen2021Cone{0.05, 1.0, 0.0};
@@ -115,7 +166,7 @@ TEST(Prs3Loop, ZeroAllocationsOverTenThousandCycles) {
       plant.write(loop.step(s, k * 1'000'000LL));
       ASSERT_EQ(plant.advance(1e-3), PlantStatus::kOk);
     }
-    EXPECT_EQ(counter.allocations(), 0u) << to_string(kind);
+    EXPECT_EQ(counter.allocations(), 0u) << to_string(kind) << (est.kind == control::EstimatorKind::kModelObserver ? " observer" : "");
     EXPECT_FALSE(loop.stopped()) << to_string(kind);
   }
 }

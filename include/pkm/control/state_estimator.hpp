@@ -1,9 +1,16 @@
 #pragma once
 /// \file state_estimator.hpp
 /// From what a real machine measures to the 3-PRS controller's state: encoder
-/// counts → slider heights (core/actuator.hpp) → forward kinematics
-/// (warm-started) → (z, α, β); rates by the per-slider α–β tracking filter on
-/// h (alpha_beta_filter.hpp), then q̇ = J_h⁻¹ ḣ (docs/control.md).
+/// counts → slider heights (core/actuator.hpp) → (h, ḣ) → forward kinematics
+/// (warm-started) → (z, α, β), q̇ = J_h⁻¹ ḣ (docs/control.md, "State
+/// estimation"). The joint states come from one of two estimators
+/// (EstimatorKind, the run file's `estimator.type`):
+///  - kAlphaBeta: the per-slider α–β tracking filter (alpha_beta_filter.hpp)
+///    for ḣ; the pose from the measured heights;
+///  - kModelObserver: the model-based observer (model_observer.hpp), which
+///    predicts with the model's acceleration for the applied forces (the loop
+///    hands it over: set_applied_acceleration) and may look across one period
+///    of feedback latency; the pose from the estimated heights.
 /// Allocation-free.
 
 #include <algorithm>
@@ -11,6 +18,7 @@
 #include <cstdint>
 
 #include "pkm/control/alpha_beta_filter.hpp"
+#include "pkm/control/model_observer.hpp"
 #include "pkm/core/actuator.hpp"
 #include "pkm/core/status.hpp"
 #include "pkm/core/types.hpp"
@@ -18,8 +26,51 @@
 
 namespace pkm::control {
 
+enum class EstimatorKind : std::uint8_t {
+  kAlphaBeta,      ///< α–β filter on the measured heights (no model)
+  kModelObserver,  ///< model-based observer (model_observer.hpp)
+};
+
 struct EstimatorConfig {
-  double bandwidth_rad_s{300.0};  ///< α–β filter bandwidth ω
+  double bandwidth_rad_s{300.0};     ///< ω of either estimator: error poles at e^{−ω T}
+  EstimatorKind kind{EstimatorKind::kAlphaBeta};
+  bool estimate_disturbance{false};  ///< kModelObserver: + the acceleration the model misses
+  int latency_periods{0};            ///< kModelObserver: the feedback is this many periods old (0 or 1)
+
+  ModelObserverConfig observer() const { return {bandwidth_rad_s, estimate_disturbance, latency_periods}; }
+};
+
+/// The state estimator's estimates of (h, ḣ) from the measured heights, either kind.
+class JointStateEstimator {
+ public:
+  JointStateEstimator() = default;
+  explicit JointStateEstimator(const EstimatorConfig& config)
+      : kind_(config.kind), filter_(config.bandwidth_rad_s), observer_(config.observer()) {}
+
+  void reset(const Vec3<double>& h0) {
+    filter_.reset(h0);
+    observer_.reset(h0);
+  }
+  void update(const Vec3<double>& h_measured, double dt_s) {
+    if (kind_ == EstimatorKind::kModelObserver) {
+      observer_.correct(h_measured, dt_s);
+    } else {
+      filter_.update(h_measured, dt_s);
+    }
+  }
+  /// kModelObserver: ḧ_model for the command just applied; ignored by the α–β filter.
+  void set_applied_acceleration(const Vec3<double>& hdd_model) { observer_.set_applied_acceleration(hdd_model); }
+
+  bool uses_model() const { return kind_ == EstimatorKind::kModelObserver; }
+  EstimatorKind kind() const { return kind_; }
+  const Vec3<double>& h() const { return uses_model() ? observer_.h() : filter_.position(); }
+  const Vec3<double>& hd() const { return uses_model() ? observer_.hd() : filter_.rate(); }
+  const ModelObserver<double>& observer() const { return observer_; }
+
+ private:
+  EstimatorKind kind_{EstimatorKind::kAlphaBeta};
+  AlphaBetaFilter<double> filter_{};
+  ModelObserver<double> observer_{};
 };
 
 /// Counts → h lives with the actuator (core/actuator.hpp); reachable here as before.
@@ -29,11 +80,11 @@ class Prs3StateEstimator {
  public:
   Prs3StateEstimator() = default;
   Prs3StateEstimator(const prs3::Model<double>& model, const EstimatorConfig& config)
-      : model_(&model), filter_(config.bandwidth_rad_s) {}
+      : model_(&model), joints_(config) {}
 
-  /// Starts the filter at the pose q0 (e.g. the FK of the first reading).
+  /// Starts the estimator at rest at the heights h0 (e.g. the first reading).
   void reset(const Vec3<double>& h0) {
-    filter_.reset(h0);
+    joints_.reset(h0);
     initialised_ = true;
     q_ = prs3::forward_kinematics_cold_start(*model_, h0);
   }
@@ -43,21 +94,30 @@ class Prs3StateEstimator {
   [[nodiscard]] KinematicsStatus update(const Vec3<double>& h_measured, double dt) {
     if (!h_measured.allFinite()) return KinematicsStatus::kNonFiniteInput;
     if (!initialised_) reset(h_measured);
-    filter_.update(h_measured, dt);
-    // Pose from the measured heights (not the filtered ones: FK is exact).
+    joints_.update(h_measured, dt);
+    // The pose from the measured heights with the α–β filter (FK is exact);
+    // from the estimated ones with the observer (filtered, and with latency
+    // the measured heights are a period old).
+    const Vec3<double>& h_pose = joints_.uses_model() ? joints_.h() : h_measured;
+    if (!h_pose.allFinite()) return KinematicsStatus::kNonFiniteInput;
     const prs3::ForwardKinematicsReport rep =
-        prs3::compute_forward_kinematics(*model_, h_measured, q_, config_fk_, J_h_q_);
+        prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_);
     last_fk_ = rep;
     if (rep.status != KinematicsStatus::kOk) return rep.status;
     q_ = config_fk_.q;
-    qd_ = J_h_q_.inverse() * filter_.rate();
+    qd_ = J_h_q_.inverse() * joints_.hd();
     return KinematicsStatus::kOk;
   }
 
   const Vec3<double>& q() const { return q_; }
   const Vec3<double>& qd() const { return qd_; }
-  const Vec3<double>& h() const { return filter_.position(); }
-  const Vec3<double>& hd() const { return filter_.rate(); }
+  /// Estimated heights (the α–β filter's smoothed ones, or the observer's now).
+  const Vec3<double>& h() const { return joints_.h(); }
+  const Vec3<double>& hd() const { return joints_.hd(); }
+  /// kModelObserver: ḧ_model for the command just applied (the next prediction).
+  void set_applied_acceleration(const Vec3<double>& hdd_model) { joints_.set_applied_acceleration(hdd_model); }
+  bool uses_model() const { return joints_.uses_model(); }
+  const JointStateEstimator& joints() const { return joints_; }
   const prs3::Configuration<double>& configuration() const { return config_fk_; }
   const prs3::ForwardKinematicsReport& last_fk() const { return last_fk_; }
 
@@ -66,7 +126,7 @@ class Prs3StateEstimator {
   prs3::Configuration<double> config_fk_{};
   Mat3<double> J_h_q_{Mat3<double>::Identity()};
   prs3::ForwardKinematicsReport last_fk_{};
-  AlphaBetaFilter<double> filter_{};
+  JointStateEstimator joints_{};
   Vec3<double> q_{Vec3<double>::Zero()}, qd_{Vec3<double>::Zero()};
   bool initialised_{false};
 };

@@ -167,6 +167,17 @@ KinematicsStatus compute_forward_dynamics(const Model<Scalar>& model, const Vec3
   return KinematicsStatus::kOk;
 }
 
+/// The slider accelerations ḧ (m/s²) the model gives for slider forces F (N)
+/// at the state whose terms are in `data` (compute_dynamics_terms), without
+/// external wrench: q̈ = M⁻¹ (J_hᵀ F − C q̇ − G) (Huang 2025 eq. (28)–(29)),
+/// ḧ = J_h q̈ + ḣ_bias. The model observer's input (control/model_observer.hpp).
+/// Allocation-free.
+template <class Scalar>
+Vec3<Scalar> joint_space_accelerations(const DynamicsData<Scalar>& data, const Vec3<Scalar>& F_N) {
+  const Vec3<Scalar> qdd = data.M.llt().solve(data.vel.J_h_q.transpose() * F_N - data.C_qd - data.G);
+  return data.vel.J_h_q * qdd + data.rates.hdd_bias;
+}
+
 /// Kinetic energy ½ q̇ᵀ M q̇ and potential energy −Σ m g·c (platform, rods,
 /// sliders; the rotor has no weight) at the state in `data`.
 template <class Scalar>

@@ -1,7 +1,8 @@
 #pragma once
 /// \file delta_loop.hpp
-/// The linear-delta control cycle (control_loop.hpp): counts → h; α–β filter
-/// → ḣ (control/alpha_beta_filter.hpp); closed-form FK → p; reference p_d(t)
+/// The linear-delta control cycle (control_loop.hpp): counts → h; the state
+/// estimator (control/state_estimator.hpp: α–β filter, or the model observer
+/// fed with ḧ = M̄⁻¹(F − C̄ḣ − ḡ)) → (h, ḣ); closed-form FK → p; reference p_d(t)
 /// → h_d (IK), ḣ_d = J_h ṗ_d, ḧ_d = J_h p̈_d + ḧ_bias; then, on the projected
 /// model M̄ ḧ + C̄ ḣ + ḡ = F (Minh 2020 eq. (20)–(21), delta/projected_dynamics.hpp),
 ///   kJointPid:        F = PID(h_d − h) [+ ḡ]
@@ -11,9 +12,9 @@
 
 #include <optional>
 
-#include "pkm/control/alpha_beta_filter.hpp"
 #include "pkm/control/computed_torque.hpp"
 #include "pkm/control/pid.hpp"
+#include "pkm/control/state_estimator.hpp"
 #include "pkm/delta/model.hpp"
 #include "pkm/delta/motion_state.hpp"
 #include "pkm/delta/projected_dynamics.hpp"
@@ -41,7 +42,7 @@ class DeltaControlLoop final : public ControlLoop {
   delta::DeltaDynamicsModel dynamics_;
   control::JointPid pid_;
   control::JointSpaceOuterLoop outer_;
-  control::AlphaBetaFilter<double> filter_;
+  control::JointStateEstimator estimator_;
   delta::DeltaDynamicsData<double> data_{};
   delta::MotionState<double> ref_state_{};
   Vec3<double> p_{Vec3<double>::Zero()};
