@@ -88,7 +88,11 @@ void run_cycles(ControlLoop& loop, Plant& plant, const SessionOptions& o, Shared
       loop.request_stop(kStopPlant);
       res.plant_fault = plant.fault_message();
     }
-    const CycleDecision d = sched.finish_cycle(realtime ? monotonic_now() : deadline);
+    Nanoseconds end = realtime ? monotonic_now() : deadline;
+    if (!realtime && o.lockstep_overrun_every > 0 && res.cycles % o.lockstep_overrun_every == 0) {
+      end = deadline + T + 1;  // injected overrun: ends just after the next slot began
+    }
+    const CycleDecision d = sched.finish_cycle(end);
     r.late = d.late ? 1 : 0;
     shared.ring.push(r);
     if (d.stop) loop.request_stop(kStopOverrun);

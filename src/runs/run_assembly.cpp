@@ -131,7 +131,7 @@ void AssembledRun::assemble_prs3(const RunOptions& options) {
   if (!sim::is_usable(st)) {
     throw RunSetupError(cfg.source_path + ": plant cannot start at initial_pose: " + std::string(sim::to_string(st)));
   }
-  auto adapter = std::make_unique<SimPlantAdapter>(plant);
+  auto adapter = std::make_unique<SimPlantAdapter>(plant, DrivePathModel{cfg.plant.permille_torque, cfg.plant.feedback_latency});
   adapter->prime();
   sim_->adapter = std::move(adapter);
   plant_ = sim_->adapter.get();
@@ -145,6 +145,7 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg, const RunOption
   run->session_.duration_s = cfg.duration_s;
   run->session_.realtime = cfg.realtime;
   run->session_.plant_watchdog_ns = cfg.loop.stall_timeout_ns;
+  run->session_.lockstep_overrun_every = cfg.inject_overrun_every;
   run->sim_ = std::make_unique<AssembledRun::SimulatedPlants>();
   if (run->is_delta()) {
     run->assemble_delta(options);

@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -410,7 +411,14 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
 
   if (const YAML::Node pl = root["plant"]) {
     const std::string p = "plant.";
-    rd.check_keys(pl, "plant", {"method", "encoder_noise", "friction", "mismatch", "disturbance", "substeps", "seed"});
+    rd.check_keys(pl, "plant",
+                  {"method", "encoder_noise", "friction", "mismatch", "disturbance", "substeps", "seed", "drive_path"});
+    if (const YAML::Node dp = pl["drive_path"]) {
+      if (is_delta) rd.fail("plant.drive_path", "is modelled for the 3-PRS plant only", dp);
+      rd.check_keys(dp, "plant.drive_path", {"permille_torque", "feedback_latency"});
+      cfg.plant.permille_torque = rd.boolean(dp, "permille_torque", "plant.drive_path.", false);
+      cfg.plant.feedback_latency = rd.boolean(dp, "feedback_latency", "plant.drive_path.", false);
+    }
     const std::string method = rd.text(pl, "method", p, "ida");
     if (method == "ida") {
       cfg.plant.method = PlantMethod::kIda;
@@ -454,7 +462,13 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
 
   if (const YAML::Node t = root["timing"]) {
     const std::string p = "timing.";
-    rd.check_keys(t, "timing", {"overrun", "max_catch_up", "fifo_priority", "lock_memory", "prefault_stack_kib", "cpu"});
+    rd.check_keys(t, "timing", {"overrun", "max_catch_up", "fifo_priority", "lock_memory", "prefault_stack_kib", "cpu",
+                                "inject_overrun_every"});
+    const double every = rd.number(t, "inject_overrun_every", p, 0);
+    if (!(every >= 0 && every <= 1e9) || every != std::floor(every)) {
+      rd.fail("timing.inject_overrun_every", "must be a whole number of cycles >= 0 (0: off)", t["inject_overrun_every"]);
+    }
+    cfg.inject_overrun_every = static_cast<std::uint32_t>(every);
     const std::string policy = rd.text(t, "overrun", p, "skip");
     if (policy == "skip") {
       cfg.schedule.policy = rt::OverrunPolicy::kSkip;

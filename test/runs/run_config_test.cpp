@@ -114,3 +114,53 @@ TEST(RunConfig, CsvTrajectoryReadsTheTable) {
 
 }  // namespace
 }  // namespace pkm::runs
+
+namespace pkm::runs {
+namespace {
+
+// estimator: {type, bandwidth, disturbance, latency_periods} (docs/control.md).
+TEST(RunConfig, EstimatorSectionSelectsTheModelObserver) {
+  const RunConfig ab = load_run_config_from_string(
+      "robot: huang2025\ntrajectory: {type: hold}\ncontroller: {type: decoupling}\n", "t.yaml", ".", kRobots);
+  EXPECT_EQ(ab.loop.estimator.kind, control::EstimatorKind::kAlphaBeta);
+  const RunConfig mo = load_run_config_from_string(
+      "robot: huang2025\ntrajectory: {type: hold}\ncontroller: {type: decoupling}\n"
+      "estimator: {type: model_observer, bandwidth: 150, disturbance: true, latency_periods: 1}\n",
+      "t.yaml", ".", kRobots);
+  EXPECT_EQ(mo.loop.estimator.kind, control::EstimatorKind::kModelObserver);
+  EXPECT_EQ(mo.loop.estimator.bandwidth_rad_s, 150.0);
+  EXPECT_TRUE(mo.loop.estimator.estimate_disturbance);
+  EXPECT_EQ(mo.loop.estimator.latency_periods, 1);
+}
+
+TEST(RunConfig, EstimatorErrorsNameTheKey) {
+  const std::string head = "robot: huang2025\ntrajectory: {type: hold}\ncontroller: {type: decoupling}\n";
+  const auto expect_key = [&](const std::string& tail, const std::string& key) {
+    try {
+      (void)load_run_config_from_string(head + tail, "t.yaml", ".", kRobots);
+      ADD_FAILURE() << "accepted: " << tail;
+    } catch (const RunConfigError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  };
+  expect_key("estimator: {type: kalman}\n", "estimator.type");
+  expect_key("estimator: {type: model_observer, latency_periods: 2}\n", "estimator.latency_periods");
+  expect_key("estimator: {type: alpha_beta, disturbance: true}\n", "estimator.disturbance");
+  expect_key("estimator: {type: model_observer, bandwidth: -1}\n", "estimator.bandwidth");
+  expect_key("estimator: {type: model_observer, gain: 1}\n", "estimator.gain");
+  expect_key("plant: {drive_path: {latency: true}}\n", "plant.drive_path.latency");
+  expect_key("timing: {inject_overrun_every: 2.5}\n", "timing.inject_overrun_every");
+}
+
+TEST(RunConfig, DrivePathAndInjectedOverrunsReachTheRun) {
+  const RunConfig c = load_run_config_from_string(
+      "robot: huang2025\ntrajectory: {type: hold}\ncontroller: {type: decoupling}\n"
+      "plant: {drive_path: {permille_torque: true, feedback_latency: true}}\ntiming: {inject_overrun_every: 100}\n",
+      "t.yaml", ".", kRobots);
+  EXPECT_TRUE(c.plant.permille_torque);
+  EXPECT_TRUE(c.plant.feedback_latency);
+  EXPECT_EQ(c.inject_overrun_every, 100u);
+}
+
+}  // namespace
+}  // namespace pkm::runs

@@ -42,6 +42,10 @@ struct SessionOptions {
   std::size_t ring_capacity{0};     ///< 0: room for the whole run (capped at 2²⁰ records)
   Nanoseconds plant_watchdog_ns{10'000'000};  ///< held command → zero after this much stall
   bool stop_on_safe_stop{true};     ///< end the run once the loop latched a stop (after one record)
+  /// Lock-step fault injection: every N-th cycle (N > 0) overruns into the
+  /// next slot, which the overrun policy then handles (kSkip: one skipped
+  /// slot, the plant advanced over it with the held command). 0: off.
+  std::uint32_t lockstep_overrun_every{0};
 };
 
 /// Receives every record the writer thread drains (non-real-time context).

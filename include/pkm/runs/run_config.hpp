@@ -46,6 +46,9 @@ struct PlantSection {
   Disturbance disturbance{Disturbance::kNone};
   double disturbance_scale{1};
   int substeps{1};                 ///< delta plant: RK4 steps per period
+  /// The CAN path modelled in process on the simulated 3-PRS (runs::DrivePathModel):
+  bool permille_torque{false};     ///< torque set-points in ‰ of the rated torque (INT16)
+  bool feedback_latency{false};    ///< feedback one period old (the TPDO of the previous SYNC)
   std::uint64_t seed{1};
 };
 
@@ -62,6 +65,9 @@ struct RunConfig {
   PlantSection plant{};
   rt::ScheduleConfig schedule{};
   rt::RealtimeOptions realtime{};
+  /// Lock-step fault injection (timing.inject_overrun_every): every N-th cycle
+  /// overruns into the next slot (rt::SessionOptions::lockstep_overrun_every).
+  std::uint32_t inject_overrun_every{0};
 };
 
 /// Reads a run file; the robot is resolved relative to the run file, then as

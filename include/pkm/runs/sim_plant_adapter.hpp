@@ -3,11 +3,17 @@
 /// The simulated plants of pkm::sim seen through the loop's rt::Plant
 /// interface (rt/plant.hpp): the 3-PRS sim::Plant (SUNDIALS IDA on the DAE or
 /// RK4 on the minimal ODE, encoder counts, mismatch, disturbances) and the
-/// linear delta's sim::DeltaPlant (RK4 on the projected model). advance()
+/// linear delta's sim::DeltaPlant (RK4 on the projected model), the 3-PRS
+/// optionally through an in-process model of the CAN path (DrivePathModel). advance()
 /// steps the plant with the last written force; a non-usable SimStatus is a
 /// fault. They live in the run-assembly layer, above both rt and sim, so the
 /// real-time loop library does not depend on the simulator.
 /// read/write/advance are allocation-free.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 
 #include "pkm/core/actuator.hpp"
 #include "pkm/rt/plant.hpp"
@@ -16,9 +22,20 @@
 
 namespace pkm::runs {
 
+/// What the CAN path does to the loop's signals, modelled in process on the
+/// simulated plant (docs/canopen.md §Cycle): the torque set-point travels in
+/// ‰ of the rated torque (CiA 402 0x6071, INT16, rounded), and the feedback
+/// is one period old (the TPDO is sampled at the SYNC that applies the new
+/// torque, so cycle k reads the pose of cycle k − 1).
+struct DrivePathModel {
+  bool permille_torque{false};  ///< F → round(‰ of rated torque) → F
+  bool feedback_latency{false};  ///< read() returns the readings one period old
+};
+
 class SimPlantAdapter final : public rt::Plant {
  public:
-  explicit SimPlantAdapter(sim::Plant& plant) : plant_(&plant) {}
+  explicit SimPlantAdapter(sim::Plant& plant, const DrivePathModel& drive_path = {})
+      : plant_(&plant), drive_path_(drive_path) {}
 
   /// After sim::Plant::reset(): takes its first readings (no time passes).
   void prime(double t0_s = 0.0) {
@@ -27,16 +44,29 @@ class SimPlantAdapter final : public rt::Plant {
     const sim::MechanismState& s = plant_->state();
     const ActuatorParameters<double>& a = plant_->model().parameters().actuator;
     for (int i = 0; i < 3; ++i) readings_.encoder_counts[i] = encoder_counts_from_height(s.h_m[i], a);
+    sampled_counts_ = readings_.encoder_counts;
     status_ = sim::SimStatus::kOk;
   }
 
   void read(rt::SensorFrame& sensors) override {
-    sensors.encoder_counts = readings_.encoder_counts;
+    sensors.encoder_counts = drive_path_.feedback_latency ? sampled_counts_ : readings_.encoder_counts;
     sensors.use_heights = false;
     sensors.use_rates = false;
   }
-  void write(const Vec3<double>& force_N) override { F_ = force_N; }
+  void write(const Vec3<double>& force_N) override {
+    F_ = force_N;
+    if (drive_path_.permille_torque) {
+      // The master's conversion and the drive's (can/units.hpp): ‰ rounded to INT16.
+      const ActuatorParameters<double>& a = plant_->model().parameters().actuator;
+      for (int i = 0; i < 3; ++i) {
+        double pm = std::round(torque_permille_from_torque(a, motor_torque_from_force(a, F_[i])));
+        pm = std::clamp(pm, -32767.0, 32767.0);
+        F_[i] = force_from_motor_torque(a, torque_from_permille(a, pm));
+      }
+    }
+  }
   rt::PlantStatus advance(double dt_s) override {
+    sampled_counts_ = readings_.encoder_counts;  // what the next read sees with latency
     status_ = plant_->step(F_, dt_s, readings_);
     return sim::is_usable(status_) ? rt::PlantStatus::kOk : rt::PlantStatus::kFault;
   }
@@ -47,7 +77,9 @@ class SimPlantAdapter final : public rt::Plant {
 
  private:
   sim::Plant* plant_;
+  DrivePathModel drive_path_{};
   sim::SensorReadings readings_{};
+  std::array<std::int64_t, 3> sampled_counts_{};
   Vec3<double> F_{Vec3<double>::Zero()};
   sim::SimStatus status_{sim::SimStatus::kOk};
 };
