@@ -92,3 +92,14 @@ if(TARGET pkm_ident)
     --robot ${PKM_APP_TEST_ROBOT} --log ${CMAKE_CURRENT_SOURCE_DIR}/data/log_without_forces.csv
     --out ${CMAKE_CURRENT_BINARY_DIR}/unused_identified.yaml --friction stribeck)
 endif()
+
+# The control robustness matrix (scripts/control-robustness.py, docs/results/
+# control-robustness.md): every controller x condition through `pkm run`, and
+# the ordering claims the doc makes asserted (--check). About 10 s.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME control_robustness
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/control-robustness.py
+                   --pkm $<TARGET_FILE:pkm> --check)
+  set_tests_properties(control_robustness PROPERTIES LABELS "control" TIMEOUT 300)
+endif()

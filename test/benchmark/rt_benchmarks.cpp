@@ -6,6 +6,7 @@
 #include "loop_benchmark_support.hpp"
 
 
+#include "pkm/control/model_observer.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/dynamics.hpp"
 #include "pkm/prs3/holding_forces.hpp"
@@ -46,6 +47,41 @@ void BM_FlIsmcUpdate(benchmark::State& state) {
   bench::step_alternating(state, loop, a, b);
 }
 BENCHMARK(BM_FlIsmcUpdate);
+
+// The same cycle with the model observer (estimator.type: model_observer): the
+// estimate from the observer, and after the command the model's acceleration
+// M⁻¹(Jᵀ F − C q̇ − G) handed to it for the next prediction.
+void BM_FlIsmcUpdateModelObserver(benchmark::State& state) {
+  const prs3::Model<double> model(huang());
+  rt::LoopConfig c = smc_config();
+  c.estimator.kind = control::EstimatorKind::kModelObserver;
+  rt::Prs3ControlLoop loop(model, c);
+  const rt::SensorFrame a = counts_at(model, Vec3<double>(0.01, 0.05, 0.3));
+  const rt::SensorFrame b = counts_at(model, Vec3<double>(0.0101, 0.0501, 0.3002));
+  bench::step_alternating(state, loop, a, b);
+}
+BENCHMARK(BM_FlIsmcUpdateModelObserver);
+
+// One observer update alone (control/model_observer.hpp): correct with the
+// measured heights, then the next period's model acceleration; the
+// disturbance state and the latency variant on (the most work per call).
+void BM_ModelObserverUpdate(benchmark::State& state) {
+  control::ModelObserver<double> observer(control::ModelObserverConfig{300.0, true, 1});
+  const Vec3<double> h0(0.2, 0.25, 0.3);
+  observer.reset(h0);
+  Vec3<double> h = h0;
+  const Vec3<double> a(0.1, -0.05, 0.02);
+  double t = 0;
+  for (auto _ : state) {
+    t += 1e-3;
+    h[0] = h0[0] + 0.05 * t * t;  // a moving measurement, so nothing folds away
+    observer.correct(h, 1e-3);
+    observer.set_applied_acceleration(a);
+    benchmark::DoNotOptimize(observer.hd().data());
+    if (t > 1.0) t = 0;
+  }
+}
+BENCHMARK(BM_ModelObserverUpdate);
 
 #if defined(PKM_BENCH_HAVE_SIM)
 void lockstep_cycle(benchmark::State& state, sim::Method method) {
