@@ -43,6 +43,8 @@ SATURATED = 1  # kLimitSaturated (include/pkm/control/actuator_limits.hpp)
 SMC = "  type: sliding_mode\n  c: 10\n  epsilon: 1\n  kappa: 1\n"
 CT = "  type: computed_torque\n  kp: 2500\n  kd: 100\n"
 OBSERVER = "estimator: {type: model_observer, bandwidth: 300%s}\n"
+OBSERVER_D = "estimator: {type: model_observer, bandwidth: 300, disturbance: true%s}\n"
+COMPENSATION = "  disturbance_compensation: true\n"
 
 
 def controllers(pid_gains):
@@ -58,6 +60,9 @@ def controllers(pid_gains):
         ("FL + SMC boundary layer 0.01, observer", SMC + "  boundary_layer: 0.01\n", OBSERVER, True),
         ("FL + SMC boundary layer 0.01, c = 40, observer",
          SMC.replace("c: 10", "c: 40") + "  boundary_layer: 0.01\n", OBSERVER, True),
+        ("computed torque, observer + disturbance compensation", CT + COMPENSATION, OBSERVER_D, True),
+        ("FL + SMC boundary layer 0.01, c = 40, observer + disturbance compensation",
+         SMC.replace("c: 10", "c: 40") + "  boundary_layer: 0.01\n" + COMPENSATION, OBSERVER_D, True),
     ]
 
 
@@ -87,16 +92,28 @@ def conditions(identified):
         ("CAN path: one-period feedback latency only, observer with latency compensation",
          "  drive_path: {feedback_latency: true}\n", "", None, False, True),
         ("one skipped cycle in 100", "", "timing: {inject_overrun_every: 100}\n", None, False, False),
+        ("nominal, trajectory (54): alpha = (3 pi/180) t^2", "", "", None, False, False, "54"),
+        ("nominal, trajectory (55)", "", "", None, False, False, "55"),
     ]
     return out
 
 
-def run_file(path, duration, controller, estimator, plant_lines, extra, robot, friction_ff, latency):
+# Trajectories: (52) started on the reference; (54) and (55) start at rest at the home pose, as their
+# references do (Huang 2025 §5).
+TRAJECTORIES = {
+    "52": ("huang2025_smc", "{z: 0.0, alpha_deg: 0, beta_deg: 45}"),
+    "54": ("huang2025_exp54", "{z: 0.0, alpha_deg: 0, beta_deg: 0}"),
+    "55": ("huang2025_exp55", "{z: 0.0, alpha_deg: 0, beta_deg: 0}"),
+}
+
+
+def run_file(path, duration, controller, estimator, plant_lines, extra, robot, friction_ff, latency, traj="52"):
     est = estimator % (", latency_periods: 1" if latency else "") if estimator else ""
     ff = "  friction_feedforward: true\n" if friction_ff else ""
+    kind, pose = TRAJECTORIES[traj]
     text = ("robot: %s\nduration: %g\nrate: 1000\n"
-            "initial_pose: {z: 0.0, alpha_deg: 0, beta_deg: 45}\n"
-            "trajectory: {type: huang2025_smc}\n"
+            "initial_pose: " + pose + "\n"
+            "trajectory: {type: " + kind + "}\n"
             "controller:\n%s%s%s"
             "plant:\n  method: ode\n%s"
             "limits:\n  force_max: 1000\n%s") % (robot or ROBOT, duration, controller, ff, est, plant_lines, extra)
@@ -130,10 +147,10 @@ def evaluate(csv_path, returncode):
     return m
 
 
-def run(pkm, workdir, name, duration, controller, estimator, plant, extra, robot, ff, latency):
+def run(pkm, workdir, name, duration, controller, estimator, plant, extra, robot, ff, latency, traj="52"):
     y = os.path.join(workdir, name + ".yaml")
     c = os.path.join(workdir, name + ".csv")
-    run_file(y, duration, controller, estimator, plant, extra, robot, ff, latency)
+    run_file(y, duration, controller, estimator, plant, extra, robot, ff, latency, traj)
     p = subprocess.run([pkm, "run", "--config", y, "--out", c], capture_output=True, text=True)
     if p.returncode not in (0, 1):
         sys.exit("control-robustness: pkm run failed on %s:\n%s" % (y, p.stderr))
@@ -188,20 +205,22 @@ def main():
     rows = controllers(pid_gains)
     conds = conditions(a.identified)
     table = {}
-    for ci, (cname, plant, extra, robot, ff, latency) in enumerate(conds):
+    for ci, (cname, plant, extra, robot, ff, latency, *traj) in enumerate(conds):
         print("[%d/%d] %s" % (ci + 1, len(conds), cname), file=sys.stderr)
         for ri, (rname, block, est, _) in enumerate(rows):
             table[(cname, rname)] = run(a.pkm, work, "c%d-r%d" % (ci, ri), duration, block, est, plant, extra,
-                                        robot, ff, latency)
+                                        robot, ff, latency, *traj)
 
     nominal = conds[0][0]
-    pid, ct_ab, ct_mo, sign_ab, sign_mo, bl_mo, bl40_mo = [r[0] for r in rows]
+    pid, ct_ab, ct_mo, sign_ab, sign_mo, bl_mo, bl40_mo, ct_dc, bl40_dc = [r[0] for r in rows]
     T = lambda c, r: table[(c, r)]
     lat_off = "CAN path: one-period feedback latency only, observer without latency compensation"
     lat_on = "CAN path: one-period feedback latency only, observer with latency compensation"
     noise2 = "encoder noise 2 counts"
     payload = "payload +30 % of the platform mass"
     axes = ("z", "alpha", "beta")
+    exp54 = "nominal, trajectory (54): alpha = (3 pi/180) t^2"
+    exp55 = "nominal, trajectory (55)"
     claims = [
         ("nominal: computed torque with the observer beats the tuned joint PID on every axis, RMS and max",
          beats(T(nominal, ct_mo), T(nominal, pid))),
@@ -226,12 +245,33 @@ def main():
          "nominal RMS on every axis; without it the z RMS is 10x the nominal or more",
          all(T(lat_on, ct_mo)[ax + "_rms"] <= 1.2 * T(nominal, ct_mo)[ax + "_rms"] for ax in axes)
          and T(lat_off, ct_mo)["z_rms"] >= 10 * T(nominal, ct_mo)["z_rms"]),
-        ("payload +30 %: the tuned joint PID beats every model-based law on every axis (RMS): the linearisation "
-         "cancels the wrong gravity, and the paper's eps = 1 m/s^2 is below what the missing mass asks",
+        ("payload +30 %: without disturbance compensation the tuned joint PID beats every model-based law on "
+         "every axis (RMS): the linearisation cancels the wrong gravity, and the paper's eps = 1 m/s^2 is below "
+         "the ~1.7 m/s^2 the missing mass asks",
          all(T(payload, pid)[ax + "_rms"] < T(payload, r)[ax + "_rms"]
              for r in (ct_ab, ct_mo, sign_ab, sign_mo, bl_mo, bl40_mo) for ax in axes)),
+        ("payload +30 % and inertia +-20 %: with the observer's disturbance estimate compensated, computed torque "
+         "beats the tuned joint PID on every axis, RMS and max",
+         all(beats(T(c, ct_dc), T(c, pid)) for c in (payload, "inertia parameters +20 %",
+                                                      "inertia parameters -20 %"))),
+        ("nominal: disturbance compensation does not make computed torque worse on any axis (RMS)",
+         all(T(nominal, ct_dc)[ax + "_rms"] <= T(nominal, ct_mo)[ax + "_rms"] for ax in axes)),
+        ("trajectories (54) and (55): computed torque and FL + SMC (c = 40, boundary layer), with the observer "
+         "and its disturbance estimate compensated, beat the tuned joint PID on every axis, RMS and max",
+         all(beats(T(c, r), T(c, pid)) for c in (exp54, exp55) for r in (ct_dc, bl40_dc))),
+        ("trajectory (55): computed torque and FL + SMC (c = 10 and c = 40, boundary layer) with the observer "
+         "beat the tuned joint PID on every axis, RMS and max, without disturbance compensation too",
+         all(beats(T(exp55, r), T(exp55, pid)) for r in (ct_mo, bl_mo, bl40_mo))),
+        ("trajectory (54): without disturbance compensation the observer-based laws lose to the tuned joint PID "
+         "on alpha (RMS): the model acceleration is held over the period while the pose moves (zero-order hold), "
+         "a rate bias only the disturbance state removes",
+         all(T(exp54, r)["alpha_rms"] > T(exp54, pid)["alpha_rms"] for r in (ct_mo, bl_mo, bl40_mo))),
+        ("CAN path (permille torque and latency): computed torque with the observer's latency variant and "
+         "disturbance compensation beats the tuned joint PID on every axis, RMS and max",
+         beats(T("CAN path: permille torque, one-period feedback latency", ct_dc),
+               T("CAN path: permille torque, one-period feedback latency", pid))),
         ("no run of a model-based law with the observer ends in a safe stop",
-         not any(T(c[0], r)["stopped"] for c in conds for r in (ct_mo, bl_mo, bl40_mo))),
+         not any(T(c[0], r)["stopped"] for c in conds for r in (ct_mo, bl_mo, bl40_mo, ct_dc, bl40_dc))),
     ]
 
     lines = []

@@ -22,6 +22,12 @@ void validate_loop_config(const LoopConfig& c, std::string_view mechanism, bool 
             "'" + std::string(to_string(c.controller)) + "' is implemented for the 3-PRS only; the " +
                 std::string(mechanism) + " takes joint_pid or computed_torque");
   }
+  if (c.disturbance_compensation) {
+    require(c.controller != ControllerKind::kJointPid, "disturbance_compensation",
+            "applies to the model-based laws (computed_torque, sliding_mode, decoupling), not joint_pid");
+    require(c.estimator.kind == control::EstimatorKind::kModelObserver && c.estimator.estimate_disturbance,
+            "disturbance_compensation", "needs estimator: {type: model_observer, disturbance: true}");
+  }
   switch (c.controller) {
     case ControllerKind::kComputedTorque:
       if (const auto why = control::check_hurwitz(c.computed_torque)) {

@@ -78,7 +78,10 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
     F = pid_.update(h_ref, hd_ref, h_state, ff, dt);
   } else {
     // Minh 2020 eq. (24)/(31) on the projected model: F = M̄ v + C̄ ḣ + ḡ.
-    F = delta::joint_space_forces(pd, outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt));
+    Vec3<double> v = outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt);
+    // The observer's estimate of the acceleration the model misses (disturbance_compensation).
+    if (config_.disturbance_compensation) v -= estimator_.observer().disturbance();
+    F = delta::joint_space_forces(pd, v);
   }
   const Vec3<double>& command = finish_step(F, h, dt);
   // The observer predicts the next period with ḧ = M̄⁻¹(F − C̄ḣ − ḡ) (Minh 2020 eq. (20)).

@@ -108,7 +108,9 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
   r.q = q;
   r.error = q - ref.q;
 
-  // 3. Controller.
+  // 3. Controller. d̂: the observer's estimate of the slider acceleration the
+  // model misses (zero unless estimated), subtracted from v when asked.
+  const Vec3<double>& d_hat = estimator_.joints().observer().disturbance();
   Vec3<double> F = Vec3<double>::Zero();
   switch (config_.controller) {
     case ControllerKind::kJointPid: {
@@ -118,19 +120,24 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
       break;
     }
     case ControllerKind::kComputedTorque: {
-      const Vec3<double> v = outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt);
+      Vec3<double> v = outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt);
+      if (config_.disturbance_compensation) v -= d_hat;
       F = control::prs3_joint_space_forces(data_, v);
       break;
     }
     case ControllerKind::kSlidingMode: {
-      const Vec3<double> v = smc_.update(q, qd, ref.q, ref.qd, ref.qdd, dt);
+      Vec3<double> v = smc_.update(q, qd, ref.q, ref.qd, ref.qdd, dt);
       r.surface = smc_.surface();
+      if (config_.disturbance_compensation) v -= data_.vel.J_h_q.inverse() * d_hat;
       F = control::feedback_linearizing_forces(data_, v);
       break;
     }
-    case ControllerKind::kDecoupling:
-      F = control::feedback_linearizing_forces(data_, config_.virtual_input);
+    case ControllerKind::kDecoupling: {
+      Vec3<double> v = config_.virtual_input;
+      if (config_.disturbance_compensation) v -= data_.vel.J_h_q.inverse() * d_hat;
+      F = control::feedback_linearizing_forces(data_, v);
       break;
+    }
   }
   if (config_.friction_feedforward) {
     const auto& fr = model_.parameters().friction.prismatic;

@@ -256,8 +256,9 @@ void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool
   const std::string p = "controller.";
   rt::LoopConfig& L = cfg.loop;
   const std::string type = rd.text(c, "type", p, "");
-  const std::set<std::string> common{"type", "gravity_feedforward", "friction_feedforward", "estimator_bandwidth",
-                                     "watchdog_timeout", "model"};
+  const std::set<std::string> common{"type",          "gravity_feedforward", "friction_feedforward",
+                                     "estimator_bandwidth", "watchdog_timeout", "model",
+                                     "disturbance_compensation"};
   auto keys = [&](std::set<std::string> extra) {
     extra.insert(common.begin(), common.end());
     rd.check_keys(c, "controller", extra);
@@ -309,6 +310,7 @@ void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool
   }
   L.gravity_feedforward = rd.boolean(c, "gravity_feedforward", p, false);
   L.friction_feedforward = rd.boolean(c, "friction_feedforward", p, false);
+  L.disturbance_compensation = rd.boolean(c, "disturbance_compensation", p, false);
   L.estimator.bandwidth_rad_s = rd.positive(c, "estimator_bandwidth", p, L.estimator.bandwidth_rad_s);
   L.stall_timeout_ns = static_cast<rt::Nanoseconds>(rd.positive(c, "watchdog_timeout", p, 0.01) * 1e9);
   const std::string model = rd.text(c, "model", p, "model1");

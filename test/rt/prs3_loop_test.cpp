@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <numbers>
 
@@ -150,6 +152,7 @@ TEST(Prs3Loop, ZeroAllocationsOverTenThousandCycles) {
     LoopConfig c;
     c.controller = kind;
     c.estimator = est;
+    c.disturbance_compensation = est.kind == control::EstimatorKind::kModelObserver && kind != ControllerKind::kJointPid;
     for (auto& g : c.pid) g = {20000, 1000, 400, 0.002, 300, 100};
     c.gravity_feedforward = true;
     c.trajectory.kind = control::Chen2021Cone{0.05, 1.0, 0.0};
@@ -207,6 +210,74 @@ TEST(Prs3Loop, StallLongerThanTheWatchdogTimeoutTripsSafeStop) {
   EXPECT_FALSE(loop.stopped());
   EXPECT_TRUE(loop.step(s, 10'000'001).isZero());
   EXPECT_EQ(loop.stop_reason(), kStopWatchdog);
+}
+
+/// Max |q − q_d| over t ∈ (0.5 s, 3 s] of computed torque on trajectory (52)
+/// from the reference, against a plant carrying an unknown 1.245 kg payload
+/// (+30 % of the platform), exact heights, the rates from the estimator.
+double payload_error(const control::EstimatorConfig& est, bool compensate) {
+  const prs3::Parameters<double> nominal = huang();
+  prs3::Parameters<double> heavy = nominal;
+  heavy.payload.mass_kg = 0.3 * nominal.platform.mass_kg;
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.computed_torque.kd = Vec3<double>::Constant(100);
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  c.estimator = est;
+  c.disturbance_compensation = compensate;
+  Prs3ControlLoop loop(prs3::Model<double>(nominal), c);
+  test::Rk4Plant plant(heavy, /*exact_sensors=*/false);
+  plant.reset(c.trajectory.sample(0).q);
+  SensorFrame s;
+  plant.read(s);
+  loop.start(s, 0);
+  double worst = 0;
+  for (int k = 0; k < 3000; ++k) {
+    plant.read(s);
+    plant.write(loop.step(s, k * 1'000'000LL));
+    EXPECT_EQ(plant.advance(1e-3), PlantStatus::kOk);
+    const double t = (k + 1) * 1e-3;
+    if (t > 0.5) worst = std::max(worst, (plant.true_pose() - c.trajectory.sample(t).q).cwiseAbs().maxCoeff());
+  }
+  EXPECT_FALSE(loop.stopped());
+  return worst;
+}
+
+TEST(Prs3Loop, TheObserversDisturbanceEstimateCompensatesAnUnknownPayload) {
+  // The linearisation cancels the nominal gravity: 12 N short on a ~7 kg
+  // platform. The observer's third state estimates the missing slider
+  // acceleration; subtracted from v it restores q̈ = v.
+  control::EstimatorConfig eso;
+  eso.kind = control::EstimatorKind::kModelObserver;
+  eso.estimate_disturbance = true;
+  const double uncompensated = payload_error(eso, false);
+  const double compensated = payload_error(eso, true);
+  EXPECT_GT(uncompensated, 5e-4);  // the gravity offset over k_P: ≈ 1.7 m/s² / 2500 s⁻² ≈ 0.7 mm
+  // What is left is the transient of the estimate (the third pole at e^{−ωT})
+  // while the reference accelerates: two orders of magnitude down.
+  EXPECT_LT(compensated, 0.05 * uncompensated);
+  std::printf("payload: max error %.3g uncompensated, %.3g compensated\n", uncompensated, compensated);
+}
+
+TEST(Prs3Loop, DisturbanceCompensationNeedsTheObserversDisturbanceState) {
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.disturbance_compensation = true;
+  c.estimator.kind = control::EstimatorKind::kModelObserver;  // without its disturbance state
+  EXPECT_THROW(
+      {
+        try {
+          Prs3ControlLoop loop(prs3::Model<double>(huang()), c);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("controller.disturbance_compensation"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::invalid_argument);
+  c.estimator.estimate_disturbance = true;
+  c.controller = ControllerKind::kJointPid;
+  for (auto& g : c.pid) g = {1000, 0, 10, 0.002, 100, 100};
+  EXPECT_THROW(Prs3ControlLoop(prs3::Model<double>(huang()), c), std::invalid_argument);  // not a model-based law
 }
 
 TEST(Prs3Loop, NonHurwitzGainsAreAClearConfigurationError) {

@@ -66,6 +66,12 @@ struct LoopConfig {
   Vec3<double> virtual_input{Vec3<double>::Zero()};
   bool gravity_feedforward{false};   ///< kJointPid: + J⁻ᵀ G(q) from the controller's model
   bool friction_feedforward{false};  ///< all laws: + the model's slider friction at ḣ_ref
+  /// Model-based laws: subtract the observer's estimate d̂ of the acceleration
+  /// the model misses from the outer law's v (computed torque: v_h − d̂;
+  /// FL + SMC and decoupling: v_q − J_h⁻¹ d̂), so the linearised plant is again
+  /// q̈ = v under a constant mismatch (payload, inertia, friction). Needs the
+  /// model observer with its disturbance state.
+  bool disturbance_compensation{false};
   control::EstimatorConfig estimator{};
   control::ActuatorLimitsConfig limits{};
   Nanoseconds stall_timeout_ns{10'000'000};  ///< watchdog: > this between steps → safe stop
