@@ -20,7 +20,7 @@ struct SessionRun {
   SessionResult result;
 };
 
-SessionRun run(ClockMode mode, OverrunPolicy policy, double duration) {
+SessionRun run(ClockMode mode, OverrunPolicy policy, double duration, std::uint32_t overrun_every = 0) {
   const prs3::Parameters<double> p = io::load_robot(test::source_path("config/robots/huang2025.yaml")).prs3;
   LoopConfig c;
   c.controller = ControllerKind::kSlidingMode;
@@ -33,6 +33,7 @@ SessionRun run(ClockMode mode, OverrunPolicy policy, double duration) {
   o.schedule.policy = policy;
   o.schedule.max_catch_up = 1 << 30;  // catch up however late: every slot runs
   o.duration_s = duration;
+  o.lockstep_overrun_every = overrun_every;
   SessionRun out;
   out.result = run_session(loop, plant, o, [&](const CycleRecord& r) { out.records.push_back(r); });
   return out;
@@ -61,6 +62,28 @@ TEST(Session, LockstepWithSkipPolicyHasNoMissesAndAllRecords) {
   EXPECT_EQ(a.result.schedule.late_cycles, 0u);
   EXPECT_EQ(a.records.back().t_s, 1.0);
   for (std::size_t k = 1; k < a.records.size(); ++k) ASSERT_GT(a.records[k].t_s, a.records[k - 1].t_s);
+}
+
+TEST(Session, InjectedOverrunsSkipOneSlotEachAndThePlantKeepsGridTime) {
+  // timing.inject_overrun_every: 100 — every 100th cycle overruns into the next
+  // slot; the skip policy drops that slot and the plant is advanced over it.
+  const SessionRun a = run(ClockMode::kLockstep, OverrunPolicy::kSkip, 1.0, 100);
+  // 1001 slots; the 100th, 200th, …, 900th cycle run overrun (the 9 skipped
+  // slots leave 992 cycles, so there is no 1000th).
+  EXPECT_EQ(a.result.schedule.late_cycles, 9u);
+  EXPECT_EQ(a.result.schedule.skipped_slots, 9u);
+  EXPECT_EQ(a.records.size(), 1001u - 9u);
+  int gaps = 0;
+  for (std::size_t k = 1; k < a.records.size(); ++k) {
+    const double step = a.records[k].t_s - a.records[k - 1].t_s;
+    if (step > 1.5e-3) {
+      ++gaps;
+      EXPECT_NEAR(step, 2e-3, 1e-12);
+      EXPECT_EQ(a.records[k].skipped_before, 1u);
+    }
+  }
+  EXPECT_EQ(gaps, 9);
+  EXPECT_EQ(a.result.stop_reason, kStopNone);
 }
 
 /// Rk4Plant that counts advance() calls, stalls once for 5 periods, and
