@@ -86,7 +86,12 @@ struct Problem {
   double gain_reference{0};        ///< g₀ = (2π/lead) η of the robot file: τ residuals in force units
   prs3::FrictionParameters<double> structure{};
   std::array<bool, kFrictionCount> free{};
+  /// The value of each held coefficient; for mu_static under static_excess
+  /// the held excess μ_s − μ.
   std::array<double, kFrictionCount> fixed{};
+  /// The slider law is coulomb_viscous_static: η₃ is the log of the excess
+  /// μ_s − μ, so μ_s ≥ μ (what a robot file requires) by construction.
+  bool static_excess{false};
   Vec3<double> inv_sigma{1, 1, 1};
   template <class T>
   void inertial(const T* block, T* pi) const {
@@ -109,10 +114,20 @@ void inertial_from_blocks(const T* theta_P, const T* theta_L, const T* extra, T*
   pi[kRotorIndex] = extra[1];
 }
 
+/// The coefficients (kFrictionNames order) at η: a free one is exp(η), a held
+/// one its fixed value; under static_excess μ_s = μ + (exp(η₃) or the held
+/// excess) (docs/identification.md §3, Physical validity).
 template <class T>
 void friction_coefficients(const Problem& p, const T* eta, T* values) {
   using std::exp;
   for (int k = 0; k < kFrictionCount; ++k) values[k] = p.free[k] ? exp(eta[k]) : T(p.fixed[k]);
+  if (p.static_excess) values[3] += values[2];
+}
+
+/// μ_s − μ of a friction parameter set, the excess stage 2 holds or starts
+/// from (0 when μ_s is below μ: a law without a static level, whose μ_s means nothing).
+double static_excess_of(const prs3::FrictionParameters<double>& f) {
+  return std::max(f.prismatic.mu_static - f.prismatic.mu, 0.0);
 }
 
 /// Derivatives carried by the Jacobian pass: π (kStandardCount), then the
@@ -284,8 +299,12 @@ class ForceResidual final : public ceres::CostFunction {
         if (jacobians[1]) {
           for (int k = 0; k < kFrictionCount; ++k) {
             // ∂c/∂η = c for c = exp(η); a held coefficient does not depend on η.
+            // Under static_excess μ_s = μ + exp(η₃): ∂μ_s/∂η₂ = μ, ∂μ_s/∂η₃ = μ_s − μ.
+            double dF_deta = dF(i, kStandardCount + k) * values[k];
+            if (p.static_excess && k == 2) dF_deta += dF(i, kStandardCount + 3) * values[2];
+            if (p.static_excess && k == 3) dF_deta = dF(i, kStandardCount + 3) * (values[3] - values[2]);
             jacobians[1][row * kFrictionCount + static_cast<std::size_t>(k)] =
-                p.free[static_cast<std::size_t>(k)] ? -w * s * dF(i, kStandardCount + k) * values[k] : 0.0;
+                p.free[static_cast<std::size_t>(k)] ? -w * s * dF_deta : 0.0;
           }
         }
         // ∂(−s F)/∂η_g = s F for g = g_lead exp(η_g).
@@ -301,43 +320,56 @@ class ForceResidual final : public ceres::CostFunction {
   double weight_;
 };
 
-/// The plane h_x = c_b m of the rod's (m, h_x) in π (the rod COM held at c_b):
-/// π ⊕ δ = π + B δ with B the identity but for the tangent m-direction,
-/// which moves (m, h_x) by (1, c_b). Exact (the plane is linear).
-class RodComOnBound final : public ceres::Manifold {
+/// The active bounds of stage 2 on π as a linear manifold, π ⊕ δ = π + B δ
+/// (exact: every held set is a plane): the rod COM held at c_b, h_x = c_b m
+/// (the tangent m-direction moves (m, h_x) by (1, c_b)), and the reflected
+/// rotor mass held at its bound 0 (its direction dropped). B's columns are
+/// unit vectors but for the rod's (1, c_b), so Minus is B⁺ = (BᵀB)⁻¹Bᵀ.
+class HeldBounds final : public ceres::Manifold {
  public:
-  explicit RodComOnBound(double c_b) : c_b_(c_b) {}
+  HeldBounds(std::optional<double> rod_com_m, bool rotor_held) {
+    std::vector<Eigen::Matrix<double, kStandardCount, 1>> columns;
+    for (int k = 0; k < kStandardCount; ++k) {
+      if (rod_com_m && k == kRodOffset + 1) continue;  // h_x follows m
+      if (rotor_held && k == kRotorIndex) continue;
+      Eigen::Matrix<double, kStandardCount, 1> b = Eigen::Matrix<double, kStandardCount, 1>::Zero();
+      b[k] = 1.0;
+      if (rod_com_m && k == kRodOffset) b[kRodOffset + 1] = *rod_com_m;
+      columns.push_back(b);
+    }
+    B_.resize(kStandardCount, static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t c = 0; c < columns.size(); ++c) B_.col(static_cast<Eigen::Index>(c)) = columns[c];
+    B_pinv_ = (B_.transpose() * B_).ldlt().solve(B_.transpose());
+  }
   int AmbientSize() const override { return kStandardCount; }
-  int TangentSize() const override { return kStandardCount - 1; }
+  int TangentSize() const override { return static_cast<int>(B_.cols()); }
   bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
-    for (int k = 0; k < kStandardCount; ++k) x_plus_delta[k] = x[k] + (k < kRodOffset + 1 ? delta[k] : 0.0);
-    x_plus_delta[kRodOffset + 1] += c_b_ * delta[kRodOffset];
-    for (int k = kRodOffset + 2; k < kStandardCount; ++k) x_plus_delta[k] += delta[k - 1];
+    using Vec = Eigen::Matrix<double, kStandardCount, 1>;
+    Eigen::Map<Vec> out(x_plus_delta);
+    out = Eigen::Map<const Vec>(x) + B_ * Eigen::Map<const Eigen::VectorXd>(delta, B_.cols());
     return true;
   }
   bool PlusJacobian(const double* /*x*/, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, kStandardCount, kStandardCount - 1, Eigen::RowMajor>> B(jacobian);
-    B.setZero();
-    for (int k = 0; k <= kRodOffset; ++k) B(k, k) = 1.0;
-    B(kRodOffset + 1, kRodOffset) = c_b_;
-    for (int k = kRodOffset + 2; k < kStandardCount; ++k) B(k, k - 1) = 1.0;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobian, kStandardCount,
+                                                                                          B_.cols());
+    J = B_;
     return true;
   }
   bool Minus(const double* y, const double* x, double* y_minus_x) const override {
-    for (int k = 0; k <= kRodOffset; ++k) y_minus_x[k] = y[k] - x[k];
-    for (int k = kRodOffset + 2; k < kStandardCount; ++k) y_minus_x[k - 1] = y[k] - x[k];
+    using Vec = Eigen::Matrix<double, kStandardCount, 1>;
+    Eigen::Map<Eigen::VectorXd> out(y_minus_x, B_.cols());
+    out = B_pinv_ * (Eigen::Map<const Vec>(y) - Eigen::Map<const Vec>(x));
     return true;
   }
   bool MinusJacobian(const double* /*x*/, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, kStandardCount - 1, kStandardCount, Eigen::RowMajor>> D(jacobian);
-    D.setZero();
-    for (int k = 0; k <= kRodOffset; ++k) D(k, k) = 1.0;
-    for (int k = kRodOffset + 2; k < kStandardCount; ++k) D(k - 1, k) = 1.0;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobian, B_.cols(),
+                                                                                          kStandardCount);
+    J = B_pinv_;
     return true;
   }
 
  private:
-  double c_b_;
+  Eigen::MatrixXd B_, B_pinv_;
 };
 
 /// w P_N S⁻¹ (π − π₀): the unseen directions stay near the initial guess.
@@ -828,6 +860,7 @@ Eigen::Matrix<double, kStandardCount, 1> project_onto_base_parameters(
     pi.segment<8>(kRodOffset) = pi_nominal.segment<8>(kRodOffset);
   }
   if (!(candidate[kSliderIndex] > 0)) pi[kSliderIndex] = pi_nominal[kSliderIndex];
+  if (!(candidate[kRotorIndex] >= 0)) pi[kRotorIndex] = std::max(pi_nominal[kRotorIndex], 0.0);
   return pi;
 }
 
@@ -884,6 +917,8 @@ struct FullModelProblem {
   Eigen::MatrixXd prior_P;
   Eigen::Matrix<double, kStandardCount, 1> pi_start;
   std::optional<double> rod_com_bound;  ///< c_b of the active rod-COM bound
+  bool rotor_at_bound{false};           ///< J_m (2π/P)² held at its bound 0
+  bool efficiency_at_bound{false};      ///< the identified efficiency held at its bound 1
   bool gain_free{false};
   const IdentificationOptions* options{nullptr};
 
@@ -899,18 +934,18 @@ struct FullModelProblem {
     problem.structure = linear.friction_structure;
     problem.free = linear.friction_identified;
     problem.fixed = friction_values(linear.friction_structure);
+    problem.static_excess = linear.friction_structure.prismatic.law == FrictionLaw::kCoulombViscousStatic;
+    if (problem.static_excess) problem.fixed[3] = static_excess_of(linear.friction_structure);
     for (int k = 0; k < kFrictionCount; ++k) {
       if (linear.friction_held[static_cast<std::size_t>(k)]) {
         problem.free[static_cast<std::size_t>(k)] = false;
-        problem.fixed[static_cast<std::size_t>(k)] = friction_values(data.robot.friction)[static_cast<std::size_t>(k)];
+        problem.fixed[static_cast<std::size_t>(k)] = held_value(data, k);
       }
     }
     problem.inv_sigma = linear.noise_sigma_N.cwiseInverse();
     for (int k = 0; k < kStandardCount; ++k) pi_block[k] = pi_start[k];
     for (int k = 0; k < kFrictionCount; ++k) {
-      eta_f[k] = linear.friction_identified[static_cast<std::size_t>(k)]
-                     ? std::log(linear.friction_start[static_cast<std::size_t>(k)])
-                     : 0.0;
+      eta_f[k] = linear.friction_identified[static_cast<std::size_t>(k)] ? std::log(start_value(linear, k)) : 0.0;
     }
     eta_g[0] = std::log(linear.efficiency_start);
     const RelativeBaseMap map = relative_base_map(linear.base, pi_start);
@@ -924,6 +959,23 @@ struct FullModelProblem {
     }
   }
   FullModelProblem(const FullModelProblem&) = delete;
+
+  /// exp(η_k) at stage 2's start: the coefficient, or under static_excess
+  /// for μ_s the excess over μ's start (half of μ's when the starts give
+  /// none: friction_structure's μ_s = 1.5 μ).
+  double start_value(const LinearEstimate& linear, int k) const {
+    const double v = linear.friction_start[static_cast<std::size_t>(k)];
+    if (!(problem.static_excess && k == 3)) return v;
+    const double excess = v - linear.friction_start[2];
+    return excess > 0 ? excess : 0.5 * linear.friction_start[2];
+  }
+
+  /// The value a coefficient is held at: the robot file's (under
+  /// static_excess for μ_s the file's excess over its μ).
+  double held_value(const IdentificationData& data, int k) const {
+    if (problem.static_excess && k == 3) return static_excess_of(data.robot.friction);
+    return friction_values(data.robot.friction)[static_cast<std::size_t>(k)];
+  }
   FullModelProblem& operator=(const FullModelProblem&) = delete;
 
   /// At the point and with the weights and holds `fit` ended with.
@@ -935,6 +987,8 @@ struct FullModelProblem {
     for (int k = 0; k < kFrictionCount; ++k) eta_f[k] = fit.friction_log[static_cast<std::size_t>(k)];
     eta_g[0] = fit.efficiency_log;
     rod_com_bound = fit.rod_com_bound_m;
+    rotor_at_bound = fit.rotor_at_bound;
+    efficiency_at_bound = fit.efficiency_at_bound;
   }
 
   /// Which friction coefficients are held: a SubsetManifold (or the whole block constant).
@@ -950,16 +1004,22 @@ struct FullModelProblem {
     }
   }
 
-  /// The rod-COM bound 0 ≤ c_x = h_x/m ≤ l (the robot file's requirement,
-  /// parameter_check.hpp; every valid file, the truth too, satisfies it) by an
-  /// active set: the fit runs free; if it ends outside, π is put on the violated
-  /// side, h_x = c_b m (c_b = l or 0), and the fit re-run on that plane
-  /// (RodComOnBound) — the optimum on the feasible set when the cost is near-
-  /// quadratic there (KKT: the bound stays active iff the free optimum lies
-  /// beyond it). (Ceres' own box bounds do not apply: the bound is on a ratio,
-  /// and with (u = l m − h_x, h_x) as box-bounded unknowns LM wandered far off.)
-  void hold_rod_com(ceres::Problem& cp) {
-    if (rod_com_bound) cp.SetManifold(pi_block, new RodComOnBound(*rod_com_bound));
+  /// The bounds stage 2 keeps by an active set (docs/identification.md §3,
+  /// Physical validity): the fit runs free; if it ends outside one, the
+  /// parameter is put on the violated side and the fit re-run with it held
+  /// there (HeldBounds; the efficiency's η_g constant) — the optimum on the
+  /// feasible set when the cost is near-quadratic there (KKT: a bound stays
+  /// active iff the free optimum lies beyond it). The bounds: the rod COM
+  /// 0 ≤ c_x = h_x/m ≤ l, the reflected rotor mass J_m (2π/P)² ≥ 0 and the
+  /// screw efficiency exp(η_g) ≤ 1 (what a robot file requires,
+  /// parameter_check.hpp; every valid file, the truth too, satisfies them).
+  /// (Ceres' own box bounds do not serve: the COM bound is on a ratio, with
+  /// (u = l m − h_x, h_x) as box-bounded unknowns LM wandered far off, and
+  /// with a bound on J_m or η_g active LM crept along it for 140–170
+  /// iterations, 5–10× the free fit's, and stopped unconverged.)
+  void hold_bounds(ceres::Problem& cp) {
+    if (rod_com_bound || rotor_at_bound) cp.SetManifold(pi_block, new HeldBounds(rod_com_bound, rotor_at_bound));
+    if (!gain_free || efficiency_at_bound) cp.SetParameterBlockConstant(eta_g);
   }
 
   /// The least-squares problem on every `stride`-th sample (residual blocks
@@ -985,8 +1045,7 @@ struct FullModelProblem {
     cp->AddResidualBlock(new ceres::AutoDiffCostFunction<NullSpacePrior, kStandardCount, kStandardCount>(prior),
                          nullptr, pi_block);
     hold_friction(*cp);
-    hold_rod_com(*cp);
-    if (!gain_free) cp->SetParameterBlockConstant(eta_g);
+    hold_bounds(*cp);
     return std::make_pair(std::move(cp), samples.size());
   }
 
@@ -1079,17 +1138,18 @@ class LevenbergMarquardt {
     for (int k = 0; k < kFrictionCount; ++k) {
       if (!m.problem.free[static_cast<std::size_t>(k)]) continue;
       const double sd_eta = to_full * std::sqrt(std::max(Cf[k * kFrictionCount + k], 0.0));
-      const bool collapsed = std::exp(m.eta_f[k]) < 1e-3 * linear.friction_start[static_cast<std::size_t>(k)];
+      const bool collapsed = std::exp(m.eta_f[k]) < 1e-3 * m.start_value(linear, k);
       if (sd_eta > 0.3 || collapsed) {
         m.problem.free[static_cast<std::size_t>(k)] = false;
         // v_ε stays at stage 1's choice from the data; a coefficient at the file's value.
         const bool smoothing = k == 6;
-        m.problem.fixed[static_cast<std::size_t>(k)] =
-            smoothing ? linear.friction_start[6] : friction_values(data.robot.friction)[static_cast<std::size_t>(k)];
+        m.problem.fixed[static_cast<std::size_t>(k)] = smoothing ? linear.friction_start[6] : m.held_value(data, k);
         fit.not_identifiable.push_back(std::string(kFrictionNames[k]) +
                                        ": not identifiable from this motion (σ/value " +
                                        std::to_string(collapsed ? INFINITY : sd_eta) + " > 0.3); held at " +
-                                       (smoothing ? "stage 1's choice" : "the robot file's value"));
+                                       (smoothing                            ? "stage 1's choice"
+                                        : m.problem.static_excess && k == 3 ? "the robot file's excess over mu"
+                                                                            : "the robot file's value"));
         fit.friction_dropped[static_cast<std::size_t>(k)] = true;
         changed = true;
       }
@@ -1098,23 +1158,47 @@ class LevenbergMarquardt {
   return changed;
 }
 
-/// The rod-COM bound (FullModelProblem::hold_rod_com), checked on the
-/// full-log optimum (the decimated one does not pin the rod/slider split:
-/// −2.65 m on huang2025's 30 s log, 0.36 m on the full log): a violated side
-/// is held at the bound. Returns whether it was (the caller re-fits).
-[[nodiscard]] bool bound_rod_com(FullModelProblem& m, ceres::Problem& cp, double rod_length_m, FullModelFit& fit) {
+/// The bounds of FullModelProblem::hold_bounds, checked on the full-log
+/// optimum (the decimated one does not pin the rod/slider split: −2.65 m on
+/// huang2025's 30 s log, 0.36 m on the full log): each violated one is held
+/// at its bound and reported. Returns whether any was (the caller re-fits).
+[[nodiscard]] bool hold_violated_bounds(FullModelProblem& m, ceres::Problem& cp, double rod_length_m,
+                                        FullModelFit& fit) {
+  bool changed = false;
   const double c_x = m.pi_block[kRodOffset + 1] / m.pi_block[kRodOffset];
-  if (!(c_x > rod_length_m || c_x < 0)) return false;
-  m.rod_com_bound = c_x > rod_length_m ? rod_length_m : 0.0;
-  m.pi_block[kRodOffset + 1] = *m.rod_com_bound * m.pi_block[kRodOffset];
-  std::ostringstream why;
-  why.precision(3);
-  why << "rod.com: the free fit put the rod COM at " << c_x << " m, off the rod [0, " << rod_length_m
-      << "] (the rod/slider mass split is seen only through friction); fitted on the bound c_x = "
-      << *m.rod_com_bound << " m";
-  fit.not_identifiable.push_back(why.str());
-  m.hold_rod_com(cp);
-  return true;
+  if (!m.rod_com_bound && (c_x > rod_length_m || c_x < 0)) {
+    m.rod_com_bound = c_x > rod_length_m ? rod_length_m : 0.0;
+    m.pi_block[kRodOffset + 1] = *m.rod_com_bound * m.pi_block[kRodOffset];
+    std::ostringstream why;
+    why.precision(3);
+    why << "rod.com: the free fit put the rod COM at " << c_x << " m, off the rod [0, " << rod_length_m
+        << "] (the rod/slider mass split is seen only through friction); fitted on the bound c_x = "
+        << *m.rod_com_bound << " m";
+    fit.not_identifiable.push_back(why.str());
+    changed = true;
+  }
+  if (!m.rotor_at_bound && m.pi_block[kRotorIndex] < 0) {
+    std::ostringstream why;
+    why.precision(3);
+    why << "rotor.m_reflected: the free fit gave " << m.pi_block[kRotorIndex]
+        << " kg (a negative rotor inertia, within the noise of a small rotor); fitted on the bound 0";
+    fit.not_identifiable.push_back(why.str());
+    m.rotor_at_bound = true;
+    m.pi_block[kRotorIndex] = 0;
+    changed = true;
+  }
+  if (m.gain_free && !m.efficiency_at_bound && m.eta_g[0] > 0) {
+    std::ostringstream why;
+    why.precision(6);
+    why << "actuator.efficiency: the free fit gave " << std::exp(m.eta_g[0])
+        << " > 1 (a robot file's efficiency is in (0, 1]); fitted on the bound 1";
+    fit.not_identifiable.push_back(why.str());
+    m.efficiency_at_bound = true;
+    m.eta_g[0] = 0;
+    changed = true;
+  }
+  if (changed) m.hold_bounds(cp);
+  return changed;
 }
 
 /// Stage 2's solves (docs/identification.md §3): LM on the decimated log, σ_j
@@ -1154,7 +1238,9 @@ void solve_full_model(FullModelProblem& m, const IdentificationData& data, const
     cp = m.build(1).first;
     lm.solve(*cp);
   }
-  if (bound_rod_com(m, *cp, data.guess.rod_length_m, fit)) lm.solve(*cp);
+  // Each re-fit with a bound held can push another across its bound (at most
+  // three bounds, each held once).
+  for (int pass = 0; pass < 3 && hold_violated_bounds(m, *cp, data.guess.rod_length_m, fit); ++pass) lm.solve(*cp);
   fit.iterations = lm.iterations();
   fit.report = lm.summary().BriefReport();
   fit.converged = lm.summary().termination_type == ceres::CONVERGENCE;
@@ -1253,6 +1339,7 @@ double fit_consistent_from(const ConsistentFit& cost, const LogCholeskyBodies& g
     thL[1 + k] = std::max(thL[1 + k], guess.rod[1 + k] - kStartShrink);
   }
   thL[7] = std::clamp(thL[7], 0.0, rod_length_m);
+  ex[1] = std::max(ex[1], 0.0);
   thP[0] = std::max(thP[0], guess.platform[0] + 0.5 * std::log(0.1) + 1e-9);
   thL[0] = std::max(thL[0], guess.rod[0] + 0.5 * std::log(0.1) + 1e-9);
   ex[0] = std::max(ex[0], guess.extra[0] + std::log(0.1) + 1e-9);
@@ -1280,6 +1367,9 @@ double fit_consistent_from(const ConsistentFit& cost, const LogCholeskyBodies& g
   // The rod COM on the rod, as the robot file requires (t₁ = c_x, frame L).
   cq.SetParameterLowerBound(thL, 7, 0.0);
   cq.SetParameterUpperBound(thL, 7, rod_length_m);
+  // The reflected rotor mass J_m (2π/P)² ≥ 0 (actuator.rotor_inertia ≥ 0):
+  // a machine with a small rotor otherwise scatters below 0 with the noise.
+  cq.SetParameterLowerBound(ex, 1, 0.0);
   ceres::Solver::Options so;
   so.max_num_iterations = 500;
   so.function_tolerance = 1e-16;
@@ -1346,6 +1436,15 @@ std::vector<ParameterEstimate> friction_estimates(const IdentificationData& data
     const int ci = kStandardCount + k;
     e.sigma = covariance.available && e.identifiable ? e.value * std::sqrt(std::max(covariance.full(ci, ci), 0.0))
                                                      : std::numeric_limits<double>::quiet_NaN();
+    if (k == 3 && linear.friction_structure.prismatic.law == FrictionLaw::kCoulombViscousStatic &&
+        covariance.available && e.identifiable) {
+      // μ_s = μ + exp(η₃) (stage 2's excess): σ² = gᵀ C g, g = (μ, μ_s − μ) on (η₂, η₃).
+      const int c2 = kStandardCount + 2;
+      const double g2 = fit.friction_free[2] ? fit.friction[2] : 0.0, g3 = fit.friction[3] - fit.friction[2];
+      const double var = g2 * g2 * covariance.full(c2, c2) + 2 * g2 * g3 * covariance.full(c2, ci) +
+                         g3 * g3 * covariance.full(ci, ci);
+      e.sigma = std::sqrt(std::max(var, 0.0));
+    }
     if (e.identifiable && e.relative_sigma() > 0.3) {
       e.identifiable = false;
       not_identifiable.push_back(e.name + ": weakly excited (σ/value > 30 %)");
@@ -1366,6 +1465,11 @@ ParameterEstimate efficiency_estimate(const IdentificationData& data, const Line
   const Eigen::Index last = covariance.full.rows() - 1;
   e.sigma = covariance.available ? fit.efficiency * std::sqrt(std::max(covariance.full(last, last), 0.0))
                                  : std::numeric_limits<double>::quiet_NaN();
+  if (fit.efficiency_at_bound) {
+    // Held at its bound 1: no σ (the covariance holds it fixed); reported why.
+    e.sigma = std::numeric_limits<double>::quiet_NaN();
+    e.identifiable = false;
+  }
   return e;
 }
 
@@ -1404,6 +1508,10 @@ IdentificationData prepare_data(const prs3::Parameters<double>& robot, const std
       !(guess.rod.com_from_slider_m > 0)) {
     throw std::invalid_argument(
         "identify: the initial platform, rod and slider masses and the rod COM distance must be > 0");
+  }
+  // The fits start inside the bounds of docs/identification.md §3 (Physical validity).
+  if (!(guess.actuator.rotor_inertia_kgm2 >= 0) || !(guess.actuator.efficiency > 0 && guess.actuator.efficiency <= 1)) {
+    throw std::invalid_argument("identify: the initial rotor inertia must be >= 0 and the screw efficiency in (0, 1]");
   }
   if (experiments.empty()) throw std::invalid_argument("identify: no log given");
   data.torque = experiments.front().force_N.empty();
@@ -1494,7 +1602,10 @@ LinearEstimate estimate_base_parameters(const IdentificationData& data, const Id
       if (x1[c] > 0) linear.friction_start[static_cast<std::size_t>(k)] = x1[c];
       ++c;
     }
-    if (linear.drive_gain_identifiable && x1[c] > 0) linear.efficiency_start = x1[c] / gain_per_efficiency(guess);
+    // Stage 2 bounds the efficiency at 1 (a robot file's (0, 1]) and starts inside.
+    if (linear.drive_gain_identifiable && x1[c] > 0) {
+      linear.efficiency_start = std::min(x1[c] / gain_per_efficiency(guess), 1.0);
+    }
   }
   for (int k : base.no_effect) {
     linear.not_identifiable.push_back(std::string(kStandardNames[k]) + ": no effect on the drive forces");
@@ -1525,6 +1636,8 @@ FullModelFit fit_full_model(const IdentificationData& data, const LinearEstimate
   fit.friction_fixed = m.problem.fixed;
   fit.residual_weight = m.problem.inv_sigma;
   fit.rod_com_bound_m = m.rod_com_bound;
+  fit.rotor_at_bound = m.rotor_at_bound;
+  fit.efficiency_at_bound = m.efficiency_at_bound;
   fit.seconds = seconds_since(t_start);
   return fit;
 }

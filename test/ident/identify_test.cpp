@@ -9,6 +9,8 @@
 
 #include "ident_fixtures.hpp"
 #include "pkm/ident/identify.hpp"
+#include "pkm/io/robot_file.hpp"
+#include "pkm/io/robot_writer.hpp"
 
 namespace pkm::ident {
 namespace {
@@ -242,12 +244,12 @@ TEST(DriveGain, TorqueLogsUseTheFileGainAndFlagItNotIdentifiable) {
 /// Two logs of one excitation, the second with a known payload, as torques
 /// (F / g with the truth's gain g = 2π η / lead) or forces.
 std::vector<Experiment> two_payload_logs(const prs3::Parameters<double>& truth, double payload_kg, double noise,
-                                         bool torques) {
+                                         bool torques, std::uint64_t noise_seed = 31) {
   const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
   prs3::Parameters<double> loaded = truth;
   loaded.payload.mass_kg = payload_kg;
-  const test::Data d[2] = {test::simulate(truth, traj, kDuration, kRate, noise, 31),
-                           test::simulate(loaded, traj, kDuration, kRate, noise, 32)};
+  const test::Data d[2] = {test::simulate(truth, traj, kDuration, kRate, noise, noise_seed),
+                           test::simulate(loaded, traj, kDuration, kRate, noise, noise_seed + 1)};
   const double gain = 2 * std::numbers::pi * truth.actuator.efficiency / truth.actuator.screw_lead_m;
   std::vector<Experiment> logs(2);
   for (int e = 0; e < 2; ++e) {
@@ -352,6 +354,99 @@ TEST(SmoothingVelocity, ChosenFromTheDataWhenTheRobotFileIsTenTimesOff) {
       EXPECT_EQ(r.smoothing_velocity_m_s, 1e-2);
       EXPECT_TRUE(coulomb > 0.03 || viscous > 0.03 || (rms.array() / h.sigma.array()).maxCoeff() > 1.05);
     }
+  }
+}
+
+// Physical validity (docs/identification.md §3): every identified quantity the
+// robot loader constrains (core/parameter_check.hpp, prs3/parameter_check.hpp)
+// is kept valid inside the fits, so what identify() returns is a robot file.
+// The written text is loaded back as `pkm identify` writes it.
+void expect_loads(const prs3::Parameters<double>& p) {
+  try {
+    (void)io::load_robot_from_string(io::robot_yaml(p), "identified.yaml");
+  } catch (const io::RobotFileError& e) {
+    ADD_FAILURE() << e.what();
+  }
+}
+
+// A machine without a rotor (direct drive; J_m = 0): with 1 % force noise the
+// free estimate of J_m (2π/P)² scatters around 0, so seeds write a negative
+// rotor inertia (before the bounds: seeds 1–3 of 4, −5.7e-10, −7.7e-10,
+// −4.9e-10 kg·m², each a file the loader rejects). Bounded at 0 in stage 2 and in the consistent fit: ≥ 0, the file
+// loads, and the held-out forces are as good as before.
+TEST(PhysicalValidity, ZeroRotorInertiaWithNoiseStaysNonNegativeAndTheFileLoads) {
+  prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  truth.actuator.rotor_inertia_kgm2 = 0;
+  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
+  const test::Data h = test::simulate(truth, test::excitation(truth, 17, 10, 0.7, kDuration), kDuration, kRate, 0.01, 70);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937_64 rng(seed);
+    const prs3::Parameters<double> guess = test::perturbed(truth, rng);
+    const test::Data d = test::simulate(truth, traj, kDuration, kRate, 0.01, 60 + seed);
+    const IdentificationResult r = identify(guess, d.motion, d.F, {});
+    std::printf("seed %d: rotor inertia %.6g kg m^2, %d iterations, %.2f s\n", int(seed),
+                r.parameters.actuator.rotor_inertia_kgm2, r.ceres_iterations, r.total_seconds);
+    EXPECT_TRUE(r.converged) << r.ceres_report;
+    EXPECT_GE(r.parameters.actuator.rotor_inertia_kgm2, 0.0);
+    expect_loads(r.parameters);
+    const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
+    for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.05) << "axis " << i;
+  }
+}
+
+// A screw of efficiency 1 (the loader's upper end, (0, 1]): the drive gain
+// from two payload logs scatters around it, so a free η = exp(η_g) comes out
+// above 1 about half the time (before the bound: 1.00038 on seed 1 and
+// 1.00061 on seed 3, σ 0.0005). Bounded
+// (η_g ≤ 0): ≤ 1, within 0.5 % of the truth, and the file loads.
+TEST(PhysicalValidity, ScrewEfficiencyOfOneStaysAtMostOneAndTheFileLoads) {
+  GainCase c = drive_gain_case("huang2025", 29);
+  c.truth.actuator.efficiency = 1.0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const IdentificationResult r = identify(c.guess, two_payload_logs(c.truth, 5.0, 0.01, true, 10 * seed));
+    ASSERT_TRUE(r.efficiency.has_value());
+    std::printf("seed %d: efficiency %.6f sigma %.3g, %d iterations, %.2f s\n", int(seed), r.efficiency->value,
+                r.efficiency->sigma, r.ceres_iterations, r.total_seconds);
+    EXPECT_TRUE(r.converged) << r.ceres_report;
+    EXPECT_LE(r.parameters.actuator.efficiency, 1.0);
+    EXPECT_GE(r.parameters.actuator.efficiency, 0.995);
+    expect_loads(r.parameters);
+  }
+}
+
+// The slider's static level without a Stribeck peak (mu_static = mu, what the
+// loader allows at the limit, coulomb_viscous_static): free, μ_s and μ
+// scatter independently and μ_s < μ is a file the loader rejects. μ_s = μ +
+// exp(η), the excess over μ, keeps μ_s ≥ μ by construction.
+TEST(PhysicalValidity, StaticFrictionLevelStaysAtLeastTheCoulombLevelAndTheFileLoads) {
+  prs3::Parameters<double> truth = test::truth_robot("huang2025");
+  truth.friction.prismatic.law = FrictionLaw::kCoulombViscousStatic;
+  truth.friction.prismatic.mu_static = truth.friction.prismatic.mu;
+  truth.friction.prismatic.stribeck_velocity_m_s = 0.01;
+  const FourierTrajectory traj = test::excitation(truth, 3, 30, 1.0, kDuration);
+  IdentificationOptions o;
+  o.friction = FrictionModel::kStatic;
+  const test::Data h = test::simulate(truth, test::excitation(truth, 17, 10, 0.7, kDuration), kDuration, kRate, 0.01, 90);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937_64 rng(seed);
+    prs3::Parameters<double> guess = test::perturbed(truth, rng);
+    guess.friction.prismatic.mu_static = 1.2 * guess.friction.prismatic.mu;
+    const test::Data d = test::simulate(truth, traj, kDuration, kRate, 0.01, 80 + seed);
+    const IdentificationResult r = identify(guess, d.motion, d.F, {}, o);
+    const JointFriction<double>& f = r.parameters.friction.prismatic;
+    std::printf("seed %d: mu %.6g mu_static %.6g, %d iterations, %.2f s\n", int(seed), f.mu, f.mu_static,
+                r.ceres_iterations, r.total_seconds);
+    for (const std::string& why : r.not_identifiable) {
+      if (why.find("mu_static") != std::string::npos) std::printf("  %s\n", why.c_str());
+    }
+    EXPECT_EQ(f.law, FrictionLaw::kCoulombViscousStatic);
+    EXPECT_GE(f.mu_static, f.mu);
+    expect_loads(r.parameters);
+    const Vec3<double> rms = prediction_rms(r.parameters, h.motion, h.F);
+    for (int i = 0; i < 3; ++i) EXPECT_LE(rms[i] / h.sigma[i], 1.05) << "axis " << i;
   }
 }
 

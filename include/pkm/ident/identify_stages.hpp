@@ -94,13 +94,16 @@ struct LinearEstimate {
 struct FullModelFit {
   Eigen::Matrix<double, kStandardCount, 1> pi{Eigen::Matrix<double, kStandardCount, 1>::Zero()};  ///< π̂
   Eigen::VectorXd beta;  ///< β̂ = K π̂
-  /// η of each coefficient (a free one is exp(η)), then η_g of the efficiency exp(η_g).
+  /// η of each coefficient (a free one is exp(η); with the slider's
+  /// coulomb_viscous_static law μ_s = μ + exp(η₃), docs/identification.md §3),
+  /// then η_g of the efficiency exp(η_g).
   std::array<double, kFrictionCount> friction_log{};
   double efficiency_log{0};
   std::array<double, kFrictionCount> friction{};  ///< the coefficients (kFrictionNames order)
   double efficiency{0};                           ///< the screw efficiency η
   std::array<bool, kFrictionCount> friction_free{};     ///< fitted in the last solve
-  std::array<double, kFrictionCount> friction_fixed{};  ///< the value of each coefficient not free
+  /// The value of each coefficient not free (μ_s: the excess μ_s − μ under the static law).
+  std::array<double, kFrictionCount> friction_fixed{};
   /// Identified by options.friction but held (by stage 1 or here).
   std::array<bool, kFrictionCount> friction_dropped{};
   Vec3<double> residual_weight{1, 1, 1};  ///< 1/σ_j the residuals were divided by
@@ -108,6 +111,11 @@ struct FullModelFit {
   Vec3<double> noise_sigma_N{Vec3<double>::Zero()};
   /// c_b of the rod-COM bound h_x = c_b m when the free fit left the rod.
   std::optional<double> rod_com_bound_m;
+  /// The free fit gave a negative reflected rotor mass: held at the bound 0
+  /// (docs/identification.md §3, Physical validity).
+  bool rotor_at_bound{false};
+  /// The free fit gave an efficiency above 1: held at the bound 1.
+  bool efficiency_at_bound{false};
   int iterations{0};   ///< LM iterations over every solve
   std::string report;  ///< Ceres' brief report of the last solve
   bool converged{false};
@@ -165,7 +173,8 @@ struct ConsistentBodies {
 /// over (π, friction η, drive-gain η) from `linear`'s start, with the weak
 /// null-space pull, decimated first on long logs, σ_j re-estimated and
 /// re-solved, coefficients with σ/value > 30 % dropped (essential
-/// parameters), the rod-COM bound by an active set. Without
+/// parameters), the bounds a robot file requires (rod COM on the rod, rotor
+/// inertia ≥ 0, efficiency ≤ 1) by an active set. Without
 /// options.nonlinear: `linear`'s start, not solved.
 [[nodiscard]] FullModelFit fit_full_model(const IdentificationData& data, const LinearEstimate& linear,
                                           const IdentificationOptions& options = {});
