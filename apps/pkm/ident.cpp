@@ -216,7 +216,9 @@ Command add_identify_command(CLI::App& pkm) {
       "Two logs with different payloads (--log A.csv --log B.csv --payload 0,30) separate the\n"
       "load-dependent slider friction from the Coulomb level when the guide load hardly varies\n"
       "along one motion, and identify the drive gain (screw efficiency) from torque logs.\n"
-      "Exit 0 identified, 1 Ceres did not converge, 2 bad input.");
+      "The robot file is written only when it loads (re-loaded before it replaces --out).\n"
+      "Exit 0 identified and written, 1 Ceres did not converge (file written) or the identified\n"
+      "file does not load (nothing written; the loader's message), 2 bad input.");
   return {identify, [options]() {
             const auto t0 = std::chrono::steady_clock::now();
             const io::RobotDescription robot = load_robot_argument(options->robot);
@@ -306,8 +308,16 @@ Command add_identify_command(CLI::App& pkm) {
             comment << "identified by pkm identify from " << sources << " (" << r.samples
                     << " samples, friction model " << ident::to_string(o.friction) << ")\n"
                     << "initial guess and geometry: " << robot.source_path;
-            io::save_robot(r.parameters, options->out, comment.str());
-            std::printf("robot file: %s\n", options->out.c_str());
+            // Written only when it loads with the loader every command uses
+            // (save_robot re-loads a temporary before renaming it onto --out).
+            try {
+              io::save_robot(r.parameters, options->out, comment.str());
+            } catch (const io::RobotFileError& e) {
+              std::cerr << "pkm identify: the identified robot does not load as a robot file; nothing written: "
+                        << e.what() << "\n";
+              return kExitRowsFailed;
+            }
+            std::printf("robot file: %s (re-loaded by the robot-file loader)\n", options->out.c_str());
 
             std::vector<Vec3<double>> predicted;
             const LoadedLog& shown = held_out ? *held_out : *first_log;

@@ -6,10 +6,14 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
+
+#include <unistd.h>
 
 #include "pkm/io/csv.hpp"
 
@@ -94,10 +98,30 @@ std::string robot_yaml(const prs3::Parameters<double>& p, const std::string& com
 }
 
 void save_robot(const prs3::Parameters<double>& p, const std::string& path, const std::string& comment) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write robot file (" + std::strerror(errno) + ")");
-  out << robot_yaml(p, comment);
-  if (!out) throw std::runtime_error(path + ": error while writing robot file");
+  // Beside `path` (the rename stays on one file system), unique per process.
+  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary);
+    if (!out) throw std::runtime_error(path + ": cannot write robot file (" + std::strerror(errno) + ")");
+    out << robot_yaml(p, comment);
+    out.close();
+    if (!out) {
+      std::filesystem::remove(temporary);
+      throw std::runtime_error(path + ": error while writing robot file");
+    }
+  }
+  try {
+    (void)load_robot(temporary);
+  } catch (const RobotFileError& e) {
+    std::filesystem::remove(temporary);
+    throw RobotFileError(path, e.key(), e.reason() + " (the file does not load; not written)", e.line());
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary);
+    throw std::runtime_error(path + ": cannot write robot file (" + ec.message() + ")");
+  }
 }
 
 }  // namespace pkm::io

@@ -246,5 +246,41 @@ TEST_F(IdentCli, BadInputIsNamed) {
   EXPECT_NE(run.err.find("--duration"), std::string::npos) << run.err;
 }
 
+// `pkm identify` exits 0 only with a file that loads: a machine without a
+// rotor (actuator.rotor_inertia 0) and 1 % force noise, where the free
+// estimate of the rotor inertia scatters around 0 (before the fits' bounds
+// and the re-load, 6 of 8 noise seeds exited 0 with a negative rotor_inertia
+// in a file every command rejects: seeds 2, 4, 5 gave −7.2e-08, −1.1e-08,
+// −2.6e-08 kg·m²).
+TEST_F(IdentCli, ExitsZeroOnlyWithAFileThatLoads) {
+  prs3::Parameters<double> truth = truth_;
+  truth.actuator.rotor_inertia_kgm2 = 0;
+  save_robot(truth, path("truth.yaml"), "test truth without a rotor");
+  prs3::Parameters<double> guess = guessed_robot(truth);
+  guess.actuator.rotor_inertia_kgm2 = 1e-7;  // a data-sheet value
+  save_robot(guess, path("guess.yaml"), "test guess");
+  const std::string train = simulate("train", "3", "6");
+  for (const int seed : {2, 4, 5}) {
+    SCOPED_TRACE("noise seed " + std::to_string(seed));
+    add_noise(train, path("train_log.csv"), static_cast<std::uint64_t>(seed));
+    const RunResult run = pkm(
+        {"identify", "--robot", path("guess.yaml"), "--log", path("train_log.csv"), "--out", path("identified.yaml")});
+    ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+    EXPECT_NE(run.out.find("re-loaded"), std::string::npos) << run.out;
+    prs3::Parameters<double> p;
+    try {
+      p = load_robot(path("identified.yaml")).prs3;
+    } catch (const RobotFileError& e) {
+      ADD_FAILURE() << "pkm identify exited 0 with a file the loader rejects: " << e.what();
+      continue;
+    }
+    std::printf("noise seed %d: rotor inertia %.6g kg m^2\n", seed, p.actuator.rotor_inertia_kgm2);
+    EXPECT_GE(p.actuator.rotor_inertia_kgm2, 0.0);
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();  // no temporary left
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pkm::io

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "pkm/io/robot_file.hpp"
 #include "pkm/io/robot_writer.hpp"
@@ -68,6 +72,41 @@ TEST(RobotWriter, LoadOfSaveIsIdentity) {
   expect_same(p, load_robot(path).prs3);
   std::remove(path.c_str());
   EXPECT_THROW(save_robot(p, "/nonexistent-dir/x.yaml"), std::runtime_error);
+}
+
+// save_robot writes only what load_robot loads: a negative rotor inertia (what
+// `pkm identify` once wrote, -3.3e-09) is refused with the loader's key and
+// reason naming the target path; an earlier file there is left as it was and
+// no temporary is left beside it.
+TEST(RobotWriter, WritesOnlyWhatLoads) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "robot_writer_refuses";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "identified.yaml").string();
+  const prs3::Parameters<double> valid = pkm::test::identified_style_robot("huang2025");
+  save_robot(valid, path, "earlier");
+  const std::string earlier = robot_yaml(valid, "earlier");
+  prs3::Parameters<double> p = valid;
+  p.actuator.rotor_inertia_kgm2 = -3.3e-09;
+  try {
+    save_robot(p, path, "invalid");
+    FAIL() << "a robot file the loader rejects was written";
+  } catch (const RobotFileError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.key(), "actuator.rotor_inertia");
+    EXPECT_NE(std::string(e.what()).find("must be ≥ 0"), std::string::npos) << e.what();
+  }
+  std::ifstream in(path);
+  const std::string kept{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(kept, earlier);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++files;
+    EXPECT_EQ(entry.path().filename(), "identified.yaml");
+  }
+  EXPECT_EQ(files, 1);
+  fs::remove_all(dir);
 }
 
 }  // namespace
