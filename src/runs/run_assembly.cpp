@@ -108,7 +108,9 @@ void AssembledRun::assemble_prs3(const RunOptions& options) {
   }
   const bool ida = options.plant == PlantChoice::kIda ||
                    (options.plant == PlantChoice::kFromRunFile && cfg.plant.method == PlantMethod::kIda);
-  prs3::Parameters<double> pp = cfg.robot.prs3;
+  // The plant's robot (plant.robot, else the controller's), the run file's
+  // mismatch factors on top (prs3_plant_options).
+  prs3::Parameters<double> pp = cfg.plant.robot ? cfg.plant.robot->prs3 : cfg.robot.prs3;
   pp.actuator.encoder_noise_counts = cfg.plant.encoder_noise_counts;
   sim_->prs3 = std::make_unique<sim::Plant>(pp, prs3_plant_options(cfg, ida ? sim::Method::kIda : sim::Method::kOde));
   sim::Plant& plant = *sim_->prs3;

@@ -6,6 +6,7 @@
 
 #include "pkm/io/csv.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/prs3/parameter_check.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -381,7 +382,26 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
 
   if (const YAML::Node pl = root["plant"]) {
     const std::string p = "plant.";
-    rd.check_keys(pl, "plant", {"method", "encoder_noise", "friction", "mismatch", "disturbance", "substeps", "seed"});
+    rd.check_keys(pl, "plant",
+                  {"robot", "method", "encoder_noise", "friction", "mismatch", "disturbance", "substeps", "seed"});
+    if (pl["robot"]) {
+      // Resolved like the top-level robot; the same machine up to inertia,
+      // payload and friction, so the controller's kinematics and encoder
+      // decoding stay right (docs/control.md, plant.robot).
+      if (is_delta) rd.fail("plant.robot", "a plant robot is implemented for the 3-PRS only", pl["robot"]);
+      const std::string value = rd.text(pl, "robot", p, "");
+      io::RobotDescription plant_robot = load_robot(resolve_robot(value, base_dir, robot_dirs));
+      if (plant_robot.mechanism != Mechanism::kPrs3) {
+        rd.fail("plant.robot", "'" + value + "' is not a 3-PRS robot file", pl["robot"]);
+      }
+      if (const auto problem = check_same_geometry(plant_robot.prs3, cfg.robot.prs3)) {
+        rd.fail("plant.robot", "'" + value + "' differs from the controller's robot '" + cfg.robot.name + "' in " +
+                                   problem->key + " (" + problem->reason +
+                                   "); a plant robot may differ in inertia, payload, friction and drive force only",
+                pl["robot"]);
+      }
+      cfg.plant.robot = std::move(plant_robot);
+    }
     const std::string method = rd.text(pl, "method", p, "ida");
     if (method == "ida") {
       cfg.plant.method = PlantMethod::kIda;

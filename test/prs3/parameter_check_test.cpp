@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "prs3_fixtures.hpp"
 
 namespace pkm {
@@ -59,6 +61,52 @@ TEST(ParameterCheck, EachInconsistencyNamesItsKey) {
   p.limits.slider_min_m = 1;
   p.limits.slider_max_m = 0;
   expect_problem(p, "limits.slider_min", "below slider_max");
+}
+
+// check_same_geometry: inertial, payload, friction and drive-force parameters
+// may differ; each geometric or drive-unit difference is named by its key.
+TEST(SameGeometry, InertiaPayloadAndFrictionMayDifferGeometryMayNot) {
+  const prs3::Parameters<double> good = test::huang2025_reference_parameters();
+  prs3::Parameters<double> p = good;
+  p.platform.mass_kg *= 1.3;
+  p.payload.mass_kg = 1.245;
+  p.actuator.rotor_inertia_kgm2 *= 2;
+  p.actuator.efficiency = 0.8;
+  p.friction.prismatic.law = FrictionLaw::kCoulombViscousStatic;
+  EXPECT_FALSE(check_same_geometry(good, p).has_value());
+  auto expect_differs = [&](const prs3::Parameters<double>& q, const std::string& key) {
+    const auto problem = check_same_geometry(good, q);
+    ASSERT_TRUE(problem.has_value()) << key;
+    EXPECT_EQ(problem->key, key);
+    EXPECT_NE(problem->reason.find("against"), std::string::npos) << problem->reason;
+  };
+  p = good;
+  p.rod_length_m *= 1.01;
+  expect_differs(p, "rod_length");
+  p = good;
+  p.base_radius_m += 1e-3;
+  expect_differs(p, "base_radius");
+  p = good;
+  p.platform_radius_m += 1e-3;
+  expect_differs(p, "platform_radius");
+  p = good;
+  p.column_azimuth_rad[1] += 0.01;
+  expect_differs(p, "column_azimuths_deg");
+  p = good;
+  p.platform_joint_azimuth_rad[2] += 0.01;
+  expect_differs(p, "platform_joint_azimuths_deg");
+  p = good;
+  p.slider_branch = p.slider_branch == prs3::SliderBranch::kAbove ? prs3::SliderBranch::kBelow : prs3::SliderBranch::kAbove;
+  expect_differs(p, "slider_branch");
+  p = good;
+  p.actuator.screw_lead_m *= 2;
+  expect_differs(p, "actuator.screw_lead");
+  p = good;
+  p.actuator.encoder_counts_per_rev *= 2;
+  expect_differs(p, "actuator.encoder_counts_per_rev");
+  p = good;
+  p.column_azimuth_rad[0] += 2 * std::numbers::pi;  // the same column
+  EXPECT_FALSE(check_same_geometry(good, p).has_value());
 }
 
 }  // namespace

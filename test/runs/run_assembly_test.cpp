@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "pkm/prs3/holding_forces.hpp"
@@ -111,6 +114,34 @@ TEST(RunAssembly, TheDeltaHasNoIdaOrCanPlant) {
   EXPECT_THROW((void)assemble_run(cfg, o), RunSetupError);
   o.plant = PlantChoice::kIda;
   EXPECT_THROW((void)assemble_run(cfg, o), RunSetupError);
+}
+
+// plant.robot: the plant runs on its own robot file (here +1.245 kg payload),
+// the controller on the top-level robot. Holding a pose with computed torque
+// on the nominal model, the plant sags under the payload's weight; the same
+// weight as a platform-mass mismatch (1.3 × 4.15 kg = 4.15 + 1.245 kg) gives
+// the same sag at rest, and mismatch factors apply on top of plant.robot.
+TEST(RunAssembly, ThePlantRunsOnPlantRobotTheControllerOnRobot) {
+  auto hold = [](const std::string& plant) {
+    const std::string yaml =
+        "robot: huang2025\nduration: 1.0\ninitial_pose: {z: 0, alpha: 0, beta: 0}\n"
+        "trajectory: {type: hold, pose: [0, 0, 0]}\ncontroller: {type: computed_torque, kp: 2500, kd: 100}\n"
+        "plant: {method: ode" + plant + "}\n";
+    const RunConfig cfg = load_run_config_from_string(yaml, "hold.yaml", ".", kRobots);
+    const auto run = assemble_run(cfg, {});
+    const std::vector<rt::CycleRecord> records = execute(*run);
+    return records.back().q_true[0] - records.back().q_ref[0];  // z at 1 s, at rest
+  };
+  const double nominal = hold("");
+  const double payload = hold(", robot: huang2025-actual");
+  const double as_mismatch = hold(", mismatch: {platform_mass: 1.3}");
+  const double both = hold(", robot: huang2025-actual, mismatch: {platform_mass: 1.3}");
+  std::printf("z sag at rest: nominal %.4g m, plant.robot %.4g m, mismatch %.4g m, both %.4g m\n", nominal, payload,
+              as_mismatch, both);
+  EXPECT_LT(std::abs(nominal), 1e-7);
+  EXPECT_LT(payload, -1e-4);  // 12.2 N the model does not know, against kp M ≈ 2500 s⁻² × ~10 kg
+  EXPECT_NEAR(payload, as_mismatch, 1e-3 * std::abs(payload));
+  EXPECT_LT(both, 1.5 * payload);  // 1.3 × (4.15 + 1.245) kg: more sag again
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <numbers>
 
 #include "pkm/rt/delta_loop.hpp"
@@ -110,6 +112,63 @@ TEST(RunConfig, CsvTrajectoryReadsTheTable) {
     EXPECT_NE(std::string(e.what()).find("alpha"), std::string::npos) << e.what();
   }
   expect_error(with_robot("controller: {type: decoupling}\ntrajectory: {type: csv}\n"), "trajectory.file", 3);
+}
+
+// plant.robot: the simulated plant's robot file, resolved like `robot`
+// (relative to the run file, then a name in config/robots); the controller
+// keeps `robot`; the same geometry and drive units are required.
+TEST(RunConfig, PlantRobotIsThePlantsTheControllerKeepsTheTopLevelRobot) {
+  const std::string body = "trajectory: {type: hold}\ncontroller: {type: decoupling}\n";
+  const RunConfig c =
+      load_run_config_from_string(with_robot(body + "plant: {robot: huang2025-actual, friction: true}\n"), "a.yaml",
+                                  ".", kRobots);
+  ASSERT_TRUE(c.plant.robot.has_value());
+  EXPECT_EQ(c.plant.robot->name, "huang2025-actual");
+  EXPECT_DOUBLE_EQ(c.plant.robot->prs3.payload.mass_kg, 1.245);
+  EXPECT_EQ(c.plant.robot->prs3.friction.prismatic.law, FrictionLaw::kCoulombViscousStatic);
+  EXPECT_EQ(c.robot.name, "huang2025");
+  EXPECT_EQ(c.robot.prs3.payload.mass_kg, 0.0);
+  EXPECT_FALSE(load_run_config_from_string(with_robot(body), "b.yaml", ".", kRobots).plant.robot.has_value());
+
+  // Relative to the run file first: a robot file beside it.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "plant_robot";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(test::source_path("config/robots/huang2025.yaml"), dir / "bench.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir / "bench.yaml", std::ios::app) << "# beside the run file\n";
+  const RunConfig d = load_run_config_from_string(with_robot(body + "plant: {robot: bench.yaml}\n"), "c.yaml",
+                                                  dir.string(), kRobots);
+  ASSERT_TRUE(d.plant.robot.has_value());
+  EXPECT_EQ(d.plant.robot->source_path, (dir / "bench.yaml").string());
+
+  // Another machine: the first differing key is named, on plant.robot's line.
+  std::string text;
+  {
+    std::ifstream in(test::source_path("config/robots/huang2025.yaml"));
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string rod = "rod_length: 0.300";
+  ASSERT_NE(text.find(rod), std::string::npos);
+  text.replace(text.find(rod), rod.size(), "rod_length: 0.310");
+  std::ofstream(dir / "longer-rods.yaml") << text;
+  try {
+    (void)load_run_config_from_string(with_robot(body + "plant:\n  friction: true\n  robot: longer-rods.yaml\n"),
+                                      "bad.yaml", dir.string(), kRobots);
+    FAIL() << "a plant robot with other rods was accepted";
+  } catch (const RunConfigError& e) {
+    EXPECT_EQ(e.key(), "plant.robot");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.yaml:6"), std::string::npos) << what;
+    EXPECT_NE(what.find("rod_length"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.31 m against 0.3 m"), std::string::npos) << what;
+  }
+  expect_error(with_robot(body + "plant: {robot: chen2021}\n"), "plant.robot", 4);  // rotation chart, radii, rods
+  EXPECT_THROW((void)load_run_config_from_string(with_robot(body + "plant: {robot: no-such-robot}\n"), "x.yaml", ".",
+                                                 kRobots),
+               io::RobotFileError);
+  // The delta has no plant robot.
+  expect_error("robot: minh2020\ntrajectory: {type: hold}\ncontroller: {type: joint_pid}\nplant: {robot: minh2020}\n",
+               "plant.robot", 4);
 }
 
 }  // namespace

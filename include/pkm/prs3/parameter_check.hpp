@@ -5,7 +5,9 @@
 /// returns the first problem found, naming the key in the robot-file spelling
 /// (docs/robot-format.md).
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <utility>
@@ -83,6 +85,53 @@ inline std::optional<ParameterProblem> check_parameters(const prs3::Parameters<d
       return ParameterProblem{key + ".radius", "a revolute or spherical joint's friction needs its radius > 0 m "
                                                "(Chen 2021 eq. (51)–(52)), got " + format_number(f->radius_m)};
   }
+  return std::nullopt;
+}
+
+/// The first difference in the geometry and the drive units between two
+/// 3-PRS robots, or nothing when they are the same machine up to their
+/// inertial, payload, friction and drive-force parameters: what a simulated
+/// plant may differ in from the controller's robot while the controller's
+/// encoder decoding and kinematics stay right (docs/control.md, plant.robot).
+/// Compared: rotation chart, slider branch, base and platform radius, rod
+/// length, column and platform-joint azimuths, screw lead, encoder counts
+/// per revolution; to 1e-12 relative (a written robot file's degrees give the
+/// radians back to 1 ulp, io/robot_writer.hpp). `problem.key` is the
+/// robot-file key, the reason gives both values (`a` first).
+inline std::optional<ParameterProblem> check_same_geometry(const prs3::Parameters<double>& a,
+                                                           const prs3::Parameters<double>& b) {
+  using detail::format_number;
+  auto same = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max({1.0, std::abs(x), std::abs(y)}); };
+  auto differs = [](const char* key, const std::string& x, const std::string& y) {
+    return ParameterProblem{key, x + " against " + y};
+  };
+  if (a.rotation_chart != b.rotation_chart)
+    return differs("rotation_chart", a.rotation_chart == RotationChart::kZyx ? "zyx" : "xyz",
+                   b.rotation_chart == RotationChart::kZyx ? "zyx" : "xyz");
+  if (a.slider_branch != b.slider_branch)
+    return differs("slider_branch", a.slider_branch == prs3::SliderBranch::kAbove ? "above" : "below",
+                   b.slider_branch == prs3::SliderBranch::kAbove ? "above" : "below");
+  const std::pair<const char*, std::pair<double, double>> lengths[] = {
+      {"base_radius", {a.base_radius_m, b.base_radius_m}},
+      {"platform_radius", {a.platform_radius_m, b.platform_radius_m}},
+      {"rod_length", {a.rod_length_m, b.rod_length_m}},
+      {"actuator.screw_lead", {a.actuator.screw_lead_m, b.actuator.screw_lead_m}}};
+  for (const auto& [key, v] : lengths) {
+    if (!same(v.first, v.second)) return differs(key, format_number(v.first) + " m", format_number(v.second) + " m");
+  }
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const double deg = 180 / std::numbers::pi;
+    if (!same(std::remainder(a.column_azimuth_rad[k] - b.column_azimuth_rad[k], 2 * std::numbers::pi), 0))
+      return differs("column_azimuths_deg", format_number(a.column_azimuth_rad[k] * deg) + "°",
+                     format_number(b.column_azimuth_rad[k] * deg) + "° (column " + std::to_string(i + 1) + ")");
+    if (!same(std::remainder(a.platform_joint_azimuth_rad[k] - b.platform_joint_azimuth_rad[k], 2 * std::numbers::pi), 0))
+      return differs("platform_joint_azimuths_deg", format_number(a.platform_joint_azimuth_rad[k] * deg) + "°",
+                     format_number(b.platform_joint_azimuth_rad[k] * deg) + "° (joint " + std::to_string(i + 1) + ")");
+  }
+  if (!same(a.actuator.encoder_counts_per_rev, b.actuator.encoder_counts_per_rev))
+    return differs("actuator.encoder_counts_per_rev", format_number(a.actuator.encoder_counts_per_rev),
+                   format_number(b.actuator.encoder_counts_per_rev));
   return std::nullopt;
 }
 

@@ -8,7 +8,7 @@
 ///     → assemble_run: the controller's loop (rt::Prs3ControlLoop or
 ///       rt::DeltaControlLoop on the robot file's model), the pre-run check of
 ///       the reference against the workspace (first offending time), and the
-///       plant: the simulated 3-PRS (sim::Plant, IDA or RK4, with the run
+///       plant: the simulated 3-PRS (sim::Plant on plant.robot or the robot file, IDA or RK4, with the run
 ///       file's mismatch, friction and encoder noise), the simulated delta
 ///       (sim::DeltaPlant), or the CAN drives (can_rig.hpp);
 ///     → the consistent start: the plant starts at rest at initial_pose

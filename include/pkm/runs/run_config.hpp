@@ -8,6 +8,7 @@
 /// only: allocates and throws RunConfigError ("<file>:<line>: key '<key>': <reason>").
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,8 +30,9 @@ class RunConfigError : public std::runtime_error {
   std::string key_;
 };
 
-/// Multipliers on the plant's inertial parameters relative to the robot file
-/// (the controller's model always uses the robot file as is).
+/// Multipliers on the plant's inertial parameters relative to its robot file
+/// (plant.robot, else the top-level robot; the controller's model always uses
+/// the top-level robot file as is).
 struct InertiaMismatch {
   double platform_mass{1}, platform_inertia{1}, rod_mass{1}, rod_inertia{1}, slider_mass{1}, rotor_inertia{1};
 };
@@ -39,6 +41,11 @@ enum class PlantMethod { kIda, kOde };
 enum class Disturbance { kNone, kMinh2020 };
 
 struct PlantSection {
+  /// plant.robot: the simulated plant's robot (3-PRS), e.g. the nominal file
+  /// with a payload and friction the controller does not know; its geometry
+  /// and drive units equal the controller's (check_same_geometry). Empty: the
+  /// plant is the top-level robot. The mismatch factors apply on top.
+  std::optional<io::RobotDescription> robot;
   PlantMethod method{PlantMethod::kIda};
   double encoder_noise_counts{0};  ///< standard deviation, counts
   bool friction{false};
