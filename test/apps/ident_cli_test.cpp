@@ -282,5 +282,51 @@ TEST_F(IdentCli, ExitsZeroOnlyWithAFileThatLoads) {
   }
 }
 
+// The identified-model-in-the-loop workflow (docs/identification.md §8), its
+// short variant (a 6 s excitation) as the script runs it: pkm excite → pkm run
+// on the plant huang2025-actual → pkm identify from the run log → tracking
+// with the nominal and with the identified file. Checked here from the files
+// the script leaves, independently of its table: the identified file loads,
+// its slider friction is the plant's (6 N, 40 N·s/m), and it tracks (52)
+// better than the nominal file on every axis (RMS over t ≥ 0.5 s).
+TEST(IdentifiedModelInTheLoop, ShortScriptIdentifiedFileLoadsAndTracksBetterOnEveryAxis) {
+  const fs::path dir = fs::path(PKM_APP_TEST_WORK_DIR) / "identified_model_in_the_loop";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const RunResult run = test::run_binary("bash", {test::source_path("scripts/identified-model-in-the-loop.sh"),
+                                                  "--short", PKM_BINARY},
+                                         dir, "WORK_DIR=" + shell_quote(dir.string()) + " ");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("| z (µm) |"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(dir / "identified-model-in-the-loop.md"));
+  prs3::Parameters<double> p;
+  try {
+    p = load_robot((dir / "huang2025-identified.yaml").string()).prs3;
+  } catch (const RobotFileError& e) {
+    FAIL() << e.what();
+  }
+  EXPECT_NEAR(p.friction.prismatic.coulomb_N / 6.0, 1.0, 0.02);
+  EXPECT_NEAR(p.friction.prismatic.viscous_Ns_per_m / 40.0, 1.0, 0.02);
+  auto rms = [&](const std::string& name) {
+    const CsvTable t = read_csv((dir / name).string());
+    Vec3<double> ss = Vec3<double>::Zero();
+    int n = 0;
+    for (std::size_t r = 0; r < t.row_count(); ++r) {
+      if (t.at(r, "t") < 0.5) continue;
+      ++n;
+      int i = 0;
+      for (const char* axis : {"z", "alpha", "beta"}) {
+        ss[i++] += std::pow(t.at(r, std::string(axis) + "_true") - t.at(r, std::string(axis) + "_ref"), 2);
+      }
+    }
+    EXPECT_GT(n, 2000) << name;
+    return Vec3<double>((ss / n).cwiseSqrt());
+  };
+  const Vec3<double> nominal = rms("track-nominal.csv"), identified = rms("track-identified.csv");
+  std::printf("RMS z, alpha, beta: nominal %.4g m %.4g rad %.4g rad, identified %.4g m %.4g rad %.4g rad\n",
+              nominal[0], nominal[1], nominal[2], identified[0], identified[1], identified[2]);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(identified[i], nominal[i]) << "axis " << i;
+}
+
 }  // namespace
 }  // namespace pkm::io

@@ -23,7 +23,20 @@ TEST(RunConfig, EveryShippedRunFileLoadsBuildsItsLoopAndStaysInTheWorkspace) {
     if (entry.path().extension() != ".yaml") continue;
     ++n;
     SCOPED_TRACE(entry.path().string());
-    const RunConfig c = load_run_config(entry.path().string(), kRobots);
+    std::string path = entry.path().string();
+    if (entry.path().filename() == "huang2025-excite.yaml") {
+      // Its trajectory is `pkm excite`'s output, generated beside a copy of
+      // the file by scripts/identified-model-in-the-loop.sh (which the
+      // IdentifiedModelInTheLoop app test runs): here a copy beside a
+      // stand-in table that holds the pose (0, 0, 0).
+      const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "shipped_excite";
+      std::filesystem::create_directories(dir);
+      std::filesystem::copy_file(entry.path(), dir / "huang2025-excite.yaml",
+                                 std::filesystem::copy_options::overwrite_existing);
+      std::ofstream(dir / "huang2025-excite.csv") << "t,z,alpha,beta\n0,0,0,0\n1,0,0,0\n";
+      path = (dir / "huang2025-excite.yaml").string();
+    }
+    const RunConfig c = load_run_config(path, kRobots);
     if (c.robot.mechanism == io::Mechanism::kPrs3) {
       rt::Prs3ControlLoop loop(prs3::Model<double>(c.robot.prs3), c.loop);
       const auto v = loop.find_workspace_violation(c.duration_s, c.initial_pose);
