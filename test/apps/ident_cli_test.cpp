@@ -246,5 +246,87 @@ TEST_F(IdentCli, BadInputIsNamed) {
   EXPECT_NE(run.err.find("--duration"), std::string::npos) << run.err;
 }
 
+// `pkm identify` exits 0 only with a file that loads: a machine without a
+// rotor (actuator.rotor_inertia 0) and 1 % force noise, where the free
+// estimate of the rotor inertia scatters around 0 (before the fits' bounds
+// and the re-load, 6 of 8 noise seeds exited 0 with a negative rotor_inertia
+// in a file every command rejects: seeds 2, 4, 5 gave −7.2e-08, −1.1e-08,
+// −2.6e-08 kg·m²).
+TEST_F(IdentCli, ExitsZeroOnlyWithAFileThatLoads) {
+  prs3::Parameters<double> truth = truth_;
+  truth.actuator.rotor_inertia_kgm2 = 0;
+  save_robot(truth, path("truth.yaml"), "test truth without a rotor");
+  prs3::Parameters<double> guess = guessed_robot(truth);
+  guess.actuator.rotor_inertia_kgm2 = 1e-7;  // a data-sheet value
+  save_robot(guess, path("guess.yaml"), "test guess");
+  const std::string train = simulate("train", "3", "6");
+  for (const int seed : {2, 4, 5}) {
+    SCOPED_TRACE("noise seed " + std::to_string(seed));
+    add_noise(train, path("train_log.csv"), static_cast<std::uint64_t>(seed));
+    const RunResult run = pkm(
+        {"identify", "--robot", path("guess.yaml"), "--log", path("train_log.csv"), "--out", path("identified.yaml")});
+    ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+    EXPECT_NE(run.out.find("re-loaded"), std::string::npos) << run.out;
+    prs3::Parameters<double> p;
+    try {
+      p = load_robot(path("identified.yaml")).prs3;
+    } catch (const RobotFileError& e) {
+      ADD_FAILURE() << "pkm identify exited 0 with a file the loader rejects: " << e.what();
+      continue;
+    }
+    std::printf("noise seed %d: rotor inertia %.6g kg m^2\n", seed, p.actuator.rotor_inertia_kgm2);
+    EXPECT_GE(p.actuator.rotor_inertia_kgm2, 0.0);
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();  // no temporary left
+    }
+  }
+}
+
+// The identified-model-in-the-loop workflow (docs/identification.md §8), its
+// short variant (a 6 s excitation) as the script runs it: pkm excite → pkm run
+// on the plant huang2025-actual → pkm identify from the run log → tracking
+// with the nominal and with the identified file. Checked here from the files
+// the script leaves, independently of its table: the identified file loads,
+// its slider friction is the plant's (6 N, 40 N·s/m), and it tracks (52)
+// better than the nominal file on every axis (RMS over t ≥ 0.5 s).
+TEST(IdentifiedModelInTheLoop, ShortScriptIdentifiedFileLoadsAndTracksBetterOnEveryAxis) {
+  const fs::path dir = fs::path(PKM_APP_TEST_WORK_DIR) / "identified_model_in_the_loop";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const RunResult run = test::run_binary("bash", {test::source_path("scripts/identified-model-in-the-loop.sh"),
+                                                  "--short", PKM_BINARY},
+                                         dir, "WORK_DIR=" + shell_quote(dir.string()) + " ");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("| z (µm) |"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(dir / "identified-model-in-the-loop.md"));
+  prs3::Parameters<double> p;
+  try {
+    p = load_robot((dir / "huang2025-identified.yaml").string()).prs3;
+  } catch (const RobotFileError& e) {
+    FAIL() << e.what();
+  }
+  EXPECT_NEAR(p.friction.prismatic.coulomb_N / 6.0, 1.0, 0.02);
+  EXPECT_NEAR(p.friction.prismatic.viscous_Ns_per_m / 40.0, 1.0, 0.02);
+  auto rms = [&](const std::string& name) {
+    const CsvTable t = read_csv((dir / name).string());
+    Vec3<double> ss = Vec3<double>::Zero();
+    int n = 0;
+    for (std::size_t r = 0; r < t.row_count(); ++r) {
+      if (t.at(r, "t") < 0.5) continue;
+      ++n;
+      int i = 0;
+      for (const char* axis : {"z", "alpha", "beta"}) {
+        ss[i++] += std::pow(t.at(r, std::string(axis) + "_true") - t.at(r, std::string(axis) + "_ref"), 2);
+      }
+    }
+    EXPECT_GT(n, 2000) << name;
+    return Vec3<double>((ss / n).cwiseSqrt());
+  };
+  const Vec3<double> nominal = rms("track-nominal.csv"), identified = rms("track-identified.csv");
+  std::printf("RMS z, alpha, beta: nominal %.4g m %.4g rad %.4g rad, identified %.4g m %.4g rad %.4g rad\n",
+              nominal[0], nominal[1], nominal[2], identified[0], identified[1], identified[2]);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(identified[i], nominal[i]) << "axis " << i;
+}
+
 }  // namespace
 }  // namespace pkm::io
