@@ -1,6 +1,7 @@
 /// \file control_loop.cpp
 #include "pkm/rt/control_loop.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,16 @@ void validate_loop_config(const LoopConfig& c, std::string_view mechanism, bool 
     require(false, "type",
             "'" + std::string(to_string(c.controller)) + "' is implemented for the 3-PRS only; the " +
                 std::string(mechanism) + " takes joint_pid or computed_torque");
+  }
+  const control::EstimatorConfig& est = c.estimator;
+  if (!(est.bandwidth_rad_s > 0) || !std::isfinite(est.bandwidth_rad_s)) {
+    throw std::invalid_argument("estimator.bandwidth: must be a finite number > 0 (rad/s)");
+  }
+  if (est.latency_periods != 0 && est.latency_periods != 1) {
+    throw std::invalid_argument("estimator.latency_periods: must be 0 or 1");
+  }
+  if (est.kind == control::EstimatorKind::kAlphaBeta && (est.estimate_disturbance || est.latency_periods != 0)) {
+    throw std::invalid_argument("estimator: disturbance and latency_periods apply to type model_observer only");
   }
   if (c.disturbance_compensation) {
     require(c.controller != ControllerKind::kJointPid, "disturbance_compensation",

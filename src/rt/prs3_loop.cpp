@@ -100,7 +100,7 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
     }
   }
   const bool ref_ok = prs3::compute_dynamics_terms(model_, ref.q, ref.qd, data_ref_) == KinematicsStatus::kOk;
-  const Vec3<double> h_ref = ref_ok ? data_ref_.config.h_m : h;
+  const Vec3<double> h_ref = ref_ok ? data_ref_.config.h_m : h_state;
   const Vec3<double> hd_ref = ref_ok ? Vec3<double>(data_ref_.vel.J_h_q * ref.qd) : Vec3<double>::Zero();
   const Vec3<double> hdd_ref =
       ref_ok ? Vec3<double>(data_ref_.vel.J_h_q * ref.qdd + data_ref_.rates.hdd_bias) : Vec3<double>::Zero();

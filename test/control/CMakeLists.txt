@@ -6,5 +6,6 @@ pkm_add_test(pkm_control_tests SOURCES
   actuator_limits_test.cpp
   state_estimator_test.cpp
   model_observer_test.cpp
+  joint_state_estimator_test.cpp
   trajectory_test.cpp
   allocation_test.cpp)

@@ -191,7 +191,7 @@ TEST(ModelObserver, TheLatencyVariantCancelsOnePeriodOfFeedbackDelay) {
       plain_h = std::max(plain_h, (plain.h() - s.h(t)).cwiseAbs().maxCoeff());
     }
   }
-  // One period of motion: |ḣ| T ≈ 4 mm/s · 1 ms at the end.
+  // One period of motion: |ḣ| T ≈ 4 m/s · 1 ms = 4 mm at the end.
   EXPECT_GT(plain_h, 0.5 * (s.hd(2.0).cwiseAbs().maxCoeff() * kDt));
   EXPECT_LE(delayed_h, 1e-12);
   EXPECT_LE(delayed_hd, 1e-9);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "allocation_counter.hpp"
@@ -67,7 +69,8 @@ TEST(DeltaLoop, ComputedTorqueTracksTheCircleWithTheExactModel) {
 /// Max |p − p_d| over t ∈ (2 s, 10 s] against the plant with inertias × 1.2 and
 /// the Minh 2020 disturbance; counts allocations in the loop.
 double mismatch_error(double kp, double kd, double ki, double bandwidth, std::size_t& allocations,
-                      control::EstimatorKind estimator = control::EstimatorKind::kAlphaBeta, bool disturbance = false) {
+                      control::EstimatorKind estimator = control::EstimatorKind::kAlphaBeta, bool disturbance = false,
+                      bool compensate = false) {
   const delta::Parameters<double> par = minh();
   LoopConfig c;
   c.controller = ControllerKind::kComputedTorque;
@@ -77,6 +80,7 @@ double mismatch_error(double kp, double kd, double ki, double bandwidth, std::si
   c.estimator.bandwidth_rad_s = bandwidth;
   c.estimator.kind = estimator;
   c.estimator.estimate_disturbance = disturbance;
+  c.disturbance_compensation = compensate;
   c.trajectory.kind = control::Minh2020Circle{0.05, 1.0, -0.2};
   DeltaControlLoop loop(delta::Model<double>(par), c);
   sim::DeltaPlant sim_plant(par, {delta::DeltaDynamicsModel::kModel1RigidBars, 1.2, 1.0, 1, false});
@@ -109,16 +113,21 @@ TEST(DeltaLoop, MismatchAndDisturbancePaperGainsAndTunedGains) {
   EXPECT_LT(tuned, 1e-4);    // ten times better than the paper's ≈ 1e-3 m
 }
 
-TEST(DeltaLoop, TheModelObserverWithItsDisturbanceStateBeatsTheAlphaBetaFilterUnderMismatch) {
+TEST(DeltaLoop, TheModelObserversDisturbanceEstimateCompensatesMismatchAndDisturbance) {
   // The plant's inertias are 1.2× the model's and the Minh 2020 disturbance
-  // acts: the observer's third state estimates the acceleration the model
-  // misses, so its rates stay unbiased; with the paper's PD gains the
-  // tracking error falls. Allocation-free like the α–β loop.
-  std::size_t a_ab = 1, a_mo = 1;
+  // acts. The observer alone helps little (2.17 → 1.68 mm: the error is the
+  // law's, on a wrong model); its third state estimates the acceleration the model misses, and
+  // subtracted from v it restores ḧ = v. Paper PD gains; allocation-free.
+  std::size_t a_ab = 1, a_mo = 1, a_dc = 1;
   const double ab = mismatch_error(2500, 150, 0, 300, a_ab);
   const double mo = mismatch_error(2500, 150, 0, 300, a_mo, control::EstimatorKind::kModelObserver, true);
-  EXPECT_EQ(a_ab + a_mo, 0u);
+  const double dc = mismatch_error(2500, 150, 0, 300, a_dc, control::EstimatorKind::kModelObserver, true, true);
+  std::printf("delta mismatch: max |p - p_d| alpha-beta %.3g m, observer %.3g m, compensated %.3g m\n", ab, mo, dc);
+  EXPECT_EQ(a_ab + a_mo + a_dc, 0u);
   EXPECT_LT(mo, ab);
+  // Measured ≈ a fifth (2026-12-18: 2.17 → 0.42 mm): the disturbance is a 20 rad/s
+  // sine, which the third pole at ω = 300 rad/s follows with a lag.
+  EXPECT_LT(dc, 0.25 * ab);
 }
 
 TEST(DeltaLoop, SlidingModeIsRejectedForTheDelta) {

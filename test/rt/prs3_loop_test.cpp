@@ -214,7 +214,7 @@ TEST(Prs3Loop, StallLongerThanTheWatchdogTimeoutTripsSafeStop) {
 
 /// Max |q − q_d| over t ∈ (0.5 s, 3 s] of computed torque on trajectory (52)
 /// from the reference, against a plant carrying an unknown 1.245 kg payload
-/// (+30 % of the platform), exact heights, the rates from the estimator.
+/// (+30 % of the platform), 17-bit encoder counts.
 double payload_error(const control::EstimatorConfig& est, bool compensate) {
   const prs3::Parameters<double> nominal = huang();
   prs3::Parameters<double> heavy = nominal;
@@ -252,7 +252,9 @@ TEST(Prs3Loop, TheObserversDisturbanceEstimateCompensatesAnUnknownPayload) {
   eso.estimate_disturbance = true;
   const double uncompensated = payload_error(eso, false);
   const double compensated = payload_error(eso, true);
-  EXPECT_GT(uncompensated, 5e-4);  // the gravity offset over k_P: ≈ 1.7 m/s² / 2500 s⁻² ≈ 0.7 mm
+  // The gravity offset over k_P alone is ≈ 1.7 m/s² / 2500 s⁻² ≈ 0.7 mm on z;
+  // measured 1.6e-3 (the largest of z in m, α and β in rad).
+  EXPECT_GT(uncompensated, 5e-4);
   // What is left is the transient of the estimate (the third pole at e^{−ωT})
   // while the reference accelerates: two orders of magnitude down.
   EXPECT_LT(compensated, 0.05 * uncompensated);

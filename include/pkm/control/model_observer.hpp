@@ -33,7 +33,6 @@
 /// command F → set_applied_acceleration(ḧ_model(F)) for the next prediction.
 
 #include <cmath>
-#include <cstdint>
 
 #include "pkm/core/types.hpp"
 

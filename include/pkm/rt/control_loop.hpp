@@ -30,7 +30,7 @@
 #include "pkm/control/computed_torque.hpp"
 #include "pkm/control/pid.hpp"
 #include "pkm/control/sliding_mode.hpp"
-#include "pkm/control/state_estimator.hpp"
+#include "pkm/control/joint_state_estimator.hpp"
 #include "pkm/control/trajectory.hpp"
 #include "pkm/core/actuator.hpp"
 #include "pkm/core/types.hpp"

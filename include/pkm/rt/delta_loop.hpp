@@ -1,7 +1,7 @@
 #pragma once
 /// \file delta_loop.hpp
 /// The linear-delta control cycle (control_loop.hpp): counts → h; the state
-/// estimator (control/state_estimator.hpp: α–β filter, or the model observer
+/// estimator (control/joint_state_estimator.hpp: α–β filter, or the model observer
 /// fed with ḧ = M̄⁻¹(F − C̄ḣ − ḡ)) → (h, ḣ); closed-form FK → p; reference p_d(t)
 /// → h_d (IK), ḣ_d = J_h ṗ_d, ḧ_d = J_h p̈_d + ḧ_bias; then, on the projected
 /// model M̄ ḧ + C̄ ḣ + ḡ = F (Minh 2020 eq. (20)–(21), delta/projected_dynamics.hpp),
@@ -14,7 +14,7 @@
 
 #include "pkm/control/computed_torque.hpp"
 #include "pkm/control/pid.hpp"
-#include "pkm/control/state_estimator.hpp"
+#include "pkm/control/joint_state_estimator.hpp"
 #include "pkm/delta/model.hpp"
 #include "pkm/delta/motion_state.hpp"
 #include "pkm/delta/projected_dynamics.hpp"

@@ -49,7 +49,11 @@ class SimPlantAdapter final : public rt::Plant {
   }
 
   void read(rt::SensorFrame& sensors) override {
+    // With latency a read returns what the previous read saw (the TPDO of the
+    // previous SYNC): sampled at reads, not at advances, so a skipped slot the
+    // session replays (no SYNC sent) does not shift the delay.
     sensors.encoder_counts = drive_path_.feedback_latency ? sampled_counts_ : readings_.encoder_counts;
+    sampled_counts_ = readings_.encoder_counts;
     sensors.use_heights = false;
     sensors.use_rates = false;
   }
@@ -66,7 +70,6 @@ class SimPlantAdapter final : public rt::Plant {
     }
   }
   rt::PlantStatus advance(double dt_s) override {
-    sampled_counts_ = readings_.encoder_counts;  // what the next read sees with latency
     status_ = plant_->step(F_, dt_s, readings_);
     return sim::is_usable(status_) ? rt::PlantStatus::kOk : rt::PlantStatus::kFault;
   }
