@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "allocation_counter.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/holding_forces.hpp"
+#include "pkm/rt/prs3_loop.hpp"
 #include "test_data.hpp"
 
 namespace pkm::runs {
@@ -83,6 +85,57 @@ TEST(DrivePathModel, PermilleTorqueRoundsTheForceToTheDrivesResolution) {
   EXPECT_EQ(counter.allocations(), 0u);
   EXPECT_EQ(quantised.plant.state().h_m, reference.plant.state().h_m);
   EXPECT_NE(quantised.plant.state().h_m, ideal.plant.state().h_m);
+}
+
+/// RMS of z_true − z_ref over t ∈ (0.5 s, 3 s] of computed torque with the
+/// model observer on trajectory (52) from the reference, through `drive_path`.
+double z_rms(const DrivePathModel& drive_path, int latency_periods) {
+  const prs3::Parameters<double> p = huang();
+  rt::LoopConfig c;
+  c.controller = rt::ControllerKind::kComputedTorque;
+  c.computed_torque.kd = Vec3<double>::Constant(100);
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  c.estimator.kind = control::EstimatorKind::kModelObserver;
+  c.estimator.latency_periods = latency_periods;
+  rt::Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  sim::Plant plant(p, Rig::options());
+  const Vec3<double> q0 = c.trajectory.sample(0).q;
+  prs3::DynamicsData<double> data;
+  Vec3<double> hold;
+  EXPECT_EQ(prs3::compute_holding_forces_at_pose(plant.model(), q0, data, hold), KinematicsStatus::kOk);
+  EXPECT_EQ(plant.reset(q0, Vec3<double>::Zero(), hold), sim::SimStatus::kOk);
+  SimPlantAdapter adapter(plant, drive_path);
+  adapter.prime();
+  rt::SensorFrame s;
+  adapter.read(s);
+  loop.start(s, 0);
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < 3000; ++k) {
+    adapter.read(s);
+    adapter.write(loop.step(s, k * 1'000'000LL));
+    EXPECT_EQ(adapter.advance(1e-3), rt::PlantStatus::kOk);
+    const double t = (k + 1) * 1e-3;
+    if (t > 0.5) {
+      const double e = adapter.true_pose()[0] - c.trajectory.sample(t).q[0];
+      sum += e * e;
+      ++n;
+    }
+  }
+  EXPECT_FALSE(loop.stopped());
+  return std::sqrt(sum / n);
+}
+
+TEST(DrivePathModel, TheObserversLatencyVariantCancelsTheOnePeriodFeedbackDelay) {
+  // Through the in-process CAN path's one-period TPDO latency the plain
+  // observer estimates the state a period ago; its latency variant predicts
+  // it forward with the force applied in between.
+  const double ideal = z_rms({}, 0);
+  const double delayed = z_rms({false, true}, 0);
+  const double compensated = z_rms({false, true}, 1);
+  std::printf("z RMS: no latency %.3g m, latency %.3g m, latency compensated %.3g m\n", ideal, delayed, compensated);
+  EXPECT_GT(delayed, 10 * ideal);
+  EXPECT_LT(compensated, 1.2 * ideal);
 }
 
 }  // namespace
