@@ -3,13 +3,17 @@
 /// The 3-PRS control cycle (control_loop.hpp) on a controller model that may
 /// differ from the plant's (model mismatch):
 ///
-///   counts → h → warm-started FK → q; α–β filter on h → ḣ → q̇ = J_h⁻¹ ḣ
+///   counts → h → state estimator (control/state_estimator.hpp): the α–β
+///   filter, or the model observer fed with ḧ_model = J_h M⁻¹(J_hᵀF − C q̇ − G)
+///   + ḣ_bias for the command sent → (h, ḣ) → warm-started FK → q, q̇ = J_h⁻¹ ḣ
 ///   reference q_d(t) → h_d by IK, ḣ_d = J_h q̇_d, ḧ_d = J_h q̈_d + ḣ_bias
 ///   kJointPid:        F = PID(h_d − h) [+ J_h⁻ᵀ G(q)] [+ friction(ḣ_d)]
 ///   kComputedTorque:  F = J_h⁻ᵀ[M J_h⁻¹(v − ḣ_bias) + C q̇ + G],
 ///                     v = ḧ_d − K_D ė − K_P e − K_I ∫e  (Minh 2020 eq. (24), (31))
 ///   kSlidingMode:     F = J_h⁻ᵀ(M v + C q̇ + G),  v from (Huang 2025 eq. (46)–(51))
 ///   kDecoupling:      F = J_h⁻ᵀ(M v + C q̇ + G),  v constant (Huang 2025 eq. (42), Fig. 6–9)
+///   [disturbance_compensation: v − d̂ (joint space) or v − J_h⁻¹ d̂ (task space),
+///    d̂ the observer's estimate of the acceleration the model misses]
 ///   → ActuatorLimiter (non-finite → safe stop, saturation, slew, stroke)
 ///   → motor torque τ = F P / (2π η)  (Huang 2025 eq. (56)).
 
