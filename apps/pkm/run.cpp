@@ -200,7 +200,7 @@ void print_summary(const runs::RunConfig& cfg, const rt::SessionResult& res, con
               static_cast<unsigned long long>(res.ring_drops), res.ring_capacity);
   if (res.stop_reason != rt::kStopNone) {
     std::printf("SAFE STOP at t = %.3f s: reason bits 0x%x", res.stop_time_s, unsigned{res.stop_reason});
-    for (std::uint16_t b = 1; b != 0 && b <= rt::kStopRequested; b = static_cast<std::uint16_t>(b << 1)) {
+    for (std::uint16_t b = 1; b != 0 && b <= rt::kStopHighestBit; b = static_cast<std::uint16_t>(b << 1)) {
       if (res.stop_reason & b) std::printf(" [%s]", std::string(rt::stop_reason_name(b)).c_str());
     }
     if (!res.plant_fault.empty()) std::printf(" plant: %s", res.plant_fault.c_str());

@@ -88,6 +88,7 @@ std::string_view stop_reason_name(std::uint16_t bit) {
     case kStopOverrun: return "overrun (policy stop)";
     case kStopPlant: return "plant fault";
     case kStopRequested: return "stop requested";
+    case kStopStroke: return "slider outside its stroke";
     default: return "several reasons";
   }
 }

@@ -22,9 +22,19 @@ DeltaControlLoop::DeltaControlLoop(const delta::Model<double>& controller_model,
 std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(double duration_s) const {
   delta::Configuration<double> cfg;
   delta::VelocityKinematics<double> vel;
+  delta::DeltaDynamicsData<double> data;
   return first_violation(duration_s, [&](double t) -> std::optional<TrajectoryViolation> {
-    const delta::WorkspaceCheck w = delta::check_position(model_, config_.trajectory.sample(t).q, cfg, vel);
+    const control::TrajectorySample ref = config_.trajectory.sample(t);
+    if (!ref.q.allFinite()) return TrajectoryViolation{t, "the reference position is not finite"};
+    const delta::WorkspaceCheck w = delta::check_position(model_, ref.q, cfg, vel);
     if (!w.reachable()) return TrajectoryViolation{t, delta::describe(w)};
+    if (auto why = stroke_violation(cfg.h_m)) return TrajectoryViolation{t, *why};
+    // The safety envelope: the forces that follow the reference exactly, on the controller's model.
+    Vec3<double> F;
+    if (delta::compute_inverse_dynamics(model_, dynamics_, ref.q, ref.qd, ref.qdd, data, F) != KinematicsStatus::kOk) {
+      return TrajectoryViolation{t, "inverse dynamics of the reference failed"};
+    }
+    if (auto why = force_violation(F)) return TrajectoryViolation{t, *why};
     return std::nullopt;
   });
 }

@@ -35,9 +35,20 @@ std::optional<TrajectoryViolation> Prs3ControlLoop::find_workspace_violation(dou
                                                                              const Vec3<double>& q0) const {
   prs3::Configuration<double> cfg;
   prs3::VelocityKinematics<double> vel;
+  prs3::DynamicsData<double> data;
   const auto v = first_violation(duration_s, [&](double t) -> std::optional<TrajectoryViolation> {
-    const prs3::WorkspaceCheck w = prs3::check_pose(model_, reference(t, q0).q, cfg, vel);
+    const control::TrajectorySample ref = reference(t, q0);
+    if (!ref.q.allFinite()) return TrajectoryViolation{t, "the reference pose is not finite"};
+    const prs3::WorkspaceCheck w = prs3::check_pose(model_, ref.q, cfg, vel);
     if (!w.reachable()) return TrajectoryViolation{t, prs3::describe(w)};
+    if (auto why = stroke_violation(cfg.h_m)) return TrajectoryViolation{t, *why};
+    // The safety envelope: the forces that follow the reference exactly.
+    Vec3<double> F;
+    if (prs3::compute_inverse_dynamics(model_, ref.q, ref.qd, ref.qdd, prs3::PlatformWrench<double>{}, data, F) !=
+        KinematicsStatus::kOk) {
+      return TrajectoryViolation{t, "inverse dynamics of the reference failed"};
+    }
+    if (auto why = force_violation(F)) return TrajectoryViolation{t, *why};
     return std::nullopt;
   });
   if (v) return v;

@@ -31,7 +31,12 @@ namespace {
 [[noreturn]] void throw_violation(const RunConfig& cfg, const rt::TrajectoryViolation& v) {
   char t[64];
   std::snprintf(t, sizeof t, "%.3f", v.t_s);
-  throw RunSetupError(cfg.source_path + ": the reference leaves the workspace at t = " + t + " s: " + v.reason +
+  // The safety envelope's own sentences start with "the reference …"; the
+  // workspace check's are the mechanism's describe().
+  const bool envelope = v.reason.rfind("the reference", 0) == 0;
+  throw RunSetupError(cfg.source_path + (envelope ? ": at t = " + std::string(t) + " s " + v.reason
+                                                  : ": the reference leaves the workspace at t = " + std::string(t) +
+                                                        " s: " + v.reason) +
                       " (checked at the control rate before the run)");
 }
 

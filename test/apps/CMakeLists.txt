@@ -71,6 +71,10 @@ if(TARGET pkm_can)
 endif()
 pkm_cli_test(pkm_cli.run_bad_plant 2 "--plant must be ida, ode or can" run --config
   ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml --plant foo)
+# The safety envelope before the run (issue #18, defect 1): a one-glitch CSV
+# trajectory is refused with its first time instead of running away.
+pkm_cli_test(pkm_cli.run_glitch_trajectory_refused 2 "at t = 0.000 s the reference needs .* above limits.force_max"
+  run --config ${CMAKE_CURRENT_SOURCE_DIR}/data/glitch-run.yaml)
 
 # `pkm excite` and `pkm identify` (pkm::ident): the round trip with known truth,
 # a `pkm run` log as input, and named input errors.

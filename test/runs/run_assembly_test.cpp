@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -103,6 +105,45 @@ TEST(RunAssembly, AReferenceOutOfTheWorkspaceIsRefusedWithItsTime) {
     const std::string what = e.what();
     EXPECT_NE(what.find("t = 0.000 s"), std::string::npos) << what;
     EXPECT_NE(what.find(cfg.source_path), std::string::npos) << what;
+  }
+}
+
+// The safety envelope before the run (issue #18, defect 1): a CSV trajectory
+// with one glitch (z jumps 1 mm in 1 ns) asks for a force no drive has; before,
+// it ran, left the stroke by tens of metres and exited 0.
+TEST(RunAssembly, AReferenceThatNeedsMoreThanTheForceLimitIsRefusedWithItsTime) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_run_assembly_glitch";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "glitch.csv");
+    csv << "t,z,alpha,beta\n0,0.001,0,0\n1e-9,0.002,0,0\n2,0.001,0,0\n";
+  }
+  const RunConfig cfg = load_run_config_from_string(
+      "robot: huang2025\nduration: 1.0\ntrajectory: {type: csv, file: glitch.csv}\n"
+      "controller: {type: sliding_mode}\nplant: {method: ode}\nlimits: {force_max: 1000}\n",
+      (dir / "glitch.yaml").string(), dir.string(), {test::source_path("config/robots")});
+  try {
+    (void)assemble_run(cfg, {});
+    FAIL() << "expected RunSetupError";
+  } catch (const RunSetupError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("t = 0.000 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("above limits.force_max = 1000 N"), std::string::npos) << what;
+  }
+}
+
+TEST(RunAssembly, AReferenceOutsideTheRunsStrokeIsRefusedWithItsTime) {
+  // The run's limits.slider_max (0.5 m) is below what trajectory (52) needs
+  // (h up to 0.77 m) though the robot file's stroke (1.0 m) allows it.
+  RunConfig cfg = shipped("huang2025-smc", 3.0);
+  cfg.loop.limits.slider_max_m = 0.5;
+  try {
+    (void)assemble_run(cfg, {});
+    FAIL() << "expected RunSetupError";
+  } catch (const RunSetupError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("outside the stroke"), std::string::npos) << what;
+    EXPECT_EQ(what.find("t = 0.000 s"), std::string::npos) << what;  // not at the start: later
   }
 }
 

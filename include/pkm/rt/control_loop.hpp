@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -166,14 +167,23 @@ class ControlLoop {
     }
     return h;
   }
-  /// The measured heights into `h` and the record; false (and kStopNonFiniteInput
-  /// latched) when a height or a given rate is not finite.
+  /// The measured heights into `h` and the record; false, with the reason
+  /// latched, when a height or a given rate is not finite (kStopNonFiniteInput)
+  /// or a height is outside the stroke [limits.slider_min, limits.slider_max]
+  /// (kStopStroke: the safety envelope stops the loop, torque off, on the cycle
+  /// that measures it).
   bool measure_heights(const SensorFrame& sensors, Vec3<double>& h) {
     h = heights(sensors);
     record_.h_m = h;
     if (!h.allFinite() || (sensors.use_rates && !sensors.hd_m_s.allFinite())) {
       stop_reason_ |= kStopNonFiniteInput;
       return false;
+    }
+    for (int i = 0; i < 3; ++i) {
+      if (h[i] < config_.limits.slider_min_m || h[i] > config_.limits.slider_max_m) {
+        stop_reason_ |= kStopStroke;
+        return false;
+      }
     }
     return true;
   }
@@ -202,6 +212,37 @@ class ControlLoop {
     const auto n = static_cast<long>(std::floor(duration_s / dt + 1e-9));
     for (long k = 0; k <= n; ++k) {
       if (std::optional<TrajectoryViolation> v = check(static_cast<double>(k) * dt)) return v;
+    }
+    return std::nullopt;
+  }
+  /// The safety envelope's force check of one reference sample: the slider
+  /// forces `F_ref` the controller's model needs to follow the reference
+  /// exactly (inverse dynamics of q_d, q̇_d, q̈_d) must be finite and within
+  /// limits.force_max, or no law can track it; the reason, or nothing.
+  std::optional<std::string> force_violation(const Vec3<double>& F_ref) const {
+    if (!F_ref.allFinite()) return std::string("the reference's inverse dynamics is not finite (check its rates)");
+    int worst = 0;
+    F_ref.cwiseAbs().maxCoeff(&worst);
+    if (std::abs(F_ref[worst]) > config_.limits.force_max_N) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the reference needs %.4g N on slider %d, above limits.force_max = %.4g N",
+                    F_ref[worst], worst + 1, config_.limits.force_max_N);
+      return std::string(text);
+    }
+    return std::nullopt;
+  }
+  /// The safety envelope's stroke check of one reference sample: every slider
+  /// height of the reference inside [limits.slider_min, limits.slider_max]
+  /// (the run's stroke, which may be narrower than the robot file's); the
+  /// reason, or nothing.
+  std::optional<std::string> stroke_violation(const Vec3<double>& h_ref) const {
+    for (int i = 0; i < 3; ++i) {
+      if (h_ref[i] < config_.limits.slider_min_m || h_ref[i] > config_.limits.slider_max_m) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the reference puts slider %d at h = %.4g m, outside the stroke [%.4g, %.4g] m",
+                      i + 1, h_ref[i], config_.limits.slider_min_m, config_.limits.slider_max_m);
+        return std::string(text);
+      }
     }
     return std::nullopt;
   }
