@@ -219,7 +219,9 @@ int run_command(const RunArgs& a) {
   if (!can_plant && !a.can_url.empty()) throw UsageError("--can URL is used only with --plant can");
   runs::RunConfig cfg = runs::load_run_config(a.config, robot_dirs());
   if (a.duration) {
-    if (!(*a.duration > 0)) throw UsageError("--duration must be > 0");
+    if (const std::string why = runs::run_length_problem(*a.duration, cfg.rate_hz); !why.empty()) {
+      throw UsageError("--duration: " + why);
+    }
     cfg.duration_s = *a.duration;
   }
   if (!a.virtual_input.empty()) {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -50,10 +51,19 @@ class Reader {
     throw RunConfigError(file_, key, reason, line_of(at));
   }
 
+  /// Rejects duplicate keys (YAML keeps both and a lookup finds the first, so a
+  /// second `controller:` would be ignored) and keys not in `allowed`.
   void check_keys(const YAML::Node& map, const std::string& prefix, const std::set<std::string>& allowed) const {
     if (!map.IsMap()) fail(prefix, "must be a mapping", map);
+    std::map<std::string, int> seen;
     for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) fail(prefix.empty() ? "(top level)" : prefix, "keys must be plain words", kv.first);
       const auto k = kv.first.as<std::string>();
+      const std::string path = prefix.empty() ? k : prefix + "." + k;
+      if (const auto it = seen.find(k); it != seen.end()) {
+        fail(path, "duplicate key (first at line " + std::to_string(it->second) + ")", kv.first);
+      }
+      seen.emplace(k, line_of(kv.first));
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -344,6 +354,16 @@ void read_estimator(const Reader& rd, const YAML::Node& e, control::EstimatorCon
 
 }  // namespace
 
+std::string run_length_problem(double duration_s, double rate_hz) {
+  if (!std::isfinite(duration_s) || !(duration_s > 0)) return "the duration must be a finite number > 0 (s)";
+  if (!std::isfinite(rate_hz) || !(rate_hz > 0)) return "the rate must be a finite number > 0 (Hz)";
+  if (duration_s * rate_hz > kMaxRunCycles) {
+    return "duration × rate = " + std::to_string(duration_s * rate_hz) + " cycles, more than the " +
+           std::to_string(static_cast<long long>(kMaxRunCycles)) + " a run may have";
+  }
+  return {};
+}
+
 RunConfigError::RunConfigError(std::string file, std::string key, std::string reason, int line)
     : std::runtime_error(compose(file, key, reason, line)), key_(std::move(key)) {}
 
@@ -369,6 +389,9 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
 
   cfg.duration_s = rd.positive(root, "duration", "", 1.0);
   cfg.rate_hz = rd.positive(root, "rate", "", 1000.0);
+  if (const std::string why = run_length_problem(cfg.duration_s, cfg.rate_hz); !why.empty()) {
+    rd.fail("duration", why, root["duration"] ? root["duration"] : root);
+  }
   cfg.loop.period_ns = rt::period_from_rate(cfg.rate_hz);
   cfg.schedule.period_ns = cfg.loop.period_ns;
 
@@ -507,7 +530,13 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
       rd.fail("timing.fifo_priority", "must be in 0..99 (0: no SCHED_FIFO)", t["fifo_priority"]);
     }
     cfg.realtime.lock_memory = rd.boolean(t, "lock_memory", p, false);
-    cfg.realtime.prefault_stack_bytes = static_cast<std::size_t>(rd.number(t, "prefault_stack_kib", p, 0) * 1024);
+    // Bounded: the loop thread's stack is 8 MiB; prefaulting beyond it (or a
+    // negative size) crashed the run (issue #18, defect 3).
+    const double prefault_kib = rd.number(t, "prefault_stack_kib", p, 0);
+    if (!(prefault_kib >= 0 && prefault_kib <= 4096)) {
+      rd.fail("timing.prefault_stack_kib", "must be in 0..4096 KiB (half the 8 MiB thread stack)", t["prefault_stack_kib"]);
+    }
+    cfg.realtime.prefault_stack_bytes = static_cast<std::size_t>(prefault_kib * 1024);
     cfg.realtime.cpu = static_cast<int>(rd.number(t, "cpu", p, -1));
   }
   return cfg;

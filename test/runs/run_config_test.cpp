@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <iterator>
 #include <string>
 #include <numbers>
@@ -222,6 +223,33 @@ TEST(RunConfig, EstimatorErrorsNameTheKey) {
   expect_key("estimator: {type: model_observer, gain: 1}\n", "estimator.gain");
   expect_key("plant: {drive_path: {latency: true}}\n", "plant.drive_path.latency");
   expect_key("timing: {inject_overrun_every: 2.5}\n", "timing.inject_overrun_every");
+}
+
+// Issue #18, defects 3, 4 and 7: duplicate keys, an unbounded stack prefault,
+// a run longer than the cycle count can hold.
+TEST(RunConfig, DuplicateKeysOversizedPrefaultAndEndlessRunsAreRefused) {
+  const std::string head = "robot: huang2025\ntrajectory: {type: hold}\n";
+  const auto expect_key = [&](const std::string& body, const std::string& key, const std::string& words) {
+    try {
+      (void)load_run_config_from_string(head + body, "t.yaml", ".", kRobots);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const RunConfigError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  expect_key("controller: {type: decoupling}\ncontroller: {type: joint_pid, kp: 1}\n", "controller",
+             "duplicate key (first at line 3)");
+  expect_key("controller:\n  type: sliding_mode\n  c: 10\n  c: 20\n", "controller.c", "duplicate key");
+  expect_key("controller: {type: decoupling}\ntiming: {prefault_stack_kib: 8192}\n", "timing.prefault_stack_kib",
+             "0..4096");
+  expect_key("controller: {type: decoupling}\ntiming: {prefault_stack_kib: -1}\n", "timing.prefault_stack_kib",
+             "0..4096");
+  expect_key("controller: {type: decoupling}\nduration: 1e16\n", "duration", "cycles");
+  expect_key("controller: {type: decoupling}\nduration: .nan\n", "duration", "finite");
+  EXPECT_TRUE(run_length_problem(1e5, 1000).empty());
+  EXPECT_FALSE(run_length_problem(1e5 + 1, 1000).empty());
+  EXPECT_FALSE(run_length_problem(std::numeric_limits<double>::infinity(), 1000).empty());
 }
 
 TEST(RunConfig, DrivePathAndInjectedOverrunsReachTheRun) {

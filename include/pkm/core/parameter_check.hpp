@@ -8,6 +8,7 @@
 /// in the robot-file spelling (docs/robot-format.md).
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -78,9 +79,9 @@ inline std::optional<ParameterProblem> check_actuator_and_limits(const ActuatorP
                             "must be ≥ 0 kg·m², got " + format_number(a.rotor_inertia_kgm2)};
   if (!positive(a.rated_torque_Nm))
     return ParameterProblem{"actuator.rated_torque", "must be > 0 N·m, got " + format_number(a.rated_torque_Nm)};
-  if (!positive(a.encoder_counts_per_rev))
+  if (!positive(a.encoder_counts_per_rev) || a.encoder_counts_per_rev != std::floor(a.encoder_counts_per_rev))
     return ParameterProblem{"actuator.encoder_counts_per_rev",
-                            "must be > 0, got " + format_number(a.encoder_counts_per_rev)};
+                            "must be a whole number > 0, got " + format_number(a.encoder_counts_per_rev)};
   if (!non_negative(a.encoder_noise_counts))
     return ParameterProblem{"actuator.encoder_noise_counts",
                             "must be ≥ 0, got " + format_number(a.encoder_noise_counts)};
@@ -95,6 +96,18 @@ inline std::optional<ParameterProblem> check_actuator_and_limits(const ActuatorP
                                 format_number(lim.rod_angle_max_rad * 180 / std::numbers::pi)};
   if (!(lim.force_max_N > 0))
     return ParameterProblem{"limits.force_max", "must be > 0 N, got " + format_number(lim.force_max_N)};
+  // The CiA 402 position actual value 0x6064 is an INT32: the encoder counts of
+  // every height of the stroke must fit (issue #18, defect 2: 2^27 counts/rev
+  // on a 5 mm lead wrapped inside a 1.2 m stroke).
+  const double stroke_end_m = std::max(std::abs(lim.slider_min_m), std::abs(lim.slider_max_m));
+  if (std::isfinite(stroke_end_m)) {
+    const double counts = stroke_end_m / a.screw_lead_m * a.encoder_counts_per_rev;
+    if (!(counts < 2147483647.0))
+      return ParameterProblem{"actuator.encoder_counts_per_rev",
+                              format_number(a.encoder_counts_per_rev) + " counts/rev puts the stroke end |h| = " +
+                                  format_number(stroke_end_m) + " m at " + format_number(counts) +
+                                  " counts, beyond the 32-bit position object 0x6064 (2^31 − 1)"};
+  }
   return std::nullopt;
 }
 

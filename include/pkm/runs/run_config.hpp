@@ -77,6 +77,15 @@ struct RunConfig {
   std::uint32_t inject_overrun_every{0};
 };
 
+/// The most cycles a run may have (duration × rate): 1e8, 27.8 h at 1 kHz. A
+/// longer run is refused at load time, not left to overflow the cycle count
+/// (issue #18, defect 4).
+inline constexpr double kMaxRunCycles = 1e8;
+
+/// Why a run of `duration_s` at `rate_hz` cannot run (not finite, ≤ 0, more
+/// than kMaxRunCycles cycles), or an empty string.
+std::string run_length_problem(double duration_s, double rate_hz);
+
 /// Reads a run file; the robot is resolved relative to the run file, then as
 /// a name in `robot_dirs` (e.g. config/robots). Throws RunConfigError / io::RobotFileError.
 RunConfig load_run_config(const std::string& path, const std::vector<std::string>& robot_dirs = {});
