@@ -10,11 +10,13 @@
 #include <cstdio>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "pkm/can/fault_injection.hpp"
 #include "pkm/can/simulated_drive.hpp"
 #include "pkm/can/socketcand_server.hpp"
 #include "pkm/can/units.hpp"
@@ -29,7 +31,7 @@ struct DriveSimOptions {
   std::string listen{"127.0.0.1:29536"};
   double duration_s{0};
   double z_m{0}, alpha_deg{0}, beta_deg{0};
-  std::string fault;
+  std::optional<std::string> fault;  ///< --fault given (an empty string is an error)
   bool quiet{false};
 };
 
@@ -51,10 +53,13 @@ int run_drive_sim(const DriveSimOptions& o) {
   int fault_axis = -1;
   double fault_at_s = 0;
   unsigned fault_code = 0x2310;
-  if (!o.fault.empty()) {
-    if (std::sscanf(o.fault.c_str(), "%d@%lf:%x", &fault_axis, &fault_at_s, &fault_code) < 2 || fault_axis < 0 ||
-        fault_axis > 2)
-      throw UsageError("--fault: expected AXIS@SECONDS[:HEXCODE] with AXIS 0..2, got '" + o.fault + "'");
+  if (o.fault) {
+    std::string why;
+    const std::optional<can::FaultInjection> f = can::parse_fault_injection(*o.fault, why);
+    if (!f) throw UsageError("--fault: " + why + " (AXIS@SECONDS[:HEXCODE], AXIS 0..2)");
+    fault_axis = f->axis;
+    fault_at_s = f->at_s;
+    fault_code = f->code;
   }
 
   sim::PlantOptions popt;

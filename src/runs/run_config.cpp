@@ -169,7 +169,21 @@ control::TableTrajectory read_csv_trajectory(const Reader& rd, const YAML::Node&
       }
       return true;
     };
+    auto any = [&](const std::string& prefix) {
+      for (const std::string& a : axes) {
+        if (table.find_column(prefix + a)) return true;
+      }
+      return false;
+    };
     const bool rates = all("d") && all("dd");
+    // Rates are all given or none (issue #18, defect 11: velocity columns
+    // without accelerations were silently ignored, even NaN).
+    if (!rates && (any("d") || any("dd"))) {
+      throw CsvError(path, "has some of the rate columns d" + axes[0] + ", d" + axes[1] + ", d" + axes[2] + ", dd" +
+                               axes[0] + ", dd" + axes[1] + ", dd" + axes[2] +
+                               " but not all six: give every velocity and acceleration, or none (then central "
+                               "differences of the positions)");
+    }
     std::vector<std::size_t> d_cols, dd_cols;
     if (rates) {
       d_cols = table.columns_of({"d" + axes[0], "d" + axes[1], "d" + axes[2]});
@@ -194,6 +208,9 @@ control::TableTrajectory read_csv_trajectory(const Reader& rd, const YAML::Node&
           samples[r].qdd[i] = row[dd_cols[static_cast<std::size_t>(i)]];
         }
       }
+      const bool finite = std::isfinite(time[r]) && q[r].allFinite() &&
+                          (!rates || (samples[r].qd.allFinite() && samples[r].qdd.allFinite()));
+      if (!finite) throw CsvError(path, "data row " + std::to_string(r + 1) + ": a value is not finite");
     }
     return rates ? control::TableTrajectory(std::move(time), std::move(samples))
                  : control::TableTrajectory::from_positions(std::move(time), q);

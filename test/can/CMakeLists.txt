@@ -6,6 +6,7 @@ pkm_add_test(pkm_can_tests SOURCES
   units_test.cpp
   master_test.cpp
   rt_plant_test.cpp
+  fault_injection_test.cpp
   LIBS pkm_io LABELS can)
 if(TARGET pkm_can)
   pkm_add_test(pkm_can_transport_tests SOURCES

@@ -252,6 +252,30 @@ TEST(RunConfig, DuplicateKeysOversizedPrefaultAndEndlessRunsAreRefused) {
   EXPECT_FALSE(run_length_problem(std::numeric_limits<double>::infinity(), 1000).empty());
 }
 
+// Issue #18, defect 11 (and a NaN in a table): rate columns are all or none,
+// every value finite.
+TEST(RunConfig, CsvTrajectoryRatesAreAllOrNoneAndEveryValueFinite) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_run_config_rates";
+  std::filesystem::create_directories(dir);
+  const auto load = [&](const std::string& csv_text) {
+    std::ofstream(dir / "traj.csv") << csv_text;
+    return load_run_config_from_string(
+        "robot: huang2025\ntrajectory: {type: csv, file: traj.csv}\ncontroller: {type: decoupling}\n",
+        (dir / "t.yaml").string(), dir.string(), kRobots);
+  };
+  EXPECT_NO_THROW(load("t,z,alpha,beta\n0,0,0,0\n1,0.001,0,0\n"));
+  for (const char* bad : {"t,z,alpha,beta,dz,dalpha,dbeta\n0,0,0,0,nan,0,0\n1,0.001,0,0,0,0,0\n",
+                          "t,z,alpha,beta,ddz\n0,0,0,0,1\n1,0.001,0,0,1\n",
+                          "t,z,alpha,beta\n0,0,0,0\n1,nan,0,0\n"}) {
+    try {
+      (void)load(bad);
+      ADD_FAILURE() << "accepted:\n" << bad;
+    } catch (const RunConfigError& e) {
+      EXPECT_EQ(e.key(), "trajectory.file") << e.what();
+    }
+  }
+}
+
 TEST(RunConfig, DrivePathAndInjectedOverrunsReachTheRun) {
   const RunConfig c = load_run_config_from_string(
       "robot: huang2025\ntrajectory: {type: hold}\ncontroller: {type: decoupling}\n"
