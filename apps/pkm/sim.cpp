@@ -24,7 +24,8 @@ struct SimOptions {
   std::string robot;
   double duration_s{0};
   std::string out;
-  double gravity{std::nan("")};
+  double gravity{0};
+  bool gravity_given{false};
   std::vector<double> force;
   std::string force_csv;
   std::string friction{"off"};
@@ -86,7 +87,8 @@ Command add_sim_command(CLI::App& pkm) {
   sim->add_option("--robot", o->robot, kRobotHelp)->required();
   sim->add_option("--duration", o->duration_s, "simulated time, s")->required()->check(CLI::PositiveNumber);
   sim->add_option("--out", o->out, "trajectory CSV, one row per ms (stdout when -)")->required();
-  sim->add_option("--gravity", o->gravity, "gravity magnitude along -Z, m/s² (overrides the robot file)");
+  sim->add_option("--gravity", o->gravity, "gravity magnitude along -Z, m/s² (overrides the robot file)")
+      ->each([o](const std::string&) { o->gravity_given = true; });
   auto* force = sim->add_option("--force", o->force, "constant slider forces F1,F2,F3 in N (along +Z)")
                     ->delimiter(',')
                     ->expected(3);
@@ -115,7 +117,14 @@ Command add_sim_command(CLI::App& pkm) {
                                mechanism_name(robot.mechanism) + ")");
             }
             prs3::Parameters<double> p = robot.prs3;
-            if (!std::isnan(o->gravity)) p.gravity_W = Vec3<double>(0, 0, -o->gravity);
+            if (o->gravity_given) {
+              // Checked, not ignored (issue #18, defect 10: nan was ignored, inf a start failure).
+              if (!std::isfinite(o->gravity) || std::abs(o->gravity) > 1000) {
+                throw UsageError("--gravity must be a finite magnitude within ±1000 m/s², got " +
+                                 std::to_string(o->gravity));
+              }
+              p.gravity_W = Vec3<double>(0, 0, -o->gravity);
+            }
             sim::ForceFunction force_fn;
             if (!o->force_csv.empty()) {
               auto table = std::make_shared<ForceTable>(read_force_table(o->force_csv));

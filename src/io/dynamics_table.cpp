@@ -118,7 +118,13 @@ TableResult compute_inverse_dynamics_table(const RobotDescription& robot, const 
     } else {
       const KinematicsStatus status =
           prs3::compute_joint_reactions(model, q, qd, qdd, no_wrench, reaction_options, data, jr);
-      if (status != KinematicsStatus::kOk) failure = std::string(to_string(status));
+      if (status != KinematicsStatus::kOk) {
+        failure = std::string(to_string(status));
+      } else if (!jr.F_N.allFinite()) {
+        // Finite but extreme inputs (ddz = 1e308, a 1e308 kg platform) overflow:
+        // a failed row, not NaN marked reachable (issue #18, defect 9).
+        failure = "the dynamics overflow (non-finite slider forces)";
+      }
     }
     row[reachable_column] = failure.empty() ? 1 : 0;
     if (!failure.empty()) {

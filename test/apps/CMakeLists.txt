@@ -71,6 +71,13 @@ if(TARGET pkm_can)
 endif()
 pkm_cli_test(pkm_cli.run_bad_plant 2 "--plant must be ida, ode or can" run --config
   ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml --plant foo)
+# Issue #18, defects 9 and 10: an overflowing row is a failed row (exit 1), not
+# NaN marked reachable; --gravity nan is refused, not ignored.
+pkm_cli_test(pkm_cli.id_overflow_row_fails 1 "row 1: the dynamics overflow" id
+  --robot ${PKM_APP_TEST_ROBOT} --in ${CMAKE_CURRENT_SOURCE_DIR}/data/id_overflow.csv
+  --out ${CMAKE_CURRENT_BINARY_DIR}/id_overflow_out.csv)
+pkm_cli_test(pkm_cli.sim_gravity_nan_refused 2 "--gravity must be a finite magnitude" sim
+  --robot ${PKM_APP_TEST_ROBOT} --duration 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/sim_gravity_out.csv --gravity nan)
 # The safety envelope before the run (issue #18, defect 1): a one-glitch CSV
 # trajectory is refused with its first time instead of running away.
 pkm_cli_test(pkm_cli.run_glitch_trajectory_refused 2 "at t = 0.000 s the reference needs .* above limits.force_max"
