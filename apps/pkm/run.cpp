@@ -8,7 +8,9 @@
 /// executed by pkm::runs (run_assembly.hpp); this file parses the flags and
 /// prints.
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -30,6 +32,41 @@
 namespace pkm::app {
 
 namespace {
+
+/// SIGINT/SIGTERM stop the run at the next cycle (issue #18, defect 8): the
+/// handler only stores; the loop reads the flag once per cycle, latches
+/// kStopRequested, the drives get their quick stop, whole rows are flushed
+/// and the summary printed; the exit code is 128 + the signal.
+std::atomic<bool> g_stop_requested{false};
+volatile std::sig_atomic_t g_stop_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_stop_signal(int signo) {
+  g_stop_signal = signo;
+  g_stop_requested.store(true, std::memory_order_relaxed);
+}
+
+/// Installs the handlers for the run's lifetime and restores the previous ones.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
 
 struct RunArgs {
   std::string config;
@@ -257,12 +294,19 @@ int run_command(const RunArgs& a) {
     options.plant = runs::PlantChoice::kFromRunFile;
   }
 
+  g_stop_requested.store(false);
+  options.stop_request = &g_stop_requested;
   const std::unique_ptr<runs::AssembledRun> run = runs::assemble_run(cfg, options);
 
+  // The telemetry goes to a temporary beside --out, renamed when the run is
+  // over: a crash or a kill never leaves an existing output empty or cut.
+  const bool to_stdout = a.out == "-";
+  const std::string csv_path = a.out.empty() || to_stdout ? a.out : a.out + ".partial";
   std::unique_ptr<rt::CsvRecordWriter> csv;
   if (!a.out.empty()) {
-    csv = std::make_unique<rt::CsvRecordWriter>(a.out, is_delta ? rt::delta_axis_names() : rt::prs3_axis_names());
+    csv = std::make_unique<rt::CsvRecordWriter>(csv_path, is_delta ? rt::delta_axis_names() : rt::prs3_axis_names());
   }
+  const StopSignals signals;
   rt::TrackingSummary summary;
   if (is_delta) summary = rt::TrackingSummary(Vec3<double>::Constant(1e-5), 0.02);
   Vec3<double> q_start = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -273,12 +317,19 @@ int run_command(const RunArgs& a) {
   });
   const rt::SessionResult& res = outcome.session;
   csv.reset();
+  if (!a.out.empty() && !to_stdout && std::rename(csv_path.c_str(), a.out.c_str()) != 0) {
+    throw std::runtime_error(a.out + ": cannot rename the telemetry from " + csv_path);
+  }
   print_summary(cfg, res, summary, is_delta, realtime);
   if (const runs::CanRig* rig = run->can_rig()) {
     print_can_summary(*rig, res, realtime, outcome.drives_stopped, q_start, cfg.initial_pose);
   }
   if (!a.out.empty()) std::printf("telemetry: %s (%zu rows)\n", a.out.c_str(), summary.count());
   if (!a.plot.empty()) draw_plots(a.out, a.plot, is_delta, summary.from_truth());
+  if (g_stop_requested.load()) {
+    std::printf("stopped by signal %d\n", static_cast<int>(g_stop_signal));
+    return 128 + static_cast<int>(g_stop_signal);
+  }
   return res.stop_reason == rt::kStopNone ? kExitOk : kExitRowsFailed;
 }
 
@@ -303,7 +354,10 @@ Command add_run_command(CLI::App& pkm) {
   app->add_option("--can", args->can_url,
                   "CAN link for --plant can: socketcand://HOST:PORT[/CHANNEL] (e.g. pkm drive-sim) or "
                   "socketcan://IFACE");
-  app->footer("Exit codes: 0 the run completed, 1 it ended in a safe stop, 2 usage or input error.");
+  app->footer(
+      "Exit codes: 0 the run completed, 1 it ended in a safe stop, 2 usage or input error, 130 / 143 stopped by\n"
+      "SIGINT / SIGTERM (the loop stops at the next cycle, the drives get their quick stop, whole rows are\n"
+      "flushed, the summary is printed). --out is written to <out>.partial and renamed at the end.");
   return {app, [args] { return run_command(*args); }};
 }
 

@@ -68,6 +68,7 @@ void run_cycles(ControlLoop& loop, Plant& plant, const SessionOptions& o, Shared
       res.wake_latency.add(wake - deadline);
     }
     const Nanoseconds c0 = monotonic_now();
+    if (o.stop_request != nullptr && o.stop_request->load(std::memory_order_relaxed)) loop.request_stop(kStopRequested);
     plant.read(sensors);
     const Vec3<double> F = loop.step(sensors, deadline);
     plant_watchdog.kick(deadline);

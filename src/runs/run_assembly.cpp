@@ -153,6 +153,7 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg, const RunOption
   run->session_.realtime = cfg.realtime;
   run->session_.plant_watchdog_ns = cfg.loop.stall_timeout_ns;
   run->session_.lockstep_overrun_every = cfg.inject_overrun_every;
+  run->session_.stop_request = options.stop_request;
   run->sim_ = std::make_unique<AssembledRun::SimulatedPlants>();
   if (run->is_delta()) {
     run->assemble_delta(options);

@@ -78,6 +78,11 @@ pkm_cli_test(pkm_cli.id_overflow_row_fails 1 "row 1: the dynamics overflow" id
   --out ${CMAKE_CURRENT_BINARY_DIR}/id_overflow_out.csv)
 pkm_cli_test(pkm_cli.sim_gravity_nan_refused 2 "--gravity must be a finite magnitude" sim
   --robot ${PKM_APP_TEST_ROBOT} --duration 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/sim_gravity_out.csv --gravity nan)
+# SIGINT / SIGTERM stop a real-time run at the next cycle (issue #18, defect 8).
+add_test(NAME pkm_cli.run_signal_stop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop_test.sh $<TARGET_FILE:pkm>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/hold-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/signal-work)
+set_tests_properties(pkm_cli.run_signal_stop PROPERTIES LABELS "unit;cli" TIMEOUT 60)
 # The safety envelope before the run (issue #18, defect 1): a one-glitch CSV
 # trajectory is refused with its first time instead of running away.
 pkm_cli_test(pkm_cli.run_glitch_trajectory_refused 2 "at t = 0.000 s the reference needs .* above limits.force_max"

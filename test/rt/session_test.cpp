@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -84,6 +86,30 @@ TEST(Session, InjectedOverrunsSkipOneSlotEachAndThePlantKeepsGridTime) {
   }
   EXPECT_EQ(gaps, 9);
   EXPECT_EQ(a.result.stop_reason, kStopNone);
+}
+
+TEST(Session, AStopRequestFromOutsideEndsTheRunAtThatCycle) {
+  const prs3::Parameters<double> p = io::load_robot(test::source_path("config/robots/huang2025.yaml")).prs3;
+  LoopConfig c;
+  c.controller = ControllerKind::kSlidingMode;
+  c.trajectory.kind = control::Huang2025SlidingMode{};
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  test::Rk4Plant plant(p, false);
+  plant.reset(Vec3<double>(0.001, 0, 0));
+  // Set before the first cycle (as a signal arriving then): that cycle is the
+  // last, with zero force and the reason in its record. (pkm_cli.run_signal_stop
+  // sends real signals to a real-time run.)
+  std::atomic<bool> stop{true};
+  SessionOptions o;
+  o.duration_s = 1.0;
+  o.stop_request = &stop;
+  std::vector<CycleRecord> records;
+  const SessionResult r = run_session(loop, plant, o, [&](const CycleRecord& rec) { records.push_back(rec); });
+  EXPECT_EQ(r.stop_reason, kStopRequested);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records.back().stop_reason, kStopRequested);
+  EXPECT_TRUE(records.back().force_N.isZero());
+  EXPECT_EQ(r.stop_time_s, 0.0);
 }
 
 /// Rk4Plant that counts advance() calls, stalls once for 5 periods, and

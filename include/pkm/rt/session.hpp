@@ -20,6 +20,7 @@
 ///
 /// The session allocates at setup (ring, threads); the cycle does not.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -46,6 +47,11 @@ struct SessionOptions {
   /// next slot, which the overrun policy then handles (kSkip: one skipped
   /// slot, the plant advanced over it with the held command). 0: off.
   std::uint32_t lockstep_overrun_every{0};
+  /// A stop from outside the loop (a signal handler, an operator): read once
+  /// per cycle (a lock-free atomic load); when true the loop latches
+  /// kStopRequested, outputs zero force and the session ends after that
+  /// cycle's record. Null: none.
+  const std::atomic<bool>* stop_request{nullptr};
 };
 
 /// Receives every record the writer thread drains (non-real-time context).

@@ -20,6 +20,7 @@
 /// Setup time: allocates and throws RunSetupError (or the CAN and robot-file
 /// errors) with the file and the reason.
 
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -44,6 +45,9 @@ struct RunOptions {
   PlantChoice plant{PlantChoice::kFromRunFile};
   std::string can_url;  ///< kCan: socketcand://HOST:PORT[/CHANNEL] or socketcan://IFACE
   bool realtime{false};  ///< periodic executor on CLOCK_MONOTONIC, else lock-step
+  /// Set (e.g. by a SIGINT/SIGTERM handler) to stop the run at the next cycle:
+  /// kStopRequested, then the drives' quick stop (rt::SessionOptions::stop_request).
+  const std::atomic<bool>* stop_request{nullptr};
 };
 
 /// A run ready to execute: loop, plant and session options. Not copyable.
