@@ -9,9 +9,12 @@
 /// prints.
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -38,20 +41,26 @@ namespace {
 /// kStopRequested, the drives get their quick stop, whole rows are flushed
 /// and the summary printed; the exit code is 128 + the signal.
 std::atomic<bool> g_stop_requested{false};
-volatile std::sig_atomic_t g_stop_signal = 0;
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handler needs lock-free atomics");
 
 extern "C" void on_stop_signal(int signo) {
-  g_stop_signal = signo;
+  g_stop_signal.store(signo, std::memory_order_relaxed);
   g_stop_requested.store(true, std::memory_order_relaxed);
 }
 
-/// Installs the handlers for the run's lifetime and restores the previous ones.
+/// Installs the handlers from the start of the command (before the drives are
+/// enabled) and restores the previous ones. SA_RESETHAND: a second signal
+/// takes the default action (a user pressing Ctrl-C twice means it).
 class StopSignals {
  public:
   StopSignals() {
+    g_stop_requested.store(false);
+    g_stop_signal.store(0);
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
+    sa.sa_flags = SA_RESETHAND;
     sigemptyset(&sa.sa_mask);
     ::sigaction(SIGINT, &sa, &old_int_);
     ::sigaction(SIGTERM, &sa, &old_term_);
@@ -247,6 +256,7 @@ void print_summary(const runs::RunConfig& cfg, const rt::SessionResult& res, con
 }
 
 int run_command(const RunArgs& a) {
+  const StopSignals signals;
   if (a.realtime && a.lockstep) throw UsageError("--realtime and --lockstep exclude each other");
   const bool can_plant = a.plant_method == "can";
   if (can_plant && a.can_url.empty()) {
@@ -294,19 +304,25 @@ int run_command(const RunArgs& a) {
     options.plant = runs::PlantChoice::kFromRunFile;
   }
 
-  g_stop_requested.store(false);
+  if (a.out == "-") throw UsageError("--out: give a file (the summary goes to stdout)");
+  if (!a.out.empty() && std::filesystem::is_directory(a.out)) throw UsageError("--out: " + a.out + " is a directory");
   options.stop_request = &g_stop_requested;
   const std::unique_ptr<runs::AssembledRun> run = runs::assemble_run(cfg, options);
+  if (g_stop_requested.load()) {
+    // Stopped during start-up (the drives may be enabled): quick stop, no run.
+    if (runs::CanRig* rig = run->can_rig()) (void)runs::stop_can_rig(*rig);
+    std::printf("stopped by signal %d before the run\n", g_stop_signal.load());
+    return 128 + g_stop_signal.load();
+  }
 
   // The telemetry goes to a temporary beside --out, renamed when the run is
-  // over: a crash or a kill never leaves an existing output empty or cut.
-  const bool to_stdout = a.out == "-";
-  const std::string csv_path = a.out.empty() || to_stdout ? a.out : a.out + ".partial";
+  // over and every row was written: a crash, a kill or a full disk never
+  // leaves an existing output empty or cut.
+  const std::string csv_path = a.out.empty() ? a.out : a.out + ".partial";
   std::unique_ptr<rt::CsvRecordWriter> csv;
   if (!a.out.empty()) {
     csv = std::make_unique<rt::CsvRecordWriter>(csv_path, is_delta ? rt::delta_axis_names() : rt::prs3_axis_names());
   }
-  const StopSignals signals;
   rt::TrackingSummary summary;
   if (is_delta) summary = rt::TrackingSummary(Vec3<double>::Constant(1e-5), 0.02);
   Vec3<double> q_start = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -316,9 +332,15 @@ int run_command(const RunArgs& a) {
     if (csv) csv->write(r);
   });
   const rt::SessionResult& res = outcome.session;
-  csv.reset();
-  if (!a.out.empty() && !to_stdout && std::rename(csv_path.c_str(), a.out.c_str()) != 0) {
-    throw std::runtime_error(a.out + ": cannot rename the telemetry from " + csv_path);
+  if (csv) {
+    const std::string write_error = csv->close();
+    csv.reset();
+    if (!write_error.empty()) {
+      throw std::runtime_error(write_error + " (" + a.out + " is left as it was)");
+    }
+    if (std::rename(csv_path.c_str(), a.out.c_str()) != 0) {
+      throw std::runtime_error(a.out + ": cannot rename the telemetry from " + csv_path + ": " + std::strerror(errno));
+    }
   }
   print_summary(cfg, res, summary, is_delta, realtime);
   if (const runs::CanRig* rig = run->can_rig()) {
@@ -326,9 +348,9 @@ int run_command(const RunArgs& a) {
   }
   if (!a.out.empty()) std::printf("telemetry: %s (%zu rows)\n", a.out.c_str(), summary.count());
   if (!a.plot.empty()) draw_plots(a.out, a.plot, is_delta, summary.from_truth());
-  if (g_stop_requested.load()) {
-    std::printf("stopped by signal %d\n", static_cast<int>(g_stop_signal));
-    return 128 + static_cast<int>(g_stop_signal);
+  if ((res.stop_reason & rt::kStopRequested) != 0 && g_stop_signal.load() != 0) {
+    std::printf("stopped by signal %d\n", g_stop_signal.load());
+    return 128 + g_stop_signal.load();
   }
   return res.stop_reason == rt::kStopNone ? kExitOk : kExitRowsFailed;
 }

@@ -120,10 +120,20 @@ TableResult compute_inverse_dynamics_table(const RobotDescription& robot, const 
           prs3::compute_joint_reactions(model, q, qd, qdd, no_wrench, reaction_options, data, jr);
       if (status != KinematicsStatus::kOk) {
         failure = std::string(to_string(status));
-      } else if (!jr.F_N.allFinite()) {
-        // Finite but extreme inputs (ddz = 1e308, a 1e308 kg platform) overflow:
-        // a failed row, not NaN marked reachable (issue #18, defect 9).
-        failure = "the dynamics overflow (non-finite slider forces)";
+      } else {
+        // Finite but extreme inputs (ddz = 1e160 … 1e308, a 1e308 kg platform)
+        // overflow: a failed row, never a non-finite value marked reachable
+        // (issue #18, defect 9). Every value the row gets is checked.
+        bool finite = jr.F_N.allFinite();
+        for (int i = 0; i < 3 && finite; ++i) {
+          finite = jr.f_P_W[i].allFinite() && jr.f_R_W[i].allFinite() && jr.f_S_W[i].allFinite() &&
+                   jr.m_P_W[i].allFinite() && jr.m_R_W[i].allFinite() && std::isfinite(jr.friction_P_N[i]) &&
+                   std::isfinite(jr.friction_R_Nm[i]) && jr.friction_S_W[i].allFinite() &&
+                   std::isfinite(jr.f_P_W[i].norm()) && std::isfinite(jr.f_R_W[i].norm()) &&
+                   std::isfinite(jr.f_S_W[i].norm()) && std::isfinite(jr.m_P_W[i].norm()) &&
+                   std::isfinite(jr.m_R_W[i].norm()) && std::isfinite(jr.friction_S_W[i].norm());
+        }
+        if (!finite) failure = "the dynamics overflow (a non-finite force, reaction or moment)";
       }
     }
     row[reachable_column] = failure.empty() ? 1 : 0;

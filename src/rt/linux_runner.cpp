@@ -63,8 +63,26 @@ SetupReport apply_realtime_options(const RealtimeOptions& o) {
         {"mlockall(MCL_CURRENT|MCL_FUTURE)", rc == 0, rc == 0 ? "" : errno_text(err, " (needs CAP_IPC_LOCK)")});
   }
   if (o.prefault_stack_bytes > 0) {
-    prefault_stack(o.prefault_stack_bytes);
-    report.steps.push_back({"pre-fault " + std::to_string(o.prefault_stack_bytes / 1024) + " KiB of stack", true, ""});
+    // Only what the calling thread's stack can hold, with 256 KiB left for the
+    // loop (issue #18, defect 3: beyond the stack it segfaulted, whatever
+    // `ulimit -s` was).
+    std::size_t stack_bytes = 0;
+    pthread_attr_t attr;
+    if (pthread_getattr_np(pthread_self(), &attr) == 0) {
+      void* base = nullptr;
+      if (pthread_attr_getstack(&attr, &base, &stack_bytes) != 0) stack_bytes = 0;
+      pthread_attr_destroy(&attr);
+    }
+    const std::size_t reserve = 256 * 1024;
+    const std::string what = "pre-fault " + std::to_string(o.prefault_stack_bytes / 1024) + " KiB of stack";
+    if (stack_bytes == 0 || o.prefault_stack_bytes + reserve > stack_bytes) {
+      report.steps.push_back({what, false,
+                              "the thread's stack is " + std::to_string(stack_bytes / 1024) +
+                                  " KiB; at most that minus 256 KiB can be pre-faulted (skipped)"});
+    } else {
+      prefault_stack(o.prefault_stack_bytes);
+      report.steps.push_back({what, true, ""});
+    }
   }
   return report;
 }

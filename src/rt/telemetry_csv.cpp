@@ -24,8 +24,15 @@ CsvRecordWriter::CsvRecordWriter(const std::string& path, const AxisNames& axes)
   std::fprintf(file_, "%s\n", telemetry_csv_header(axes).c_str());
 }
 
-CsvRecordWriter::~CsvRecordWriter() {
-  if (file_) std::fclose(file_);
+CsvRecordWriter::~CsvRecordWriter() { (void)close(); }
+
+std::string CsvRecordWriter::close() {
+  if (!file_) return {};
+  const bool write_failed = std::ferror(file_) != 0;
+  const bool close_failed = std::fclose(file_) != 0;
+  file_ = nullptr;
+  if (write_failed || close_failed) return path_ + ": writing the telemetry CSV failed (disk full?)";
+  return {};
 }
 
 void CsvRecordWriter::write(const CycleRecord& r) {

@@ -73,7 +73,7 @@ pkm_cli_test(pkm_cli.run_bad_plant 2 "--plant must be ida, ode or can" run --con
   ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml --plant foo)
 # Issue #18, defects 9 and 10: an overflowing row is a failed row (exit 1), not
 # NaN marked reachable; --gravity nan is refused, not ignored.
-pkm_cli_test(pkm_cli.id_overflow_row_fails 1 "row 1: the dynamics overflow" id
+pkm_cli_test(pkm_cli.id_overflow_row_fails 1 "row 1: the dynamics overflow.*row 2: the dynamics overflow" id
   --robot ${PKM_APP_TEST_ROBOT} --in ${CMAKE_CURRENT_SOURCE_DIR}/data/id_overflow.csv
   --out ${CMAKE_CURRENT_BINARY_DIR}/id_overflow_out.csv)
 pkm_cli_test(pkm_cli.sim_gravity_nan_refused 2 "--gravity must be a finite magnitude" sim

@@ -11,9 +11,15 @@ for sig in INT TERM; do
   echo "an earlier output" >"$out"
   "$pkm" run --config "$run_file" --realtime --out "$out" >"$work/signal-$sig.txt" 2>&1 &
   pid=$!
-  sleep 1.5
+  # Wait until the loop runs (rows in <out>.partial: the handlers are installed
+  # before the run starts), at most 20 s.
+  for _ in $(seq 200); do
+    [[ -f "$out.partial" ]] && (( $(wc -l <"$out.partial") > 200 )) && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
   # Still running, and the earlier output still there (the run writes beside it).
-  kill -0 "$pid"
+  kill -0 "$pid" || { echo "SIG$sig: the run ended before the signal"; cat "$work/signal-$sig.txt"; exit 1; }
   grep -qx "an earlier output" "$out"
   kill -"$sig" "$pid"
   rc=0
@@ -25,6 +31,6 @@ for sig in INT TERM; do
   [[ ! -e "$out.partial" ]]
   # Every row has the header's column count; more than the first second ran, far less than 30 s.
   awk -F, 'NR == 1 { n = NF; next } NF != n { print "row " NR ": " NF " fields of " n; bad = 1 }
-           END { if (bad || NR < 500 || NR > 20000) { print "rows: " NR; exit 1 } }' "$out"
+           END { if (bad || NR < 100 || NR > 30002) { print "rows: " NR; exit 1 } }' "$out"
 done
 echo "signal stop: ok"

@@ -178,25 +178,30 @@ TEST(Prs3Loop, AMeasuredSliderOutsideTheStrokeStopsTheLoopOnThatCycle) {
   // The safety envelope (issue #18): before, a stroke violation only zeroed
   // the force pushing further out and the loop ran on.
   const prs3::Parameters<double> p = huang();
-  LoopConfig c;
-  c.controller = ControllerKind::kComputedTorque;
-  c.limits.slider_min_m = 0.1;
-  c.limits.slider_max_m = 0.4;
-  Prs3ControlLoop loop(prs3::Model<double>(p), c);
   test::Rk4Plant plant(p, true);
   plant.reset(Vec3<double>::Zero());
   SensorFrame s;
   plant.read(s);
+  const double top = s.h_m.maxCoeff();  // the home pose sits at the top of this run's stroke
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.limits.slider_min_m = 0.1;
+  c.limits.slider_max_m = top;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
   loop.start(s, 0);
   EXPECT_GT(loop.step(s, 0).norm(), 1.0);
   EXPECT_FALSE(loop.stopped());
-  s.h_m[2] = 0.4 + 1e-6;  // slider 3 just past the top of the stroke
-  EXPECT_TRUE(loop.step(s, 1'000'000).isZero());
+  const double count_m = 0.005 / 131072;  // huang2025: 5 mm lead, 17-bit encoder
+  s.h_m[2] = top + 2 * count_m;           // within the 4-count tolerance: encoder rounding, not a violation
+  EXPECT_GT(loop.step(s, 1'000'000).norm(), 1.0);
+  EXPECT_FALSE(loop.stopped()) << loop.stop_reason();
+  s.h_m[2] = top + 1e-6;  // slider 3 past the top of the stroke (26 counts)
+  EXPECT_TRUE(loop.step(s, 2'000'000).isZero());
   EXPECT_EQ(loop.stop_reason(), kStopStroke);
   EXPECT_EQ(loop.record().stop_reason, kStopStroke);
   EXPECT_EQ(stop_reason_name(kStopStroke), "slider outside its stroke");
   plant.read(s);  // back inside: the stop stays latched
-  EXPECT_TRUE(loop.step(s, 2'000'000).isZero());
+  EXPECT_TRUE(loop.step(s, 3'000'000).isZero());
 }
 
 TEST(Prs3Loop, NonFiniteSensorTripsSafeStopAndZeroForce) {

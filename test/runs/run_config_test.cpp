@@ -266,7 +266,9 @@ TEST(RunConfig, CsvTrajectoryRatesAreAllOrNoneAndEveryValueFinite) {
   EXPECT_NO_THROW(load("t,z,alpha,beta\n0,0,0,0\n1,0.001,0,0\n"));
   for (const char* bad : {"t,z,alpha,beta,dz,dalpha,dbeta\n0,0,0,0,nan,0,0\n1,0.001,0,0,0,0,0\n",
                           "t,z,alpha,beta,ddz\n0,0,0,0,1\n1,0.001,0,0,1\n",
-                          "t,z,alpha,beta\n0,0,0,0\n1,nan,0,0\n"}) {
+                          "t,z,alpha,beta\n0,0,0,0\n1,nan,0,0\n",
+                          "t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta\n0,0,0,0,nan,0,0,0,0,0\n"
+                          "1,0.001,0,0,0,0,0,0,0,0\n"}) {
     try {
       (void)load(bad);
       ADD_FAILURE() << "accepted:\n" << bad;

@@ -170,8 +170,8 @@ class ControlLoop {
   /// The measured heights into `h` and the record; false, with the reason
   /// latched, when a height or a given rate is not finite (kStopNonFiniteInput)
   /// or a height is outside the stroke [limits.slider_min, limits.slider_max]
-  /// (kStopStroke: the safety envelope stops the loop, torque off, on the cycle
-  /// that measures it).
+  /// by more than kStrokeMarginCounts encoder counts (kStopStroke: the safety
+  /// envelope stops the loop, torque off, on the cycle that measures it).
   bool measure_heights(const SensorFrame& sensors, Vec3<double>& h) {
     h = heights(sensors);
     record_.h_m = h;
@@ -179,14 +179,19 @@ class ControlLoop {
       stop_reason_ |= kStopNonFiniteInput;
       return false;
     }
+    // A margin of a few counts: encoder rounding and noise around a reference
+    // that sits exactly at a stroke end are not a violation.
+    const double margin = kStrokeMarginCounts * metres_per_count(actuator_);
     for (int i = 0; i < 3; ++i) {
-      if (h[i] < config_.limits.slider_min_m || h[i] > config_.limits.slider_max_m) {
+      if (h[i] < config_.limits.slider_min_m - margin || h[i] > config_.limits.slider_max_m + margin) {
         stop_reason_ |= kStopStroke;
         return false;
       }
     }
     return true;
   }
+  /// The run-time stroke check's tolerance, in encoder counts.
+  static constexpr double kStrokeMarginCounts = 4;
   /// The tail of every step(): a non-finite force latches kStopNonFiniteOutput
   /// (zero force); otherwise the limiter (saturation, slew, stroke at the
   /// measured h), the motor torque τ = F P / (2π η) (Huang 2025 eq. (56)) and

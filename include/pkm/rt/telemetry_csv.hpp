@@ -35,6 +35,9 @@ class CsvRecordWriter {
 
   void write(const CycleRecord& r);
   std::uint64_t rows() const { return rows_; }
+  /// Flushes and closes the file; an empty string, or what went wrong (a
+  /// write or close error, e.g. a full disk) naming the file. Idempotent.
+  std::string close();
 
  private:
   std::FILE* file_{nullptr};

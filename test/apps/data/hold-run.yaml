@@ -3,5 +3,5 @@
 robot: ../../../config/robots/huang2025.yaml
 duration: 30.0
 trajectory: {type: hold, pose: [0, 0, 0]}
-controller: {type: computed_torque, kp: 2500, kd: 100}
+controller: {type: computed_torque, kp: 2500, kd: 100, watchdog_timeout: 1}   # a loaded CI machine may preempt a non-FIFO loop
 plant: {method: ode}
