@@ -122,7 +122,8 @@ class ControlLoop {
   /// `actuator`: the controller model's actuator block (counts → h, F → τ).
   ControlLoop(const LoopConfig& config, const ActuatorParameters<double>& actuator)
       : config_(config), actuator_(actuator), limiter_(config.limits),
-        torque_per_force_m_(pkm::torque_per_force_m(actuator)) {}
+        torque_per_force_m_(pkm::torque_per_force_m(actuator)),
+        stroke_margin_m_(kStrokeMarginCounts * metres_per_count(actuator)) {}
 
   /// Where a cycle is in time: dt since the previous step (the period on the first), t since start().
   struct CycleTime {
@@ -181,9 +182,8 @@ class ControlLoop {
     }
     // A margin of a few counts: encoder rounding and noise around a reference
     // that sits exactly at a stroke end are not a violation.
-    const double margin = kStrokeMarginCounts * metres_per_count(actuator_);
     for (int i = 0; i < 3; ++i) {
-      if (h[i] < config_.limits.slider_min_m - margin || h[i] > config_.limits.slider_max_m + margin) {
+      if (h[i] < config_.limits.slider_min_m - stroke_margin_m_ || h[i] > config_.limits.slider_max_m + stroke_margin_m_) {
         stop_reason_ |= kStopStroke;
         return false;
       }
@@ -264,6 +264,7 @@ class ControlLoop {
   ActuatorParameters<double> actuator_;
   control::ActuatorLimiter limiter_;
   double torque_per_force_m_;
+  double stroke_margin_m_;  ///< kStrokeMarginCounts encoder counts, m
   CycleRecord record_{};
   Vec3<double> command_{Vec3<double>::Zero()};
   Nanoseconds t0_ns_{0};

@@ -10,11 +10,10 @@
 /// real-time loop library does not depend on the simulator.
 /// read/write/advance are allocation-free.
 
-#include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstdint>
 
+#include "pkm/can/units.hpp"
 #include "pkm/core/actuator.hpp"
 #include "pkm/rt/plant.hpp"
 #include "pkm/sim/delta_plant.hpp"
@@ -35,7 +34,7 @@ struct DrivePathModel {
 class SimPlantAdapter final : public rt::Plant {
  public:
   explicit SimPlantAdapter(sim::Plant& plant, const DrivePathModel& drive_path = {})
-      : plant_(&plant), drive_path_(drive_path) {}
+      : plant_(&plant), drive_path_(drive_path), units_(plant.model().parameters().actuator, 32767) {}
 
   /// After sim::Plant::reset(): takes its first readings (no time passes).
   void prime(double t0_s = 0.0) {
@@ -60,13 +59,8 @@ class SimPlantAdapter final : public rt::Plant {
   void write(const Vec3<double>& force_N) override {
     F_ = force_N;
     if (drive_path_.permille_torque) {
-      // The master's conversion and the drive's (can/units.hpp): ‰ rounded to INT16.
-      const ActuatorParameters<double>& a = plant_->model().parameters().actuator;
-      for (int i = 0; i < 3; ++i) {
-        double pm = std::round(torque_permille_from_torque(a, motor_torque_from_force(a, F_[i])));
-        pm = std::clamp(pm, -32767.0, 32767.0);
-        F_[i] = force_from_motor_torque(a, torque_from_permille(a, pm));
-      }
+      // The master's conversion and the drive's: ‰ of rated, rounded to INT16.
+      for (int i = 0; i < 3; ++i) F_[i] = units_.force_from_permille(units_.permille_from_force(F_[i]));
     }
   }
   rt::PlantStatus advance(double dt_s) override {
@@ -81,6 +75,7 @@ class SimPlantAdapter final : public rt::Plant {
  private:
   sim::Plant* plant_;
   DrivePathModel drive_path_{};
+  can::DriveUnits units_{};  ///< the CAN path's ‰ conversion (can/units.hpp), clamped at INT16
   sim::SensorReadings readings_{};
   std::array<std::int64_t, 3> sampled_counts_{};
   Vec3<double> F_{Vec3<double>::Zero()};
