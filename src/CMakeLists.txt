@@ -12,7 +12,9 @@ add_library(pkm_io
   io/robot_file.cpp
   io/robot_writer.cpp
   io/urdf.cpp
+  io/urdf_xml_check.cpp
   io/csv.cpp
+  io/input_file.cpp
   io/plot.cpp
   io/kinematics_table.cpp
   io/dynamics_table.cpp)

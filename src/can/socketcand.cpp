@@ -20,6 +20,7 @@
 #include "pkm/can/socketcand_codec.hpp"
 #include "pkm/can/socketcand_server.hpp"
 #include "pkm/can/socketcand_transport.hpp"
+#include "pkm/core/message_format.hpp"
 
 namespace pkm::can {
 
@@ -48,7 +49,13 @@ std::string read_message(int fd, const std::string& label, int timeout_ms) {
     const auto close = buf.find('>', open == std::string::npos ? 0 : open);
     if (open != std::string::npos && close != std::string::npos) return buf.substr(open, close - open + 1);
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) throw TransportError(label + ": no answer within " + std::to_string(timeout_ms) + " ms (got '" + buf + "')");
+    if (left.count() <= 0) {
+      throw TransportError(label + ": no answer within " + std::to_string(timeout_ms) + " ms (got '" + printable(buf) +
+                           "')");
+    }
+    // A handshake message is a few dozen bytes: a server that sends more
+    // without a '>' is not a socketcand (the buffer stays bounded).
+    if (buf.size() > 4096) throw TransportError(label + ": not a socketcand handshake (4 KiB without '< … >')");
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
     // One byte at a time: the server may send frames right after "< ok >".
@@ -64,7 +71,7 @@ std::string read_message(int fd, const std::string& label, int timeout_ms) {
 }
 void expect(int fd, const std::string& label, const std::string& want, int timeout_ms) {
   const std::string got = read_message(fd, label, timeout_ms);
-  if (got != want) throw TransportError(label + ": expected '" + want + "', server said '" + got + "'");
+  if (got != want) throw TransportError(label + ": expected '" + want + "', server said '" + printable(got) + "'");
 }
 void send_text(int fd, const std::string& label, const std::string& text) {
   if (::send(fd, text.data(), text.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(text.size()))

@@ -3,16 +3,19 @@
 
 #include "pkm/io/csv.hpp"
 
+#include "pkm/io/input_file.hpp"
+
 #include <csv.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <ostream>
 #include <sstream>
 #include <system_error>
+#include <unordered_map>
 
 namespace pkm::io {
 
@@ -21,12 +24,15 @@ CsvError::CsvError(std::string file, std::string reason)
 
 namespace {
 
+/// The names as "a, b, c" for a message: each made printable, at most 24 of them.
 std::string join(const std::vector<std::string>& names) {
+  constexpr std::size_t kMaxNames = 24;
   std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i) {
+  for (std::size_t i = 0; i < names.size() && i < kMaxNames; ++i) {
     if (i > 0) out += ", ";
-    out += names[i];
+    out += printable(names[i]);
   }
+  if (names.size() > kMaxNames) out += ", … (" + std::to_string(names.size()) + " columns)";
   return out;
 }
 
@@ -43,12 +49,20 @@ std::optional<double> parse_number(std::string_view cell) {
 struct ParseState {
   CsvTable* table{nullptr};
   std::vector<std::string> fields;
+  std::size_t cells{0};  ///< data cells so far (the kMaxCsvCells cap)
   std::size_t data_rows{0};
   std::string error;  ///< first error; parsing stops collecting once set
 };
 
 void on_field(void* text, std::size_t length, void* data) {
   auto* state = static_cast<ParseState*>(data);
+  if (!state->error.empty()) return;
+  if (state->fields.size() >= kMaxCsvColumns) {
+    state->error = (state->table->columns.empty() ? std::string("header")
+                                                  : "data row " + std::to_string(state->data_rows + 1)) +
+                   ": more than " + std::to_string(kMaxCsvColumns) + " columns (the limit, docs/robustness.md)";
+    return;
+  }
   state->fields.emplace_back(text ? static_cast<const char*>(text) : "", text ? length : 0);
 }
 
@@ -59,22 +73,30 @@ void on_row(int /*terminator*/, void* data) {
   if (!state->error.empty()) return;
   CsvTable& table = *state->table;
   if (table.columns.empty()) {
+    std::unordered_map<std::string_view, std::size_t> seen;  // name → column (1-based)
+    seen.reserve(fields.size());
     for (std::size_t c = 0; c < fields.size(); ++c) {
       if (fields[c].empty()) {
         state->error = "header: column " + std::to_string(c + 1) + " has no name";
         return;
       }
-      for (std::size_t k = 0; k < c; ++k) {
-        if (fields[k] == fields[c]) {
-          state->error = "header: column '" + fields[c] + "' appears twice";
-          return;
-        }
+      const auto [at, fresh] = seen.emplace(fields[c], c + 1);
+      if (!fresh) {
+        state->error = "header: column '" + printable(fields[c]) + "' appears twice (columns " +
+                       std::to_string(at->second) + " and " + std::to_string(c + 1) + ")";
+        return;
       }
     }
     table.columns = std::move(fields);
     return;
   }
   ++state->data_rows;
+  state->cells += fields.size();
+  if (state->data_rows > kMaxCsvRows || state->cells > kMaxCsvCells) {
+    state->error = "more than " + std::to_string(kMaxCsvRows) + " data rows or " + std::to_string(kMaxCsvCells) +
+                   " cells (the limits, docs/robustness.md): split the file";
+    return;
+  }
   if (fields.size() != table.columns.size()) {
     state->error = "data row " + std::to_string(state->data_rows) + " has " +
                    std::to_string(fields.size()) + " fields, the header has " +
@@ -86,7 +108,7 @@ void on_row(int /*terminator*/, void* data) {
     const std::optional<double> value = parse_number(fields[c]);
     if (!value) {
       state->error = "data row " + std::to_string(state->data_rows) + ", column '" +
-                     table.columns[c] + "': '" + fields[c] + "' is not a number";
+                     printable(table.columns[c]) + "': '" + printable(fields[c]) + "' is not a number";
       return;
     }
     row[c] = *value;
@@ -110,7 +132,7 @@ std::optional<std::size_t> CsvTable::find_column(std::string_view name) const {
 
 std::size_t CsvTable::column(std::string_view name) const {
   if (const std::optional<std::size_t> index = find_column(name)) return *index;
-  throw CsvError(source, "no column '" + std::string(name) + "' (columns: " + join(columns) + ")");
+  throw CsvError(source, "no column '" + printable(name) + "' (columns: " + join(columns) + ")");
 }
 
 std::vector<std::size_t> CsvTable::columns_of(const std::vector<std::string>& names) const {
@@ -139,6 +161,7 @@ std::size_t CsvTable::add_column(const std::string& name, double fill) {
 }
 
 CsvTable parse_csv(std::string_view text, const std::string& file_label) {
+  text = strip_utf8_bom(text);
   CsvTable table;
   table.source = file_label;
   ParseState state;
@@ -162,11 +185,14 @@ CsvTable parse_csv(std::string_view text, const std::string& file_label) {
 }
 
 CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path, "cannot open for reading");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw CsvError(path, "read error");
-  return parse_csv(text, path);
+  const std::string label = path == "-" ? "standard input" : path;
+  std::string text;
+  try {
+    text = read_input_file(path, kMaxCsvFileBytes, StdinPolicy::kAllow);
+  } catch (const InputFileError& e) {
+    throw CsvError(label, e.reason());
+  }
+  return parse_csv(text, label);
 }
 
 std::string format_csv_number(double value) {
@@ -202,11 +228,27 @@ void write_csv(const CsvTable& table, std::ostream& out) {
 }
 
 void write_csv(const CsvTable& table, const std::string& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw CsvError(path, "cannot open for writing");
-  write_csv(table, out);
-  out.flush();
-  if (!out) throw CsvError(path, "write error");
+  // Written beside `path` and renamed when complete: a crash, a kill or a full
+  // disk never leaves an existing file empty or cut (docs/robustness.md).
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) throw CsvError(path, "cannot open for writing (" + partial + ")");
+    write_csv(table, out);
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      throw CsvError(path, "write error (disk full?); the earlier file, if any, is unchanged");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, path, error);
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw CsvError(path, "cannot replace the file (" + error.message() + ")");
+  }
 }
 
 }  // namespace pkm::io

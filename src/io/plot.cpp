@@ -73,11 +73,16 @@ std::string number(double value) {
   return buffer;
 }
 
-void write_file(const std::string& path, const std::string& text) {
+/// Writes a file of the plot of `image_path` (its data or script beside it);
+/// an error names the image the user asked for, then the file.
+void write_file(const std::string& path, const std::string& text, const std::string& image_path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
   out.flush();
-  if (!out) throw PlotError(path + ": cannot write");
+  if (!out) {
+    throw PlotError(image_path + ": cannot write the plot (its file " + path + " beside it: " +
+                    std::strerror(errno) + ")");
+  }
 }
 
 /// Runs `gnuplot script` with its output in `log_path`; fills result.
@@ -166,7 +171,7 @@ PlotResult plot_lines(const CsvTable& table, const LinePlot& plot, const std::st
     for (std::size_t k = 1; k < indices.size(); ++k) data << ' ' << number(row[indices[k]] * plot.y_scale);
     data << '\n';
   }
-  write_file(result.data_path, data.str());
+  write_file(result.data_path, data.str(), image_path);
 
   const std::string x_label = plot.x_label.empty() ? plot.x_column : plot.x_label;
   std::ostringstream script;
@@ -198,7 +203,7 @@ PlotResult plot_lines(const CsvTable& table, const LinePlot& plot, const std::st
     script << "\n";
   }
   if (stacked) script << "unset multiplot\n";
-  write_file(result.script_path, script.str());
+  write_file(result.script_path, script.str(), image_path);
   run_gnuplot(result.script_path, image_path, result);
   return result;
 }
@@ -224,7 +229,7 @@ PlotResult plot_heat_map(const HeatMap& map, const std::string& image_path) {
     }
     data << '\n';
   }
-  write_file(result.data_path, data.str());
+  write_file(result.data_path, data.str(), image_path);
 
   const auto [x_min, x_max] = std::minmax_element(map.x.begin(), map.x.end());
   const auto [y_min, y_max] = std::minmax_element(map.y.begin(), map.y.end());
@@ -246,7 +251,7 @@ PlotResult plot_heat_map(const HeatMap& map, const std::string& image_path) {
          << "set object 1 rectangle from graph 0,0 to graph 1,1 behind "
             "fillcolor rgb '#c8c8c8' fillstyle solid noborder\n"
          << "plot " << quoted(result.data_path) << " using 1:2:3 with image\n";
-  write_file(result.script_path, script.str());
+  write_file(result.script_path, script.str(), image_path);
   run_gnuplot(result.script_path, image_path, result);
   return result;
 }

@@ -5,6 +5,8 @@
 
 #include "pkm/io/robot_file.hpp"
 
+#include "pkm/io/input_file.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -41,7 +43,9 @@ std::string compose_message(const std::string& file, const std::string& key,
   // what it is ("joint 'rod_2_joint'").
   if (!key.empty()) m += key.find(' ') == std::string::npos ? "key '" + key + "': " : key + ": ";
   m += reason;
-  return m;
+  // Keys and values come from the file: nothing but printable text reaches
+  // the terminal (docs/robustness.md, echoes).
+  return printable(m, 4096);
 }
 
 }  // namespace
@@ -291,12 +295,13 @@ void parse_limits(const Section& top, prs3::Limits<double>& lim) {
   const auto section = top.optional_section("limits");
   if (!section) return;
   Section s = *section;
-  s.check_keys({"slider_min", "slider_max", "rod_angle_max_deg", "force_max", "min_jacobian_rcond"});
+  s.check_keys({"slider_min", "slider_max", "rod_angle_max_deg", "force_max", "min_jacobian_rcond", "slider_speed_max"});
   lim.slider_min_m = s.number_or("slider_min", lim.slider_min_m);
   lim.slider_max_m = s.number_or("slider_max", lim.slider_max_m);
   if (s.has("rod_angle_max_deg")) lim.rod_angle_max_rad = s.number("rod_angle_max_deg") * kDegToRad;
   lim.force_max_N = s.number_or("force_max", lim.force_max_N);
   lim.min_jacobian_rcond = s.number_or("min_jacobian_rcond", lim.min_jacobian_rcond);
+  lim.slider_speed_max_m_s = s.number_or("slider_speed_max", lim.slider_speed_max_m_s);
 }
 
 /// friction: {prismatic: {...}, revolute: {...}, spherical: {...}} (docs/robot-format.md §friction).
@@ -385,15 +390,15 @@ void parse_prs3(Context& context, const Section& top, const std::string& yaml_di
     std::filesystem::path urdf_path(urdf_name);
     if (urdf_path.is_relative()) urdf_path = std::filesystem::path(yaml_dir) / urdf_path;
     robot.urdf_path = urdf_path.lexically_normal().string();
-    std::ifstream in(robot.urdf_path);
-    if (!in) {
-      context.fail("urdf", "cannot open URDF '" + robot.urdf_path + "' (" + std::strerror(errno) + ")");
+    std::string urdf_text;
+    try {
+      urdf_text = read_input_file(robot.urdf_path, kMaxUrdfFileBytes);
+    } catch (const InputFileError& e) {
+      context.fail("urdf", "cannot read URDF '" + robot.urdf_path + "': " + e.reason());
     }
-    std::stringstream text;
-    text << in.rdbuf();
     parse_payload(top, p.payload);
     UrdfReadInfo info;
-    read_prs3_urdf(text.str(), robot.urdf_path, p, info);
+    read_prs3_urdf(urdf_text, robot.urdf_path, p, info);
     if (info.has_payload_link && top.has("payload")) {
       context.fail("payload", "the URDF '" + robot.urdf_path +
                                   "' already has a 'payload' link; give the payload in one place only");
@@ -537,14 +542,13 @@ RobotDescription parse_robot(const std::string& yaml_text, const std::string& fi
 }  // namespace
 
 RobotDescription load_robot(const std::string& yaml_path) {
-  std::ifstream in(yaml_path);
-  if (!in) {
-    throw RobotFileError(yaml_path, "", std::string("cannot open robot file (") + std::strerror(errno) + ")");
+  std::string text;
+  try {
+    text = read_input_file(yaml_path, kMaxYamlFileBytes);
+  } catch (const InputFileError& e) {
+    throw RobotFileError(yaml_path, "", "cannot read robot file: " + e.reason());
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw RobotFileError(yaml_path, "", "cannot read robot file");
-  return parse_robot(text.str(), yaml_path);
+  return parse_robot(text, yaml_path);
 }
 
 RobotDescription load_robot_from_string(const std::string& yaml_text, const std::string& file_label) {

@@ -91,7 +91,8 @@ std::string robot_yaml(const prs3::Parameters<double>& p, const std::string& com
   const prs3::Limits<double>& l = p.limits;
   o << "limits:\n  slider_min: " << num(l.slider_min_m) << "\n  slider_max: " << num(l.slider_max_m)
     << "\n  rod_angle_max_deg: " << num(l.rod_angle_max_rad * 180.0 / std::numbers::pi)
-    << "\n  force_max: " << num(l.force_max_N) << "\n  min_jacobian_rcond: " << num(l.min_jacobian_rcond) << "\n";
+    << "\n  force_max: " << num(l.force_max_N) << "\n  min_jacobian_rcond: " << num(l.min_jacobian_rcond)
+    << "\n  slider_speed_max: " << num(l.slider_speed_max_m_s) << "\n";
   o << "friction:\n  prismatic: " << joint(p.friction.prismatic) << "\n  revolute: " << joint(p.friction.revolute)
     << "\n  spherical: " << joint(p.friction.spherical) << "\n";
   return o.str();

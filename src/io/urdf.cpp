@@ -7,6 +7,8 @@
 
 #include "pkm/io/urdf.hpp"
 
+#include "urdf_xml_check.hpp"
+
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -321,11 +323,16 @@ class UrdfReader {
  private:
   /// TinyXML pass: one parent per link, loop joints, transmissions.
   void read_xml() {
+    if (const auto line = detail::find_excess_nesting(text_, detail::kMaxUrdfElementDepth)) {
+      fail("xml", "elements nested deeper than " + std::to_string(detail::kMaxUrdfElementDepth) +
+                      " levels (a URDF is flat; docs/robustness.md)", *line);
+    }
     TiXmlDocument doc;
     doc.Parse(text_.c_str());
     if (doc.Error()) fail("xml", std::string("XML error: ") + doc.ErrorDesc(), doc.ErrorRow());
     const TiXmlElement* robot = doc.FirstChildElement("robot");
     if (!robot) fail("robot", "no <robot> element");
+    if (const auto bad = detail::find_bad_number(*robot)) fail(bad->element, bad->reason, bad->line);
     std::map<std::string, std::string> parent_of;
     for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
       const char* name = j->Attribute("name");

@@ -8,6 +8,7 @@ pkm_add_test(pkm_io_tests SOURCES
   kinematics_table_test.cpp
   dynamics_table_test.cpp
   robot_writer_test.cpp
+  input_file_test.cpp
   LIBS pkm_io)
 target_compile_definitions(pkm_io_tests PRIVATE
   PKM_APP_TEST_ROBOT="${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml"
@@ -17,4 +18,5 @@ target_compile_definitions(pkm_io_tests PRIVATE
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 target_link_libraries(pkm_io_tests PRIVATE yaml-cpp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY})
-target_include_directories(pkm_io_tests PRIVATE ${urdfdom_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
+target_include_directories(pkm_io_tests PRIVATE ${urdfdom_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR}
+  ${PROJECT_SOURCE_DIR}/src/io)

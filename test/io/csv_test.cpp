@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -148,8 +149,51 @@ TEST(CsvTable, BadFilesGiveClearErrors) {
   try {
     read_csv("/nonexistent/dir/poses.csv");
   } catch (const CsvError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/poses.csv: cannot open for reading");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/poses.csv: cannot open (No such file or directory)");
   }
+}
+
+// Issue #18, defect 16: a UTF-8 BOM (Excel's "CSV UTF-8") made the first
+// column '\xEF\xBB\xBFt', so "missing column 't'".
+TEST(CsvTable, Utf8ByteOrderMarkIsDropped) {
+  const CsvTable t = parse_csv("\xEF\xBB\xBFt,z\n0,1\n", "bom.csv");
+  ASSERT_EQ(t.columns.size(), 2u);
+  EXPECT_EQ(t.columns[0], "t");
+  EXPECT_EQ(t.at(0, "z"), 1.0);
+}
+
+// Issue #18, defect 12: the duplicate-name check of the header compared every
+// pair (80 000 columns: 15 s); it is linear now, and the column count is capped.
+TEST(CsvTable, HugeHeaderIsRefusedQuicklyAndDuplicatesNamedWithColumns) {
+  std::string header;
+  for (std::size_t c = 0; c < kMaxCsvColumns; ++c) header += (c ? ",c" : "c") + std::to_string(c);
+  const CsvTable at_cap = parse_csv(header + "\n", "wide.csv");  // exactly the cap is fine
+  EXPECT_EQ(at_cap.columns.size(), kMaxCsvColumns);
+  std::string m = error_of(header + ",one_more\n");
+  EXPECT_NE(m.find("more than 4096 columns"), std::string::npos) << m;
+  std::string wide;
+  for (int c = 0; c < 80000; ++c) wide += (c ? ",c" : "c") + std::to_string(c);
+  const auto t0 = std::chrono::steady_clock::now();
+  m = error_of(wide + "\n");
+  // Not a timing target: 80 000 columns took 15 s before; a linear scan is milliseconds.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_NE(m.find("more than 4096 columns"), std::string::npos) << m;
+  m = error_of("a,b,c,b\n");
+  EXPECT_NE(m.find("'b' appears twice (columns 2 and 4)"), std::string::npos) << m;
+}
+
+TEST(CsvTable, RowCapIsAnError) {
+  std::string text = "t\n";
+  text.reserve(2 * kMaxCsvRows + 16);
+  for (std::size_t r = 0; r <= kMaxCsvRows; ++r) text += "0\n";
+  const std::string m = error_of(text);
+  EXPECT_NE(m.find("more than 10000000 data rows"), std::string::npos) << m;
+}
+
+TEST(CsvTable, NonPrintableCellIsEscapedInTheMessage) {
+  const std::string m = error_of("a,b\n1,\x1b]0;pwned\x07\n");
+  EXPECT_EQ(m.find('\x1b'), std::string::npos) << m;
+  EXPECT_NE(m.find("'\\x1B]0;pwned\\x07' is not a number"), std::string::npos) << m;
 }
 
 TEST(CsvTable, WriteFailsLoudly) {

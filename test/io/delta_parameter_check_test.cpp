@@ -64,7 +64,7 @@ TEST(DeltaParameterCheck, EachInconsistencyNamesItsKey) {
   expect_problem(p, "rod.mass", "≥ 0 kg");
   p = good;
   p.leg_inertia_com_L(1, 1) = -1e-3;
-  expect_problem(p, "rod.inertia", "not positive definite");
+  expect_problem(p, "rod.inertia", "not positive semi-definite");
   p = good;
   p.leg_inertia_com_L(0, 0) = 1;  // 1 > 2·0.0014641: no rigid body has these moments
   expect_problem(p, "rod.inertia", "triangle inequality");

@@ -327,7 +327,28 @@ TEST(RobotFileErrors, NegativeMass) {
 
 TEST(RobotFileErrors, NonPositiveDefiniteInertia) {
   expect_error(replace(kMinimal, "[0.0324, 0.0324, 0.0645, 0, 0, 0]", "[0.0324, 0.0324, 0.0645, 0.05, 0, 0]"),
-               "platform.inertia", "is not positive definite");
+               "platform.inertia", "is not positive semi-definite");
+}
+
+// Issue #18, defect 16: a key with terminal escapes was echoed raw (found by
+// scripts/hostile-inputs.py); every message is printable now.
+TEST(RobotFileErrors, ControlBytesInAKeyAreEscapedInTheMessage) {
+  try {
+    load_robot_from_string(std::string(kMinimal) + "\x1b[31mred: 1\n", "bad.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const RobotFileError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\x1b'), std::string::npos) << what;
+    EXPECT_NE(what.find("\\x1B[31mred"), std::string::npos) << what;
+  }
+}
+
+// Issue #18, defect 16: a principal moment of 1e-300 was "not positive
+// definite"; the message now says it is zero to the stated tolerance.
+TEST(RobotFileErrors, TinyPrincipalMomentIsSingularWithTheTolerance) {
+  const auto e = expect_error(replace(kMinimal, "[0.0324, 0.0324, 0.0645, 0, 0, 0]", "[1e-300, 0.0324, 0.0324, 0, 0, 0]"),
+                              "platform.inertia", "is singular: smallest principal moment 1e-300 kg·m² is not above");
+  EXPECT_NE(std::string(e.what()).find("1e-12 × (1 + largest)"), std::string::npos) << e.what();
 }
 
 TEST(RobotFileErrors, RodShorterThanRadiusGap) {
@@ -376,7 +397,7 @@ TEST(RobotFileErrors, UnreadableFile) {
     ADD_FAILURE() << "no error";
   } catch (const RobotFileError& e) {
     EXPECT_EQ(e.file(), path);
-    EXPECT_NE(e.reason().find("cannot open robot file"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("cannot read robot file: cannot open (No such file or directory)"), std::string::npos) << e.reason();
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
   }
 }
@@ -427,7 +448,7 @@ TEST(RobotFileErrors, UrdfRouteRejectsGeometryKeys) {
 }
 
 TEST(RobotFileErrors, UrdfRouteWithMissingUrdfFile) {
-  expect_error("mechanism: prs3\nurdf: /nonexistent/x.urdf\nrotation_chart: zyx\n", "urdf", "cannot open URDF");
+  expect_error("mechanism: prs3\nurdf: /nonexistent/x.urdf\nrotation_chart: zyx\n", "urdf", "cannot read URDF '/nonexistent/x.urdf': cannot open (No such file");
 }
 
 TEST(RobotFileErrors, UrdfRouteBranchMismatch) {

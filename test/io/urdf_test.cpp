@@ -20,6 +20,7 @@
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/inverse_kinematics.hpp"
 #include "test_data.hpp"
+#include "urdf_xml_check.hpp"  // src/io: the nesting scan is tested directly
 
 namespace pkm::io {
 namespace {
@@ -317,6 +318,61 @@ TEST(UrdfErrors, MissingLink) {
   text = replace(text, "<child link=\"slider_2\"/>", "<child link=\"carriage_2\"/>");
   text = replace(text, "<parent link=\"slider_2\"/>", "<parent link=\"carriage_2\"/>");
   expect_urdf_error(text, "link 'slider_2'", "missing");
+}
+
+// Issue #18, defect 6: urdfdom reads an unparsable number as 0 (mass "heavy"
+// gave a massless slider and wrong forces; iyy="big" zeroed a rod inertia).
+TEST(UrdfErrors, UnparsableMassIsAnErrorNotZero) {
+  const std::string text = huang_urdf();
+  expect_urdf_error(replace(text, "<mass value=\"0.646\"/>", "<mass value=\"heavy\"/>"), "link 'slider_1' <mass>",
+                    "value=\"heavy\" is not a finite number");
+  expect_urdf_error(replace(text, "<mass value=\"0.646\"/>", "<mass value=\"inf\"/>"), "link 'slider_1' <mass>",
+                    "value=\"inf\" is not a finite number");
+  expect_urdf_error(replace(text, "<mass value=\"0.646\"/>", "<mass value=\"0.6.4\"/>"), "link 'slider_1' <mass>",
+                    "is not a finite number");
+}
+
+TEST(UrdfErrors, UnparsableInertiaAndVectorsAreErrors) {
+  const std::string text = huang_urdf();
+  expect_urdf_error(replace(text, "iyy=\"0.004295\"", "iyy=\"big\""), "link 'rod_1' <inertia>",
+                    "iyy=\"big\" is not a finite number");
+  // Two numbers where three are needed.
+  expect_urdf_error(replace(text, "<origin xyz=\"0.31 0 0\"", "<origin xyz=\"0.31 0\""),
+                    "joint 'slider_1_joint' <origin>", "xyz=\"0.31 0\" is not 3 finite numbers");
+  expect_urdf_error(replace(text, "<origin xyz=\"0.31 0 0\"", "<origin xyz=\"0.31 0 nan\""),
+                    "joint 'slider_1_joint' <origin>", "is not 3 finite numbers");
+}
+
+TEST(UrdfErrors, ControlCharactersInAValueAreNotEchoed) {
+  const std::string text = replace(huang_urdf(), "<mass value=\"0.646\"/>", "<mass value=\"\x1b[31mred\"/>");
+  prs3::Parameters<double> p;
+  try {
+    read_prs3_urdf(text, "bad.urdf", p);
+    ADD_FAILURE() << "no error";
+  } catch (const RobotFileError& e) {
+    EXPECT_EQ(std::string(e.what()).find('\x1b'), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\\x1B[31mred"), std::string::npos) << e.what();
+  }
+}
+
+// Issue #18, defect 5: 50 000 nested elements overflowed TinyXML's recursive
+// parser (a segfault); the nesting is checked before it parses.
+TEST(UrdfErrors, DeepNestingIsRefusedBeforeParsing) {
+  std::string deep = "<?xml version=\"1.0\"?>\n<robot name=\"deep\">\n";
+  for (int i = 0; i < 50000; ++i) deep += "<a>";
+  for (int i = 0; i < 50000; ++i) deep += "</a>";
+  deep += "\n</robot>\n";
+  expect_urdf_error(deep, "xml", "nested deeper than 64 levels");
+}
+
+TEST(UrdfXmlCheck, NestingScanSkipsCommentsQuotesAndSelfClosingTags) {
+  using pkm::io::detail::find_excess_nesting;
+  EXPECT_EQ(find_excess_nesting("<a><b/><c x=\"<d>\"></c><!-- <e><f><g> --></a>", 2), std::nullopt);
+  EXPECT_EQ(find_excess_nesting("<a><b><c/></b></a>", 2), std::nullopt);
+  EXPECT_EQ(find_excess_nesting("<a>\n<b>\n<c>\n</c></b></a>", 2), std::optional<int>(3));
+  EXPECT_EQ(find_excess_nesting("<a><![CDATA[<b><c><d>]]></a>", 1), std::nullopt);
+  // The shipped URDF is far from the limit.
+  EXPECT_EQ(find_excess_nesting(huang_urdf(), 8), std::nullopt);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST(ParameterCheck, EachInconsistencyNamesItsKey) {
   expect_problem(p, "slider.mass", "≥ 0");
   p = good;
   p.platform.inertia_com_B(2, 2) = -0.01;
-  expect_problem(p, "platform.inertia", "positive definite");
+  expect_problem(p, "platform.inertia", "positive semi-definite");
   p = good;
   p.platform.inertia_com_B = Vec3<double>(0.01, 0.01, 0.05).asDiagonal();
   expect_problem(p, "platform.inertia", "triangle");

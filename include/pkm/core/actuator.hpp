@@ -64,11 +64,12 @@ struct Limits {
   Scalar rod_angle_max_rad{std::numbers::pi / 2};  ///< |rod angle from the column|
   Scalar force_max_N{INFINITY};                    ///< |Fᵢ| saturation
   Scalar min_jacobian_rcond{1e-6};                 ///< below: reported as near-singular
+  Scalar slider_speed_max_m_s{INFINITY};           ///< |ḣᵢ| above it: a run's safety stop (docs/robustness.md)
 
   template <class NewScalar>
   Limits<NewScalar> cast() const {
-    return {NewScalar(slider_min_m), NewScalar(slider_max_m), NewScalar(rod_angle_max_rad), NewScalar(force_max_N),
-            NewScalar(min_jacobian_rcond)};
+    return {NewScalar(slider_min_m),      NewScalar(slider_max_m),      NewScalar(rod_angle_max_rad),
+            NewScalar(force_max_N),       NewScalar(min_jacobian_rcond), NewScalar(slider_speed_max_m_s)};
   }
 };
 

@@ -38,8 +38,14 @@ inline std::optional<std::string> check_inertia(const Mat3<double>& inertia, boo
   const Eigen::SelfAdjointEigenSolver<Mat3<double>> eig(inertia);
   const Vec3<double> m = eig.eigenvalues();
   const double tol = 1e-12 * (1 + m.cwiseAbs().maxCoeff());
-  if (m[0] < -tol || (strict && m[0] <= tol)) {
-    return "is not positive definite (smallest principal moment " + format_number(m[0]) + " kg·m²)";
+  if (m[0] < -tol) {
+    return "is not positive semi-definite (smallest principal moment " + format_number(m[0]) + " kg·m² < 0)";
+  }
+  if (strict && m[0] <= tol) {
+    // A moment that is positive but tiny (1e-300) is zero to this check's
+    // tolerance: say so, with the tolerance, instead of "not positive".
+    return "is singular: smallest principal moment " + format_number(m[0]) + " kg·m² is not above " +
+           format_number(tol) + " kg·m² (1e-12 × (1 + largest)); a body needs a positive moment about every axis";
   }
   if (m[2] > m[0] + m[1] + tol) {
     return "violates the triangle inequality (principal moments " + format_number(m[0]) + ", " +
@@ -96,6 +102,17 @@ inline std::optional<ParameterProblem> check_actuator_and_limits(const ActuatorP
                                 format_number(lim.rod_angle_max_rad * 180 / std::numbers::pi)};
   if (!(lim.force_max_N > 0))
     return ParameterProblem{"limits.force_max", "must be > 0 N, got " + format_number(lim.force_max_N)};
+  if (!(lim.slider_speed_max_m_s > 0))
+    return ParameterProblem{"limits.slider_speed_max",
+                            "must be > 0 m/s (.inf for none), got " + format_number(lim.slider_speed_max_m_s)};
+  // The velocity actual value 0x606C is an INT32 in counts/s too.
+  if (std::isfinite(lim.slider_speed_max_m_s)) {
+    const double counts_per_s = lim.slider_speed_max_m_s / a.screw_lead_m * a.encoder_counts_per_rev;
+    if (!(counts_per_s < 2147483647.0))
+      return ParameterProblem{"limits.slider_speed_max",
+                              format_number(lim.slider_speed_max_m_s) + " m/s is " + format_number(counts_per_s) +
+                                  " counts/s, beyond the 32-bit velocity object 0x606C (2^31 − 1)"};
+  }
   // The CiA 402 position actual value 0x6064 is an INT32: the encoder counts of
   // every height of the stroke must fit (issue #18, defect 2: 2^27 counts/rev
   // on a 5 mm lead wrapped inside a 1.2 m stroke).

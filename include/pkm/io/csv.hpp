@@ -53,16 +53,26 @@ struct CsvTable {
   double at(std::size_t row, std::string_view name) const { return rows.at(row)[column(name)]; }
 };
 
-/// Parses CSV text; `file_label` names it in errors.
+/// Caps of the input policy (docs/robustness.md): columns per line, data rows,
+/// and data cells (rows × columns: 8e8 bytes of doubles).
+inline constexpr std::size_t kMaxCsvColumns = 4096;
+inline constexpr std::size_t kMaxCsvRows = 10'000'000;
+inline constexpr std::size_t kMaxCsvCells = 100'000'000;
+
+/// Parses CSV text; `file_label` names it in errors. A leading UTF-8 BOM is
+/// dropped; more than kMaxCsvColumns, kMaxCsvRows or kMaxCsvCells is an error.
 CsvTable parse_csv(std::string_view text, const std::string& file_label);
 
-/// Reads and parses the file at `path`.
+/// Reads and parses the file at `path` (`-`: standard input) under the input
+/// policy (io::read_input_file: a regular file, at most kMaxCsvFileBytes).
 CsvTable read_csv(const std::string& path);
 
 /// Writes `table` as CSV (header, then shortest round-trip numbers).
 void write_csv(const CsvTable& table, std::ostream& out);
 
-/// Writes `table` to `path`; throws CsvError when the file cannot be written.
+/// Writes `table` to `path` through `<path>.partial`, renamed onto `path` when
+/// complete (an existing file is replaced whole or not at all); throws
+/// CsvError when the file cannot be written.
 void write_csv(const CsvTable& table, const std::string& path);
 
 /// `value` as `write_csv` prints it (shortest round-trip decimal, `nan`, `inf`, `-inf`).
