@@ -89,6 +89,7 @@ std::string_view stop_reason_name(std::uint16_t bit) {
     case kStopPlant: return "plant fault";
     case kStopRequested: return "stop requested";
     case kStopStroke: return "slider outside its stroke";
+    case kStopSpeed: return "slider speed above its limit";
     default: return "several reasons";
   }
 }

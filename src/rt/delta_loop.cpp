@@ -29,6 +29,7 @@ std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(do
     const delta::WorkspaceCheck w = delta::check_position(model_, ref.q, cfg, vel);
     if (!w.reachable()) return TrajectoryViolation{t, delta::describe(w)};
     if (auto why = stroke_violation(cfg.h_m)) return TrajectoryViolation{t, *why};
+    if (auto why = speed_violation(vel.J_h_p * ref.qd)) return TrajectoryViolation{t, *why};
     // The safety envelope: the forces that follow the reference exactly, on the controller's model.
     Vec3<double> F;
     if (delta::compute_inverse_dynamics(model_, dynamics_, ref.q, ref.qd, ref.qdd, data, F) != KinematicsStatus::kOk) {
@@ -59,6 +60,7 @@ const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanosecon
   if (!measure_heights(sensors, h)) return output_stopped();
   estimator_.update(h, dt);
   const Vec3<double> hd = sensors.use_rates ? sensors.hd_m_s : estimator_.hd();
+  if (!check_speed(hd)) return output_stopped();
   // The state: measured heights with the α–β filter, the observer's estimate
   // (now, across the feedback latency) with the model observer.
   const Vec3<double> h_state = estimator_.uses_model() ? estimator_.h() : h;

@@ -42,6 +42,7 @@ std::optional<TrajectoryViolation> Prs3ControlLoop::find_workspace_violation(dou
     const prs3::WorkspaceCheck w = prs3::check_pose(model_, ref.q, cfg, vel);
     if (!w.reachable()) return TrajectoryViolation{t, prs3::describe(w)};
     if (auto why = stroke_violation(cfg.h_m)) return TrajectoryViolation{t, *why};
+    if (auto why = speed_violation(vel.J_h_q * ref.qd)) return TrajectoryViolation{t, *why};
     // The safety envelope: the forces that follow the reference exactly.
     Vec3<double> F;
     if (prs3::compute_inverse_dynamics(model_, ref.q, ref.qd, ref.qdd, prs3::PlatformWrench<double>{}, data, F) !=
@@ -94,6 +95,7 @@ const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanosecond
   Vec3<double> qd = estimator_.qd();
   Vec3<double> hd = estimator_.hd();
   if (sensors.use_rates) hd = sensors.hd_m_s;
+  if (!check_speed(hd)) return output_stopped();
   // The joint-space laws act on the measured heights with the α–β filter, on
   // the estimated ones (now, across the feedback latency) with the observer.
   const Vec3<double> h_state = estimator_.uses_model() ? estimator_.h() : h;

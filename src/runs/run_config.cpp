@@ -5,11 +5,13 @@
 #include "pkm/runs/run_config.hpp"
 
 #include "pkm/io/csv.hpp"
+#include "pkm/io/input_file.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/parameter_check.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +35,9 @@ std::string compose(const std::string& file, const std::string& key, const std::
   if (line > 0) m += ":" + std::to_string(line);
   m += ": ";
   if (!key.empty()) m += "key '" + key + "': ";
-  return m + reason;
+  // Keys and values come from the file: nothing but printable text reaches
+  // the terminal (docs/robustness.md, echoes).
+  return printable(m + reason, 4096);
 }
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -144,6 +148,49 @@ std::string resolve_robot(const std::string& value, const std::string& base_dir,
   return value;
 }
 
+/// The given rate columns of a CSV trajectory agree with its positions
+/// (issue #18, defect 1: a `ddz` column that contradicted `z` drove the
+/// slider out of its stroke): at every interior row the central difference of
+/// the positions (of the velocities) must match the velocity (acceleration)
+/// column to 5 % of the column's scale, max |given| + max |difference|, plus
+/// a floor of 1e-6 (1e-4 for accelerations) in SI units. A smooth table
+/// sampled at ≥ 10 samples per period of its fastest harmonic passes (the
+/// central difference's error is (ωΔt)²/6 of the amplitude: 6.6 % at 10, 0.07 %
+/// at 100); `pkm excite` writes 1000. Throws CsvError naming the row and column.
+void check_rates_match_positions(const std::string& path, const std::vector<std::string>& axes,
+                                 const std::vector<double>& time, const std::vector<control::TrajectorySample>& s) {
+  const std::size_t n = time.size();
+  if (n < 3) return;
+  for (int order = 1; order <= 2; ++order) {
+    for (int i = 0; i < 3; ++i) {
+      const auto value = [&](std::size_t k) { return order == 1 ? s[k].q[i] : s[k].qd[i]; };
+      const auto given = [&](std::size_t k) { return order == 1 ? s[k].qd[i] : s[k].qdd[i]; };
+      double scale = 0, worst = -1;
+      std::size_t worst_row = 0;
+      double worst_difference = 0;
+      for (std::size_t k = 1; k + 1 < n; ++k) {
+        const double difference = (value(k + 1) - value(k - 1)) / (time[k + 1] - time[k - 1]);
+        scale = std::max({scale, std::abs(given(k)), std::abs(difference)});
+        const double error = std::abs(given(k) - difference);
+        if (error > worst) {
+          worst = error;
+          worst_row = k;
+          worst_difference = difference;
+        }
+      }
+      const double tolerance = 0.05 * scale + (order == 1 ? 1e-6 : 1e-4);
+      if (!(worst <= tolerance)) {
+        const std::string column = (order == 1 ? "d" : "dd") + axes[static_cast<std::size_t>(i)];
+        const std::string from = (order == 1 ? "" : "d") + axes[static_cast<std::size_t>(i)];
+        throw CsvError(path, "data row " + std::to_string(worst_row + 1) + ": column '" + column + "' = " +
+                                 io::format_csv_number(given(worst_row)) + " contradicts '" + from +
+                                 "' (its central difference is " + io::format_csv_number(worst_difference) +
+                                 "; tolerance 5 % of the column's scale): fix the rates or leave all six out");
+      }
+    }
+  }
+}
+
 /// trajectory {type: csv, file}: a table with t and the three task
 /// coordinates ((z, alpha, beta) or (x, y, z)), optionally their rates d* and
 /// accelerations dd* (else central differences, TableTrajectory::from_positions);
@@ -212,6 +259,7 @@ control::TableTrajectory read_csv_trajectory(const Reader& rd, const YAML::Node&
                           (!rates || (samples[r].qd.allFinite() && samples[r].qdd.allFinite()));
       if (!finite) throw CsvError(path, "data row " + std::to_string(r + 1) + ": a value is not finite");
     }
+    if (rates) check_rates_match_positions(path, axes, time, samples);
     return rates ? control::TableTrajectory(std::move(time), std::move(samples))
                  : control::TableTrajectory::from_positions(std::move(time), q);
   } catch (const CsvError& e) {
@@ -439,8 +487,11 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
   cfg.loop.limits.force_max_N = robot_force;
   cfg.loop.limits.slider_min_m = is_delta ? cfg.robot.delta.limits.slider_min_m : cfg.robot.prs3.limits.slider_min_m;
   cfg.loop.limits.slider_max_m = is_delta ? cfg.robot.delta.limits.slider_max_m : cfg.robot.prs3.limits.slider_max_m;
+  const double robot_speed =
+      is_delta ? cfg.robot.delta.limits.slider_speed_max_m_s : cfg.robot.prs3.limits.slider_speed_max_m_s;
+  cfg.loop.limits.slider_speed_max_m_s = robot_speed;
   if (const YAML::Node l = root["limits"]) {
-    rd.check_keys(l, "limits", {"force_max", "slew_rate", "slider_min", "slider_max"});
+    rd.check_keys(l, "limits", {"force_max", "slew_rate", "slider_min", "slider_max", "slider_speed_max"});
     cfg.loop.limits.force_max_N = rd.number(l, "force_max", "limits.", robot_force);
     if (!(cfg.loop.limits.force_max_N > 0)) rd.fail("limits.force_max", "must be > 0 (N)", l["force_max"]);
     cfg.loop.limits.slew_rate_max_N_per_s = rd.number(l, "slew_rate", "limits.", INFINITY);
@@ -450,13 +501,42 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
     if (!(cfg.loop.limits.slider_min_m < cfg.loop.limits.slider_max_m)) {
       rd.fail("limits.slider_min", "must be < limits.slider_max", l);
     }
+    // A run may narrow the machine's stroke, not widen it: the robot file's
+    // stroke is what the encoder-width check (0x6064) and the end stops hold to.
+    const double robot_min = is_delta ? cfg.robot.delta.limits.slider_min_m : cfg.robot.prs3.limits.slider_min_m;
+    const double robot_max = is_delta ? cfg.robot.delta.limits.slider_max_m : cfg.robot.prs3.limits.slider_max_m;
+    if (cfg.loop.limits.slider_min_m < robot_min) {
+      rd.fail("limits.slider_min", "is below the robot file's slider_min (" + io::format_csv_number(robot_min) +
+                                       " m): a run may narrow the stroke, not widen it", l["slider_min"]);
+    }
+    if (cfg.loop.limits.slider_max_m > robot_max) {
+      rd.fail("limits.slider_max", "is above the robot file's slider_max (" + io::format_csv_number(robot_max) +
+                                       " m): a run may narrow the stroke, not widen it", l["slider_max"]);
+    }
+    cfg.loop.limits.slider_speed_max_m_s = rd.number(l, "slider_speed_max", "limits.", robot_speed);
+    if (!(cfg.loop.limits.slider_speed_max_m_s > 0 && cfg.loop.limits.slider_speed_max_m_s <= robot_speed)) {
+      rd.fail("limits.slider_speed_max", "must be > 0 m/s and at most the robot file's slider_speed_max",
+              l["slider_speed_max"]);
+    }
   }
 
   if (const YAML::Node pl = root["plant"]) {
     const std::string p = "plant.";
     rd.check_keys(pl, "plant",
                   {"robot", "method", "encoder_noise", "friction", "mismatch", "disturbance", "substeps", "seed",
-                   "drive_path"});
+                   "drive_path", "end_stops"});
+    if (const YAML::Node es = pl["end_stops"]) {
+      rd.check_keys(es, "plant.end_stops", {"enabled", "stiffness", "damping"});
+      cfg.plant.end_stops = rd.boolean(es, "enabled", "plant.end_stops.", true);
+      cfg.plant.end_stop_stiffness_N_per_m = rd.number(es, "stiffness", "plant.end_stops.", 2e5);
+      cfg.plant.end_stop_damping_s_per_m = rd.number(es, "damping", "plant.end_stops.", 0.5);
+      if (!(cfg.plant.end_stop_stiffness_N_per_m > 0 && cfg.plant.end_stop_stiffness_N_per_m <= 1e9)) {
+        rd.fail("plant.end_stops.stiffness", "must be in (0, 1e9] N/m", es["stiffness"] ? es["stiffness"] : es);
+      }
+      if (!(cfg.plant.end_stop_damping_s_per_m >= 0 && cfg.plant.end_stop_damping_s_per_m <= 100)) {
+        rd.fail("plant.end_stops.damping", "must be in [0, 100] s/m", es["damping"] ? es["damping"] : es);
+      }
+    }
     if (const YAML::Node dp = pl["drive_path"]) {
       if (is_delta) rd.fail("plant.drive_path", "is modelled for the 3-PRS plant only", dp);
       rd.check_keys(dp, "plant.drive_path", {"permille_torque", "feedback_latency"});
@@ -560,11 +640,13 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
 }
 
 RunConfig load_run_config(const std::string& path, const std::vector<std::string>& robot_dirs) {
-  std::ifstream in(path);
-  if (!in) throw RunConfigError(path, "", "cannot open the run file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_run_config_from_string(ss.str(), path, std::filesystem::path(path).parent_path().string(), robot_dirs);
+  std::string text;
+  try {
+    text = io::read_input_file(path, io::kMaxYamlFileBytes);
+  } catch (const io::InputFileError& e) {
+    throw RunConfigError(path, "", "cannot read the run file: " + e.reason());
+  }
+  return load_run_config_from_string(text, path, std::filesystem::path(path).parent_path().string(), robot_dirs);
 }
 
 }  // namespace pkm::runs

@@ -56,7 +56,8 @@ template <class Scalar>
 KinematicsStatus dae_residual(const prs3::Model<Scalar>& model, const Vec6<Scalar>& s, const Vec6<Scalar>& v,
                               const Vec6<double>& sd, const Vec6<Scalar>& vd, const Vec3<double>& lambda,
                               const Vec3<double>& mu, const AppliedLoads<Scalar>& loads, FrictionSwitch friction,
-                              const StickSlip& modes, RedundantData<Scalar>& data, Eigen::Matrix<Scalar, kN, 1>& F) {
+                              const StickSlip& modes, const EndStopParameters& stops, double h_min_m, double h_max_m,
+                              RedundantData<Scalar>& data, Eigen::Matrix<Scalar, kN, 1>& F) {
   KinematicsStatus st = compute_redundant_configuration(model, s, data);
   if (st != KinematicsStatus::kOk) return st;
   st = compute_redundant_velocity(model, v, data);
@@ -73,6 +74,13 @@ KinematicsStatus dae_residual(const prs3::Model<Scalar>& model, const Vec6<Scala
     for (int i = 0; i < 3; ++i) {
       if (modes.sign[i] == 0) F[3 + i] = Scalar(sd[3 + i]) - v[3 + i];
     }
+  }
+  // The end stops (end_stop.hpp) push on every slider whose force-balance row
+  // is in use (a stuck slider's row is ḣᵢ = 0); r_h has the drive force with
+  // a minus sign (redundant_dynamics.hpp), so the stop force enters as −f.
+  for (int i = 0; i < 3; ++i) {
+    if (modes.enabled && modes.sign[i] == 0) continue;
+    F[9 + i] -= end_stop_force(s[3 + i], v[3 + i], h_min_m, h_max_m, stops);
   }
   F.template segment<3>(12) = data.phi;
   F.template segment<3>(15) = data.phi_v;
@@ -267,8 +275,10 @@ int ida_residual(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* use
   const Vec6<double> sd = Eigen::Map<const Vec6<double>>(YP);
   const Vec6<double> vd = Eigen::Map<const Vec6<double>>(YP + 6);
   Eigen::Matrix<double, kN, 1> F;
-  const KinematicsStatus st = dae_residual(impl.model, s, v, sd, vd, lambda, mu, impl.loads_at(t),
-                                           impl.options.friction, impl.modes, impl.data, F);
+  const auto& lim = impl.model.parameters().limits;
+  const KinematicsStatus st =
+      dae_residual(impl.model, s, v, sd, vd, lambda, mu, impl.loads_at(t), impl.options.friction, impl.modes,
+                   impl.options.end_stops, lim.slider_min_m, lim.slider_max_m, impl.data, F);
   if (st != KinematicsStatus::kOk) return 1;  // recoverable: IDA retries with a smaller step
   Eigen::Map<Eigen::Matrix<double, kN, 1>>(N_VGetArrayPointer(rr)) = F;
   return F.allFinite() ? 0 : 1;
@@ -293,8 +303,10 @@ bool evaluate_jacobian_parts(IdaIntegrator::Impl& impl, sunrealtype t, const dou
   const Vec6<double> sd = Eigen::Map<const Vec6<double>>(YP);
   const AppliedLoads<double> loads = impl.loads_at(t);
   Eigen::Matrix<Jet, kN, 1> F;
+  const auto& lim = impl.model.parameters().limits;
   if (dae_residual(impl.model_jet, s, v, sd, vd, lambda, mu, loads.cast<Jet>(), impl.options.friction, impl.modes,
-                   impl.data_jet, F) != KinematicsStatus::kOk) {
+                   impl.options.end_stops, lim.slider_min_m, lim.slider_max_m, impl.data_jet, F) !=
+      KinematicsStatus::kOk) {
     return false;
   }
   // M(s) at the same (s, v), from the double force balance.

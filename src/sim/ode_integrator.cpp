@@ -22,6 +22,11 @@ void OdeIntegrator::acceleration_from_terms(double t, const prs3::DynamicsData<d
   AppliedLoads<double> loads = held_;
   if (load_function_) load_function_(t, loads);
   Vec3<double> F = loads.slider_force_N;
+  const auto& lim = model_.parameters().limits;
+  for (int i = 0; i < 3; ++i) {
+    F[i] += end_stop_force(terms.config.h_m[i], terms.rates.hd[i], lim.slider_min_m, lim.slider_max_m,
+                           options_.end_stops);
+  }
   if (options_.friction.slider) {
     // The same load-independent slider friction as the DAE (redundant_dynamics.hpp).
     for (int i = 0; i < 3; ++i) {

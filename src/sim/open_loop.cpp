@@ -31,7 +31,12 @@ OpenLoopSummary simulate_open_loop(const prs3::Parameters<double>& parameters, c
   // samples (exact for constant forces: Fᵀ(h − h₀)).
   double work_J = 0;
   Vec3<double> last_F = force(0.0), last_h = plant.state().h_m;
+  const prs3::Limits<double>& lim = plant.model().parameters().limits;
   auto record = [&](const MechanismState& s) {
+    if ((s.h_m.array() > lim.slider_max_m).any() || (s.h_m.array() < lim.slider_min_m).any()) {
+      sum.end_stop_contact = true;
+      sum.conservative = false;  // the stop dissipates; its spring energy is not in T + V
+    }
     sum.max_constraint_residual_m = std::max(sum.max_constraint_residual_m, s.constraint_residual_m);
     sum.max_velocity_residual_m_s = std::max(sum.max_velocity_residual_m_s, s.velocity_residual_m_s);
     const double E = s.kinetic_J + s.potential_J - work_J;

@@ -204,6 +204,56 @@ TEST(Prs3Loop, AMeasuredSliderOutsideTheStrokeStopsTheLoopOnThatCycle) {
   EXPECT_TRUE(loop.step(s, 3'000'000).isZero());
 }
 
+TEST(Prs3Loop, AnEstimatedSpeedAboveTheLimitStopsTheLoopOnThatCycle) {
+  // The safety envelope's speed check (issue #18): measured rates (use_rates)
+  // above limits.slider_speed_max latch kStopSpeed with zero force.
+  const prs3::Parameters<double> p = huang();
+  test::Rk4Plant plant(p, true);
+  plant.reset(Vec3<double>::Zero());
+  SensorFrame s;
+  plant.read(s);
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.limits.slider_speed_max_m_s = 0.5;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  loop.start(s, 0);
+  s.use_rates = true;
+  s.hd_m_s = Vec3<double>(0.0, 0.49, -0.49);  // below the limit
+  EXPECT_GT(loop.step(s, 0).norm(), 1.0);
+  EXPECT_FALSE(loop.stopped()) << loop.stop_reason();
+  s.hd_m_s = Vec3<double>(0.0, 0.2, -0.51);
+  EXPECT_TRUE(loop.step(s, 1'000'000).isZero());
+  EXPECT_EQ(loop.stop_reason(), kStopSpeed);
+  EXPECT_EQ(stop_reason_name(kStopSpeed), "slider speed above its limit");
+  s.hd_m_s.setZero();  // latched
+  EXPECT_TRUE(loop.step(s, 2'000'000).isZero());
+}
+
+TEST(Prs3Loop, TheEstimatorsSpeedStopsARunawayWithoutMeasuredRates) {
+  // A slider running away (no rate column: the α–β estimate) trips the speed stop.
+  const prs3::Parameters<double> p = huang();
+  test::Rk4Plant plant(p, true);
+  plant.reset(Vec3<double>::Zero());
+  SensorFrame s;
+  plant.read(s);
+  LoopConfig c;
+  c.controller = ControllerKind::kComputedTorque;
+  c.limits.slider_speed_max_m_s = 0.05;
+  Prs3ControlLoop loop(prs3::Model<double>(p), c);
+  loop.start(s, 0);
+  const Vec3<double> h0 = s.h_m;
+  s.use_rates = false;  // the plant's exact rates off: the estimator's ḣ
+  int stopped_at = -1;
+  for (int k = 0; k < 200 && stopped_at < 0; ++k) {
+    s.h_m = h0 + Vec3<double>(0.1e-3 * k, 0, 0);  // slider 1 at 0.1 m/s
+    (void)loop.step(s, k * 1'000'000LL);
+    if (loop.stopped()) stopped_at = k;
+  }
+  ASSERT_GT(stopped_at, 0);
+  EXPECT_LT(stopped_at, 100);  // the estimate passes 0.05 m/s within the filter's settling
+  EXPECT_EQ(loop.stop_reason(), kStopSpeed);
+}
+
 TEST(Prs3Loop, NonFiniteSensorTripsSafeStopAndZeroForce) {
   const prs3::Parameters<double> p = huang();
   LoopConfig c;

@@ -147,6 +147,21 @@ TEST(RunAssembly, AReferenceOutsideTheRunsStrokeIsRefusedWithItsTime) {
   }
 }
 
+TEST(RunAssembly, AReferenceFasterThanTheSpeedLimitIsRefusedWithItsTime) {
+  // The run's limits.slider_speed_max below what trajectory (52) needs.
+  RunConfig cfg = shipped("huang2025-smc", 3.0);
+  cfg.loop.limits.slider_speed_max_m_s = 0.05;
+  try {
+    (void)assemble_run(cfg, {});
+    FAIL() << "expected RunSetupError";
+  } catch (const RunSetupError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("above limits.slider_speed_max = 0.05 m/s"), std::string::npos) << what;
+  }
+  cfg.loop.limits.slider_speed_max_m_s = 10;  // far above: accepted
+  EXPECT_NO_THROW((void)assemble_run(cfg, {}));
+}
+
 TEST(RunAssembly, TheDeltaHasNoIdaOrCanPlant) {
   const RunConfig cfg = shipped("minh2020-pd", 0.1);
   RunOptions o;

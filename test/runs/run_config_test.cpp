@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -86,6 +88,66 @@ TEST(RunConfig, ErrorsNameFileLineAndKey) {
   expect_error(with_robot("trajectory: {type: spiral}\ncontroller: {type: decoupling}\n"), "trajectory.type", 2);
   expect_error(with_robot("trajectory: {type: hold}\ncontroller: {type: computed_torque, kp: [1, 2]}\n"),
                "controller.kp", 3);
+}
+
+// Issue #18: a run may narrow the robot's stroke, never widen it (the
+// encoder-width check and the plant's end stops hold to the robot's); the
+// speed limit and the end stops are checked keys.
+TEST(RunConfig, LimitsNarrowTheRobotsAndEndStopsAreChecked) {
+  const std::string head = "trajectory: {type: hold}\ncontroller: {type: decoupling}\n";
+  expect_error(with_robot(head + "limits: {slider_max: 1.5}\n"), "limits.slider_max", 4);
+  expect_error(with_robot(head + "limits: {slider_min: -0.5}\n"), "limits.slider_min", 4);
+  expect_error(with_robot(head + "limits: {slider_speed_max: 0}\n"), "limits.slider_speed_max", 4);
+  expect_error(with_robot(head + "limits: {slider_speed_max: .nan}\n"), "limits.slider_speed_max", 4);
+  expect_error(with_robot(head + "plant: {end_stops: {stiffness: -1}}\n"), "plant.end_stops.stiffness", 4);
+  expect_error(with_robot(head + "plant: {end_stops: {bounce: 1}}\n"), "plant.end_stops.bounce", 4);
+  const RunConfig c = load_run_config_from_string(
+      with_robot(head + "limits: {slider_min: 0.0, slider_max: 0.9, slider_speed_max: 1.5}\n"
+                        "plant: {end_stops: {enabled: false}}\n"),
+      "ok.yaml", ".", kRobots);
+  EXPECT_EQ(c.loop.limits.slider_min_m, 0.0);
+  EXPECT_EQ(c.loop.limits.slider_max_m, 0.9);
+  EXPECT_EQ(c.loop.limits.slider_speed_max_m_s, 1.5);
+  EXPECT_FALSE(c.plant.end_stops);
+  const RunConfig d = load_run_config_from_string(with_robot(head), "ok.yaml", ".", kRobots);
+  EXPECT_TRUE(std::isinf(d.loop.limits.slider_speed_max_m_s));  // huang2025 states no speed limit
+  EXPECT_TRUE(d.plant.end_stops);
+}
+
+// Issue #18, defect 1: rate columns that contradict the positions (a ddz
+// 10× too large) are refused with the row and column; consistent ones
+// sampled at 100 per period pass.
+TEST(RunConfig, CsvRatesThatContradictThePositionsAreRefused) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_run_config_rates";
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, double ddz_factor, double dbeta_offset) {
+    std::ofstream csv(dir / name);
+    csv.precision(17);
+    csv << "t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta\n";
+    const double w = 2 * std::numbers::pi;  // 1 Hz, 100 samples per period
+    for (int k = 0; k <= 200; ++k) {
+      const double t = 0.01 * k;
+      csv << t << "," << 0.01 * std::sin(w * t) << "," << 0.05 * std::cos(w * t) << ",0," << 0.01 * w * std::cos(w * t)
+          << "," << -0.05 * w * std::sin(w * t) << "," << dbeta_offset << "," << -ddz_factor * 0.01 * w * w * std::sin(w * t)
+          << "," << -0.05 * w * w * std::cos(w * t) << ",0\n";
+    }
+  };
+  write("good.csv", 1.0, 0.0);
+  write("ddz.csv", 10.0, 0.0);
+  write("dbeta.csv", 1.0, 0.3);
+  const auto run = [&](const std::string& csv) {
+    return "robot: huang2025\ntrajectory: {type: csv, file: " + csv + "}\ncontroller: {type: decoupling}\n";
+  };
+  EXPECT_NO_THROW(load_run_config_from_string(run("good.csv"), "r.yaml", dir.string(), kRobots));
+  for (const auto& [csv, column] : {std::pair{"ddz.csv", "'ddz'"}, std::pair{"dbeta.csv", "'dbeta'"}}) {
+    try {
+      load_run_config_from_string(run(csv), "r.yaml", dir.string(), kRobots);
+      ADD_FAILURE() << csv << " accepted";
+    } catch (const RunConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("column ") + column + " = "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("contradicts"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // trajectory {type: csv}: the table's own rates when it has them (a `pkm

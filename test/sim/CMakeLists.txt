@@ -7,6 +7,7 @@ if(TARGET pkm_sim)
     open_loop_test.cpp
     stick_slip_test.cpp
     delta_plant_test.cpp
+    end_stop_test.cpp
     allocation_test.cpp
     LIBS pkm_sim pkm_io LABELS sim)
   target_include_directories(pkm_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../prs3

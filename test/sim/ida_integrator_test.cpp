@@ -235,7 +235,11 @@ TEST(IdaIntegrator, SliderEndStopIsReportedAsAnEvent) {
   prs3::Parameters<double> p = test::huang2025_with_gravity(0.0);
   p.limits.slider_min_m = 0.0;
   p.limits.slider_max_m = 0.2537715508089904 + 1e-4;  // 0.1 mm above the home height
-  IdaIntegrator ida{prs3::Model<double>(p)};
+  // The event alone: with the compliant end stops (end_stop.hpp) the 1 N push
+  // would bounce the slider back inside; tested in end_stop_test.cpp.
+  IdaOptions options;
+  options.end_stops.enabled = false;
+  IdaIntegrator ida{prs3::Model<double>(p), options};
   AppliedLoads<double> loads;
   loads.slider_force_N << 1.0, 1.3, 0.8;  // the platform rises, slider 2 first
   ASSERT_EQ(ida.initialize(0.0, Vec3<double>::Zero(), Vec3<double>::Zero(), loads), SimStatus::kOk);

@@ -17,6 +17,7 @@ struct ActuatorLimitsConfig {
   double slew_rate_max_N_per_s{INFINITY};  ///< |dFᵢ/dt| ≤ slew_rate_max
   double slider_min_m{-INFINITY};
   double slider_max_m{INFINITY};
+  double slider_speed_max_m_s{INFINITY};  ///< |ḣᵢ| above it is a safety stop (the loop's, not the limiter's)
 };
 
 /// What a limiter pass changed or decided: bit flags in a std::uint8_t word

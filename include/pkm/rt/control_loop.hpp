@@ -190,6 +190,31 @@ class ControlLoop {
     }
     return true;
   }
+  /// The safety envelope's speed check at run time: an estimated (or
+  /// measured) slider speed above limits.slider_speed_max latches kStopSpeed
+  /// (torque off on this cycle); false then.
+  bool check_speed(const Vec3<double>& hd_m_s) {
+    if (hd_m_s.cwiseAbs().maxCoeff() > config_.limits.slider_speed_max_m_s) {
+      stop_reason_ |= kStopSpeed;
+      return false;
+    }
+    return true;
+  }
+  /// The pre-run speed check of one reference sample: every slider speed of
+  /// the reference within limits.slider_speed_max; the reason, or nothing.
+  std::optional<std::string> speed_violation(const Vec3<double>& hd_ref) const {
+    if (!hd_ref.allFinite()) return std::string("the reference's slider speeds are not finite (check its rates)");
+    int worst = 0;
+    hd_ref.cwiseAbs().maxCoeff(&worst);
+    if (std::abs(hd_ref[worst]) > config_.limits.slider_speed_max_m_s) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "the reference moves slider %d at %.4g m/s, above limits.slider_speed_max = %.4g m/s", worst + 1,
+                    hd_ref[worst], config_.limits.slider_speed_max_m_s);
+      return std::string(text);
+    }
+    return std::nullopt;
+  }
   /// The run-time stroke check's tolerance, in encoder counts.
   static constexpr double kStrokeMarginCounts = 4;
   /// The tail of every step(): a non-finite force latches kStopNonFiniteOutput

@@ -25,7 +25,8 @@ inline constexpr std::uint16_t kStopOverrun = 1 << 4;          ///< overrun poli
 inline constexpr std::uint16_t kStopPlant = 1 << 5;            ///< the (simulated) plant reported a fault
 inline constexpr std::uint16_t kStopRequested = 1 << 6;        ///< an operator / API stop
 inline constexpr std::uint16_t kStopStroke = 1 << 7;           ///< a measured slider height outside [slider_min, slider_max]
-inline constexpr std::uint16_t kStopHighestBit = kStopStroke;  ///< the last named bit (for listing them)
+inline constexpr std::uint16_t kStopSpeed = 1 << 8;            ///< an estimated slider speed above limits.slider_speed_max
+inline constexpr std::uint16_t kStopHighestBit = kStopSpeed;   ///< the last named bit (for listing them)
 
 /// Human-readable list of the bits in `reasons` ("watchdog, plant fault").
 std::string_view stop_reason_name(std::uint16_t single_bit);

@@ -56,6 +56,10 @@ struct PlantSection {
   /// The CAN path modelled in process on the simulated 3-PRS (runs::DrivePathModel):
   bool permille_torque{false};     ///< torque set-points in ‰ of the rated torque (INT16)
   bool feedback_latency{false};    ///< feedback one period old (the TPDO of the previous SYNC)
+  /// plant.end_stops: the compliant end stops at the robot's stroke (sim/end_stop.hpp).
+  bool end_stops{true};
+  double end_stop_stiffness_N_per_m{2e5};
+  double end_stop_damping_s_per_m{0.5};
   std::uint64_t seed{1};
 };
 

@@ -20,6 +20,7 @@
 #include "pkm/delta/minh2020_disturbance.hpp"
 #include "pkm/delta/model.hpp"
 #include "pkm/delta/projected_dynamics.hpp"
+#include "pkm/sim/end_stop.hpp"
 #include "pkm/sim/status.hpp"
 
 namespace pkm::sim {
@@ -30,6 +31,7 @@ struct DeltaPlantOptions {
   double disturbance_scale{0.0};  ///< × Minh 2020 d(t) (1 = the paper's)
   int substeps{1};                ///< RK4 steps per control period
   bool exact_sensors{false};      ///< report exact h and ḣ instead of encoder counts
+  EndStopParameters end_stops{};  ///< compliant slider end stops at limits.slider_min/max (end_stop.hpp)
 };
 
 /// What the delta plant's sensors read after a step.
@@ -117,7 +119,8 @@ class DeltaPlant {
     status_ = SimStatus::kKinematicsFailure;
     return status_;
   }
-  /// ḧ = M̄⁻¹ (F + Rᵀ d(t) − C̄ ḣ − ḡ) (Minh 2020 eq. (20) with the disturbance).
+  /// ḧ = M̄⁻¹ (F + f_stop + Rᵀ d(t) − C̄ ḣ − ḡ) (Minh 2020 eq. (20) with the
+  /// disturbance and the end stops, end_stop.hpp).
   bool accel(double t, const Vec3<double>& h, const Vec3<double>& hd, const Vec3<double>& F, Vec3<double>& hdd) {
     if (delta::compute_projected_dynamics_at_joints(model_, options_.dynamics, h, hd, data_,
                                                     delta::ProjectedTerms::kJointSpaceForces) != KinematicsStatus::kOk) {
@@ -125,6 +128,10 @@ class DeltaPlant {
     }
     const delta::ProjectedDynamics<double>& pd = data_.projected;
     Vec3<double> rhs = F - pd.C_bar_hd - pd.g_bar;
+    const Limits<double>& lim = model_.parameters().limits;
+    for (int i = 0; i < 3; ++i) {
+      rhs[i] += end_stop_force(h[i], hd[i], lim.slider_min_m, lim.slider_max_m, options_.end_stops);
+    }
     if (options_.disturbance_scale != 0.0) {
       rhs += delta::project_disturbance(options_.dynamics, data_,
                                         delta::minh2020_disturbance(t, options_.disturbance_scale));

@@ -17,6 +17,7 @@
 
 #include "pkm/core/types.hpp"
 #include "pkm/prs3/model.hpp"
+#include "pkm/sim/end_stop.hpp"
 #include "pkm/sim/loads.hpp"
 #include "pkm/sim/redundant_dynamics.hpp"
 #include "pkm/sim/state.hpp"
@@ -67,6 +68,9 @@ struct IdaOptions {
   double jacobian_reuse_age_s{2e-2};
   IdaLinearSolver linear_solver{IdaLinearSolver::kFixedSizeLu};
   FrictionSwitch friction{};
+  /// Compliant slider end stops at limits.slider_min/max (end_stop.hpp), in
+  /// the force balance of the DAE (and its Jacobian, through the Jets).
+  EndStopParameters end_stops{};
 };
 
 /// IDA tuned for a plant under a 1 kHz zero-order-hold command (the control

@@ -14,6 +14,7 @@
 #include "pkm/core/types.hpp"
 #include "pkm/prs3/dynamics.hpp"
 #include "pkm/prs3/model.hpp"
+#include "pkm/sim/end_stop.hpp"
 #include "pkm/sim/loads.hpp"
 #include "pkm/sim/redundant_dynamics.hpp"
 #include "pkm/sim/state.hpp"
@@ -27,6 +28,8 @@ struct OdeOptions {
   /// Fill State::kinetic_J / potential_J after every advance (from the end-point
   /// terms, no extra evaluation); off leaves them NaN.
   bool report_energy{true};
+  /// Compliant slider end stops at limits.slider_min/max (end_stop.hpp).
+  EndStopParameters end_stops{};
 };
 
 class OdeIntegrator {

@@ -41,6 +41,7 @@ struct OpenLoopSummary {
   /// E = T + V − W (W: work of the held slider forces). Meaningful when
   /// `conservative` (no friction, no disturbance).
   bool conservative{false};
+  bool end_stop_contact{false};  ///< a slider went past its stroke into an end stop (end_stop.hpp): not conservative
   double energy_start_J{0};
   double max_energy_drift_J{0};         ///< max |E(t) − E(0)|
   double max_kinetic_J{0};
