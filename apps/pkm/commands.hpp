@@ -58,6 +58,18 @@ std::string resolve_robot_path(const std::string& robot);
 /// Loads the robot named by --robot (throws RobotFileError).
 io::RobotDescription load_robot_argument(const std::string& robot);
 
+/// Refuses (UsageError naming `option`) an output path that cannot be written,
+/// before any work: a directory, a missing or unwritable parent directory,
+/// and "-" unless `stdout_allowed`. Commands that compute for a while
+/// (identify, excite, sim, run) check their outputs first.
+void check_output_path(const std::string& option, const std::string& path, bool stdout_allowed);
+
+/// Refuses (UsageError) work whose output would have more rows than a CSV
+/// may (io::kMaxCsvRows, docs/robustness.md): `rows` computed by the caller
+/// in double (duration × rate + 1, or a grid's product), so an overflowing or
+/// NaN count is refused too. `what` names the options, e.g. "--duration × --rate".
+void check_output_rows(const std::string& what, double rows);
+
 /// Writes `table` to `path`, or to stdout when `path` is empty or "-".
 void write_table(const io::CsvTable& table, const std::string& path);
 

@@ -2,7 +2,12 @@
 /// Helpers shared by the `pkm` subcommands (see commands.hpp).
 
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -44,6 +49,33 @@ std::string resolve_robot_path(const std::string& robot) {
 
 io::RobotDescription load_robot_argument(const std::string& robot) {
   return io::load_robot(resolve_robot_path(robot));
+}
+
+void check_output_path(const std::string& option, const std::string& path, bool stdout_allowed) {
+  if (path.empty()) return;
+  if (path == "-") {
+    if (!stdout_allowed) throw UsageError(option + ": give a file, not '-'");
+    return;
+  }
+  const std::filesystem::path p(path);
+  std::error_code error;
+  if (std::filesystem::is_directory(p, error)) throw UsageError(option + ": " + path + " is a directory");
+  const std::filesystem::path parent = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(parent, error)) {
+    throw UsageError(option + ": the directory of " + path + " does not exist");
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    throw UsageError(option + ": cannot write in " + parent.string() + " (" + std::strerror(errno) + ")");
+  }
+}
+
+void check_output_rows(const std::string& what, double rows) {
+  if (!(rows >= 0 && rows <= static_cast<double>(io::kMaxCsvRows))) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", rows);
+    throw UsageError(what + " gives " + text + " rows, above the limit of " + std::to_string(io::kMaxCsvRows) +
+                     " (the CSV row cap, docs/robustness.md)");
+  }
 }
 
 void write_table(const io::CsvTable& table, const std::string& path) {

@@ -188,6 +188,8 @@ Command add_ici_command(CLI::App& pkm) {
               throw UsageError(robot.source_path + " is a " + mechanism_name(robot.mechanism) +
                                ": pkm ici supports prs3 robots only");
             }
+            check_output_rows("the grid --alpha × --beta × --z",
+                              double(scan.alpha.count) * double(scan.beta.count) * double(scan.z.count));
             const io::TableResult result = io::compute_ici_map(robot, scan);
             write_table(result.table, options->out);
             if (!result.failures.empty()) {

@@ -114,6 +114,7 @@ Command add_traj_command(CLI::App& pkm) {
       "  id1:      z = 0.02 sin(pi t), alpha = 0.1 sin(0.4 pi t), beta = 0.1 cos(0.4 pi t) - 0.1\n"
       "            (the reference table test/data/ID1.csv)");
   return {traj, [options]() {
+            check_output_rows("--duration × --rate", options->duration_s * options->rate_hz + 1);
             io::CsvTable table;
             try {
               table = io::generate_trajectory(io::parse_trajectory_kind(options->kind),

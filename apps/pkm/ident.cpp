@@ -146,6 +146,8 @@ Command add_excite_command(CLI::App& pkm) {
       "input for `pkm id --in` and a `pkm run` trajectory {type: csv, file: TRAJ.csv}.\n"
       "Exit 0 in the workspace, 1 the force or workspace check failed, 2 bad input.");
   return {excite, [options]() {
+            check_output_rows("--duration × --rate", options->duration_s * options->rate_hz + 1);
+            check_output_path("--out", options->out, true);
             const io::RobotDescription robot = load_robot_argument(options->robot);
             const prs3::Model<double> model(prs3_robot(robot, "pkm excite"));
             ident::ExcitationOptions o;
@@ -221,6 +223,9 @@ Command add_identify_command(CLI::App& pkm) {
       "file does not load (nothing written; the loader's message), 2 bad input.");
   return {identify, [options]() {
             const auto t0 = std::chrono::steady_clock::now();
+            // The outputs are checked before minutes of computation, not after.
+            check_output_path("--out", options->out, false);
+            check_output_path("--plot", options->plot, false);
             const io::RobotDescription robot = load_robot_argument(options->robot);
             const prs3::Parameters<double>& guess = prs3_robot(robot, "pkm identify");
             ident::IdentificationOptions o;
@@ -301,8 +306,12 @@ Command add_identify_command(CLI::App& pkm) {
                         r.rms_residual_N[1], r.rms_residual_N[2]);
             std::printf("Ceres: %d iterations, %s (%s)\n", r.ceres_iterations, r.converged ? "converged" : "NOT converged",
                         r.ceres_report.c_str());
-            std::printf("physically consistent bodies: %s (miss %.3g sigma)\n", r.physically_consistent ? "yes" : "no",
-                        r.consistency_miss_sigma);
+            if (r.converged) {
+              std::printf("physically consistent bodies: %s (miss %.3g sigma)\n",
+                          r.physically_consistent ? "yes" : "no", r.consistency_miss_sigma);
+            } else {
+              std::printf("physically consistent bodies: not assessed (Ceres did not converge)\n");
+            }
 
             std::ostringstream comment;
             comment << "identified by pkm identify from " << sources << " (" << r.samples

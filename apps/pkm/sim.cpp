@@ -50,6 +50,9 @@ ForceTable read_force_table(const std::string& path) {
   ForceTable out;
   for (std::size_t k = 0; k < table.row_count(); ++k) {
     const auto& row = table.rows[k];
+    if (!std::isfinite(row[cols[0]])) {
+      throw io::CsvError(path, "row " + std::to_string(k + 1) + ": column 't' is not finite");
+    }
     if (!out.t.empty() && !(row[cols[0]] > out.t.back())) {
       throw io::CsvError(path, "row " + std::to_string(k + 1) + ": column 't' must increase strictly (got " +
                                    io::format_csv_number(row[cols[0]]) + " after " +
@@ -111,6 +114,9 @@ Command add_sim_command(CLI::App& pkm) {
       "kinetic_energy,potential_energy,work. Exit 0 ok, 1 the simulation failed (status on\n"
       "stderr; rows up to the failure written), 2 bad input.");
   return {sim, [o]() {
+            check_output_rows("--duration (one row per ms)", o->duration_s * 1000 + 1);
+            check_output_path("--out", o->out, true);
+            check_output_path("--plot", o->plot, false);
             const io::RobotDescription robot = load_robot_argument(o->robot);
             if (robot.mechanism != io::Mechanism::kPrs3) {
               throw UsageError(robot.source_path + ": pkm sim supports prs3 robots only (this one is " +
@@ -179,7 +185,8 @@ Command add_sim_command(CLI::App& pkm) {
                             "  energy T + V - W: drift %.3e J (%.3e of max kinetic energy %.3e J)\n",
                             sum.max_energy_drift_J, sum.energy_drift_relative, sum.max_kinetic_J);
             } else {
-              std::snprintf(line, sizeof line, "  energy: not conservative (friction on), drift not checked\n");
+              std::snprintf(line, sizeof line, "  energy: not conservative (%s), drift not checked\n",
+                            sum.end_stop_contact ? "end-stop contact" : "friction on");
             }
             info << line;
             std::snprintf(line, sizeof line, "  wall time %.3f s, real-time factor %.0f\n", sum.wall_time_s,
@@ -199,8 +206,9 @@ Command add_sim_command(CLI::App& pkm) {
               std::cerr << "pkm sim: stopped at t = " << sum.t_end_s << " s: " << sim::to_string(sum.status) << "\n";
               return kExitRowsFailed;
             }
-            if (sum.status == sim::SimStatus::kSliderEndStop) {
-              std::cerr << "pkm sim: warning: a slider reached its end stop (reported, not modelled)\n";
+            if (sum.end_stop_contact || sum.status == sim::SimStatus::kSliderEndStop) {
+              std::cerr << "pkm sim: warning: a slider reached its end stop (compliant stop: k = 2e5 N/m, "
+                           "Hunt-Crossley damping 0.5 s/m; docs/robustness.md)\n";
             }
             return kExitOk;
           }};

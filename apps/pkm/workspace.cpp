@@ -144,6 +144,7 @@ Command add_workspace_command(CLI::App& pkm) {
               if (!options->beta.empty()) scan.second = parse_axis(options->beta, "--beta", true);
             }
 
+            check_output_rows("the grid", double(scan.first.count) * double(scan.second.count));
             const io::TableResult result =
                 io::compute_workspace_map(robot, scan, progress_printer());
             write_table(result.table, options->out);

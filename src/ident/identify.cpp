@@ -1586,6 +1586,16 @@ LinearEstimate estimate_base_parameters(const IdentificationData& data, const Id
   system.col_scale.resize(p1);
   for (int k = 0; k < p1; ++k) system.col_scale[k] = system.W.col(k).norm() > 0 ? system.W.col(k).norm() : 1.0;
   linear.condition_number = condition_number(system);
+  if (!(linear.condition_number <= options.max_condition_number)) {
+    // A zero column (a parameter no sample moves) leaves λ_min = 0: cond = ∞.
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "identify: the log does not excite the robot: the condition number of the column-scaled "
+                  "regressor is %.3g (limit %.3g); a machine holding still or moving along one direction "
+                  "cannot separate the parameters — record an excitation trajectory (pkm excite) and log that",
+                  linear.condition_number, options.max_condition_number);
+    throw NotExcitingError(text, linear.condition_number);
+  }
   // OLS for σ_j, then WLS with them (Gautier & Poignet 2001).
   linear.noise_sigma_N = noise_sigma(system, solve_weighted(system, Vec3<double>(1, 1, 1), nullptr));
   if (data.torque && !linear.drive_gain_identifiable) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "pkm/io/csv.hpp"
+#include "pkm/io/robot_file.hpp"
 #include "run_pkm.hpp"
 #include "test_data.hpp"
 
@@ -251,6 +253,73 @@ TEST_F(Cli, Urdf) {
   const RunResult file = pkm({"urdf", "--robot", robot_, "--out", path("robot.urdf")});
   ASSERT_EQ(file.exit_code, 0) << file.err;
   EXPECT_EQ(slurp(path("robot.urdf")), out.out);
+}
+
+// Issue #18, defect 16: `pkm sim` had no end stops (z = 4230 m after 1000 s);
+// a push far above the holding force now rests against the top stop.
+TEST_F(Cli, SimStopsASliderAtItsEndStop) {
+  const RunResult run = pkm({"sim", "--robot", "huang2025", "--duration", "3", "--force", "300,300,300",
+                             "--method", "ode", "--out", path("sim.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("reached its end stop (compliant stop"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("not conservative (end-stop contact)"), std::string::npos) << run.out;
+  const CsvTable sim = read_csv(path("sim.csv"));
+  const double slider_max = load_robot(robot_).prs3.limits.slider_max_m;
+  double highest = -INFINITY;
+  for (std::size_t r = 0; r < sim.row_count(); ++r) {
+    for (const char* h : {"h1", "h2", "h3"}) highest = std::max(highest, sim.at(r, h));
+  }
+  // The stop's own numbers (k = 2e5 N/m): the excess over the static share,
+  // F = 300 − g (m_p/3 + m_b + m_l) ≈ 274 N per slider, after ≈ 0.75 m of free
+  // travel gives at most the undamped δ of ½ k δ² = F (d + δ), ≈ 46 mm; at
+  // rest the penetration is F / k ≈ 1.4 mm.
+  const io::RobotDescription huang = load_robot(robot_);
+  const prs3::Parameters<double>& p = huang.prs3;
+  const double share = 9.81 * (p.platform.mass_kg / 3 + p.slider_mass_kg + p.rod.mass_kg);
+  const double excess = 300 - share, k = 2e5;
+  const double d = slider_max - sim.at(0, "h1");
+  const double undamped = (excess + std::sqrt(excess * excess + 2 * k * excess * d)) / k;
+  EXPECT_GT(highest, slider_max);                 // it hit the stop…
+  EXPECT_LT(highest, slider_max + undamped);      // …within what the stop allows…
+  const std::size_t last = sim.row_count() - 1;   // …and rests against it
+  EXPECT_NEAR(sim.at(last, "h1") - slider_max, excess / k, 0.3 * excess / k);
+}
+
+// Issue #18, defects 12 and 16: inputs that are not regular files, `--in -`,
+// and runaway sizes get a clear error before any work.
+TEST_F(Cli, InputPolicyOnFilesAndSizes) {
+  RunResult run = pkm({"ik", "--robot", "/dev/zero", "--in", "-"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is a character device, not a regular file"), std::string::npos) << run.err;
+  // `--in -` reads standard input (as `--out -` writes standard output), a UTF-8 BOM dropped.
+  {
+    std::ofstream poses(path("bom.csv"));
+    poses << "\xEF\xBB\xBFz,alpha,beta\n0,0,0\n";
+  }
+  run = pkm({"ik", "--robot", robot_, "--in", "-"}, "cat " + test::shell_quote(path("bom.csv")) + " | ");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("h1"), std::string::npos) << run.out;
+  run = pkm({"ik", "--robot", path("."), "--in", path("bom.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is a directory"), std::string::npos) << run.err;
+  run = pkm({"ik", "--robot", robot_, "--in", fs::temp_directory_path().string()});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is a directory"), std::string::npos) << run.err;
+  run = pkm({"ik", "--robot", robot_, "--in", "/dev/zero"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is a character device"), std::string::npos) << run.err;
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "1e300", "--out", path("x.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("rows, above the limit of 10000000"), std::string::npos) << run.err;
+  run = pkm({"excite", "--robot", "huang2025", "--duration", "10", "--rate", "1e12", "--out", path("x.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--duration × --rate gives"), std::string::npos) << run.err;
+  run = pkm({"workspace", "--robot", robot_, "--alpha", "-5:5:100000", "--beta", "-5:5:100000", "--out",
+             path("w.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("the grid gives 1e+10 rows"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(path("x.csv")));
+  EXPECT_FALSE(fs::exists(path("w.csv")));
 }
 
 }  // namespace

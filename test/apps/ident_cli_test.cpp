@@ -21,6 +21,7 @@
 #include "pkm/io/plot.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/io/robot_writer.hpp"
+#include "pkm/prs3/inverse_kinematics.hpp"
 #include "ident_fixtures.hpp"
 #include "run_pkm.hpp"
 #include "test_data.hpp"
@@ -244,6 +245,39 @@ TEST_F(IdentCli, BadInputIsNamed) {
   run = pkm({"excite", "--robot", path("guess.yaml"), "--duration", "-1", "--out", path("x.csv")});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--duration"), std::string::npos) << run.err;
+}
+
+// Issue #18, defect 13: a log of the machine holding still wrote an unusable
+// file, printed "physically consistent bodies: yes" and 15.7 MB of Ceres
+// NaN-Jacobian messages; --out was checked only after the computation.
+TEST_F(IdentCli, ALogThatDoesNotExciteIsRefusedBeforeAnythingIsWritten) {
+  prs3::Configuration<double> c;
+  ASSERT_EQ(prs3::compute_inverse_kinematics(prs3::Model<double>(truth_), Vec3<double>(0.0, 0.0, 0.0), c),
+            KinematicsStatus::kOk);
+  {
+    std::ofstream f(path("still.csv"));
+    f.precision(17);
+    f << "t,h1,h2,h3,F1,F2,F3\n";
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    for (int k = 0; k < 2000; ++k) {
+      f << 0.001 * k << "," << c.h_m[0] << "," << c.h_m[1] << "," << c.h_m[2];
+      for (int i = 0; i < 3; ++i) f << "," << 20.0 + noise(rng);
+      f << "\n";
+    }
+  }
+  RunResult run = pkm({"identify", "--robot", path("guess.yaml"), "--log", path("still.csv"), "--out",
+                       path("still.yaml")});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("does not excite the robot"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out.find("physically consistent bodies: yes"), std::string::npos) << run.out;
+  EXPECT_LT(run.out.size() + run.err.size(), 10000u);  // a message, not pages of solver output
+  EXPECT_FALSE(fs::exists(path("still.yaml")));
+  // --out is checked before the computation: a directory that does not exist.
+  run = pkm({"identify", "--robot", path("guess.yaml"), "--log", path("still.csv"), "--out",
+             path("no/such/dir/x.yaml")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--out: the directory of"), std::string::npos) << run.err;
 }
 
 // `pkm identify` exits 0 only with a file that loads: a machine without a

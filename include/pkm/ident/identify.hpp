@@ -13,6 +13,7 @@
 /// Setup-time code: allocates and throws.
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,28 @@ enum class SmoothingVelocitySource {
   kFromRobotFile,  ///< friction.prismatic.smoothing_velocity of the robot file
 };
 
+/// A log that does not excite the robot enough to identify the parameters
+/// asked for: the column-scaled stage-1 regressor is rank-deficient or its
+/// condition number is above IdentificationOptions::max_condition_number
+/// (e.g. a log of the machine holding still). Thrown by identify() before
+/// the nonlinear stage, so nothing unusable comes out.
+class NotExcitingError : public std::runtime_error {
+ public:
+  NotExcitingError(const std::string& what, double condition_number)
+      : std::runtime_error(what), condition_number_(condition_number) {}
+  double condition_number() const { return condition_number_; }
+
+ private:
+  double condition_number_;
+};
+
 struct IdentificationOptions {
   FrictionModel friction{FrictionModel::kLoad};
+  /// Above this condition number of the column-scaled stage-1 regressor the
+  /// log is refused (NotExcitingError). The well-conditioned logs of
+  /// `pkm excite` and of closed-loop runs are 10–10⁴; 10⁸ leaves an estimate
+  /// with σ/|value| above 100 % for noise at 1 % of the forces.
+  double max_condition_number{1e8};
   SmoothingVelocitySource smoothing_velocity{SmoothingVelocitySource::kFromData};
   /// Identify the screw efficiency (drive gain F = 2π η τ / lead) from τ logs.
   /// Needs a known payload (payload.mass > 0) or it is not identifiable.
