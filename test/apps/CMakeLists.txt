@@ -119,3 +119,13 @@ if(Python3_Interpreter_FOUND)
                    --pkm $<TARGET_FILE:pkm> --check)
   set_tests_properties(control_robustness PROPERTIES LABELS "control" TIMEOUT 300)
 endif()
+
+# Hostile inputs (scripts/hostile-inputs.py, docs/results/hostile-inputs.md):
+# malformed, extreme and non-file inputs against `pkm`, each a clear error
+# (exit 1/2 with the reason, printable), none a crash, a hang or silent (--check).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME hostile_inputs
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/hostile-inputs.py
+                   --pkm $<TARGET_FILE:pkm> --check)
+  set_tests_properties(hostile_inputs PROPERTIES LABELS "cli;robustness" TIMEOUT 300)
+endif()
