@@ -110,11 +110,12 @@ void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bo
               "(run file initial_pose: z %.4f mm, alpha %.4f deg, beta %.4f deg)\n",
               q_start[0] * 1000, q_start[1] * deg, q_start[2] * deg, initial_pose[0] * 1000, initial_pose[1] * deg,
               initial_pose[2] * deg);
-  std::printf("  %llu cycles, %llu SYNCs; dropped cycles: %llu (stale feedback %llu, TPDO wait timeouts %llu, "
-              "skipped slots %llu)\n",
+  std::printf("  %llu cycles, %llu SYNCs; dropped cycles: %llu (stale feedback %llu, at most %llu in a row of the %d "
+              "allowed; TPDO wait timeouts %llu, skipped slots %llu)\n",
               static_cast<unsigned long long>(res.cycles), static_cast<unsigned long long>(c.syncs),
               static_cast<unsigned long long>(c.stale_reads + c.feedback_timeouts + res.schedule.skipped_slots),
-              static_cast<unsigned long long>(c.stale_reads), static_cast<unsigned long long>(c.feedback_timeouts),
+              static_cast<unsigned long long>(c.stale_reads), static_cast<unsigned long long>(c.longest_stale_run),
+              m.config().stale_limit_cycles, static_cast<unsigned long long>(c.feedback_timeouts),
               static_cast<unsigned long long>(res.schedule.skipped_slots));
   if (!realtime) {
     const auto& w = rig.plant->feedback_wait();
@@ -124,9 +125,11 @@ void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bo
                 static_cast<double>(res.wall_time_ns) * 1e-9);
   }
   const auto& mc = m.counters();
-  std::printf("  master: %llu frames in, %llu tx failures, %llu EMCY, %llu later errors; drives %s after the run\n",
+  std::printf("  master: %llu frames in, %llu tx failures, %llu EMCY, %llu foreign SYNCs, %llu later errors; drives %s "
+              "after the run\n",
               static_cast<unsigned long long>(mc.frames_in), static_cast<unsigned long long>(mc.tx_failures),
-              static_cast<unsigned long long>(mc.emcy), static_cast<unsigned long long>(mc.later_errors),
+              static_cast<unsigned long long>(mc.emcy), static_cast<unsigned long long>(mc.foreign_syncs),
+              static_cast<unsigned long long>(mc.later_errors),
               stopped ? "in quick stop" : "NOT confirmed stopped");
 }
 

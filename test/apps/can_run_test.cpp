@@ -300,8 +300,8 @@ TEST_F(CanRunLockstep, HasNoDroppedCyclesAndNoPlantTruth) {
     ASSERT_EQ(t.rows[k][stop], 0) << k;
     ASSERT_TRUE(std::isnan(t.rows[k][z_true])) << k;
   }
-  EXPECT_NE(can_.out.find("3001 cycles, 3001 SYNCs; dropped cycles: 0 (stale feedback 0, TPDO wait timeouts 0, "
-                          "skipped slots 0)"),
+  EXPECT_NE(can_.out.find("3001 cycles, 3001 SYNCs; dropped cycles: 0 (stale feedback 0, at most 0 in a row of the 2 "
+                          "allowed; TPDO wait timeouts 0, skipped slots 0)"),
             std::string::npos)
       << can_.out;
   EXPECT_NE(can_.out.find("ESTIMATE from the encoders - reference"), std::string::npos) << can_.out;

@@ -255,6 +255,108 @@ TEST_F(Running, HeartbeatLossTurnsTorqueOffWithinTheConfiguredTime) {
   EXPECT_EQ(rig.drives[1].state(), Cia402State::kSwitchOnDisabled);
 }
 
+TEST_F(Running, ASyncItDidNotSendIsASecondProducerAndQuickStopsAllAxesInTheSameCycle) {
+  // Issue #18, defect 14: a second client sending SYNCs went unnoticed while the
+  // drives stepped at both rates. The loopback bus, like SocketCAN and
+  // socketcand, never hands the master its own SYNC: 100 cycles of its own
+  // SYNCs are no fault.
+  for (int i = 0; i < 3; ++i) rig.master.set_target_torque(i, 250);
+  for (int k = 0; k < 100; ++k) rig.cycle();
+  ASSERT_EQ(rig.master.phase(), MasterPhase::kRunning) << rig.error_text();
+  EXPECT_EQ(rig.master.counters().foreign_syncs, 0u);
+  // Another producer's SYNC (a second master, a tool on the bus monitor port).
+  ASSERT_EQ(rig.bus.endpoint(2).send(make_frame(0x080, 0)), TxStatus::kOk);
+  rig.cycle();  // the SYNC is read and the RPDOs of this very cycle carry the quick stop
+  EXPECT_EQ(rig.master.phase(), MasterPhase::kSafeStop);
+  EXPECT_EQ(rig.master.error().code, MasterErrorCode::kForeignSync);
+  EXPECT_EQ(rig.master.counters().foreign_syncs, 1u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.master.last_controlword(i), controlword::kQuickStop) << i;
+  EXPECT_EQ(rig.error_text(), "all drives: second SYNC producer on the bus");
+  rig.cycle();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(rig.drives[i].state(), Cia402State::kQuickStopActive) << i;
+    EXPECT_EQ(rig.drives[i].torque_actual_permille(), 0) << i;
+  }
+}
+
+TEST(CanopenMaster, ASecondSyncProducerDuringStartUpFailsTheStartUp) {
+  Rig rig;
+  for (int k = 0; k < 3; ++k) rig.cycle();
+  ASSERT_EQ(rig.master.phase(), MasterPhase::kConfiguring);
+  ASSERT_EQ(rig.bus.endpoint(2).send(make_frame(0x080, 1)), TxStatus::kOk);  // a SYNC with a counter byte
+  rig.cycle();
+  EXPECT_EQ(rig.master.phase(), MasterPhase::kStartupFailed);
+  EXPECT_EQ(rig.master.error().code, MasterErrorCode::kForeignSync);
+}
+
+TEST(CanopenMaster, OnALinkThatEchoesOwnFramesOnlySyncsBeyondItsOwnAreForeign) {
+  MasterConfig c = Rig::make_config();
+  c.own_frames_echoed = true;
+  Rig rig(c);
+  // The echo: every SYNC the master sends comes back to it once.
+  auto echoing_cycle = [&rig](int extra_syncs) {
+    rig.now += kCycle;
+    Frame f;
+    while (rig.bus.endpoint(0).receive(f, nullptr)) rig.master.on_frame(f, rig.now);
+    rig.master.update(rig.now);
+    const std::uint64_t before = rig.master.counters().syncs;
+    rig.master.transmit(rig.now);
+    for (std::uint64_t n = before; n < rig.master.counters().syncs; ++n) rig.bus.inject(0, make_frame(0x080, 0));
+    for (int n = 0; n < extra_syncs; ++n) rig.bus.inject(0, make_frame(0x080, 0));
+    rig.drives_side();
+  };
+  for (int k = 0; k < 2000 && rig.master.phase() != MasterPhase::kRunning; ++k) echoing_cycle(0);
+  ASSERT_EQ(rig.master.phase(), MasterPhase::kRunning) << rig.error_text();
+  for (int k = 0; k < 200; ++k) echoing_cycle(0);
+  EXPECT_EQ(rig.master.phase(), MasterPhase::kRunning) << rig.error_text();
+  EXPECT_EQ(rig.master.counters().foreign_syncs, 0u);
+  echoing_cycle(1);  // one SYNC more than it sent
+  rig.cycle();
+  EXPECT_EQ(rig.master.error().code, MasterErrorCode::kForeignSync);
+  EXPECT_EQ(rig.master.phase(), MasterPhase::kSafeStop);
+}
+
+TEST_F(Running, FeedbackStaleForMoreThanTwoCyclesInARowQuickStopsAllAxes) {
+  // Issue #18, defect 14: in real time 1778 of 2995 cycles ran on stale
+  // feedback and the run exited 0. Axis 1's TPDOs are lost from now on (its
+  // heartbeat still comes): two stale cycles are tolerated, the third stops
+  // every axis with a quick stop in that cycle's RPDOs, long before the
+  // 20-cycle TPDO timeout.
+  for (int i = 0; i < 3; ++i) rig.master.set_target_torque(i, 150);
+  for (int k = 0; k < 20; ++k) rig.cycle();
+  rig.bus.set_drop_id(0x182);
+  rig.cycle();  // reads the last TPDO that got through; the drives' answer to this SYNC is lost
+  int stale_cycles = 0;
+  while (stale_cycles < 10 && rig.master.phase() == MasterPhase::kRunning) {
+    rig.cycle();
+    ++stale_cycles;
+  }
+  EXPECT_EQ(stale_cycles, 3);
+  EXPECT_EQ(rig.master.phase(), MasterPhase::kSafeStop);
+  EXPECT_EQ(rig.master.error().code, MasterErrorCode::kStaleFeedback);
+  EXPECT_EQ(rig.master.error().axis, 1);
+  EXPECT_EQ(rig.error_text(), "axis 1 (node 2): stale feedback, no TPDO for 3 cycles in a row");
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.master.last_controlword(i), controlword::kQuickStop) << i;
+  rig.cycle();
+  EXPECT_EQ(rig.drives[0].state(), Cia402State::kQuickStopActive);
+  EXPECT_EQ(rig.drives[2].state(), Cia402State::kQuickStopActive);
+}
+
+TEST_F(Running, SingleAndDoubleLostTpdosAreStaleCyclesNotAStop) {
+  // Lost TPDOs of axis 0 in the patterns 1 lost / 1 through and 2 lost / 1
+  // through for 300 cycles: the feedback is never more than 2 cycles old, so
+  // the run goes on (the plant counts the stale cycles, rt_plant.hpp).
+  for (int k = 0; k < 300; ++k) {
+    const bool lose = k < 150 ? k % 2 == 0 : k % 3 != 2;
+    rig.bus.set_drop_id(lose ? 0x181u : 0xFFFFFFFFu);
+    rig.cycle();
+    ASSERT_EQ(rig.master.phase(), MasterPhase::kRunning) << "cycle " << k << ": " << rig.error_text();
+  }
+  rig.bus.set_drop_id(0xFFFFFFFFu);
+  for (int k = 0; k < 5; ++k) rig.cycle();
+  EXPECT_EQ(rig.master.phase(), MasterPhase::kRunning) << rig.error_text();
+}
+
 TEST(CanopenMaster, HeartbeatTimeoutAloneTurnsTorqueOff) {
   MasterConfig c = Rig::make_config();
   c.tpdo_timeout_cycles = 0;  // only the heartbeat consumer

@@ -65,6 +65,60 @@ TEST(CanDrivesPlant, RunsAsAnRtPlantAndReportsAFaultAsPlantStatus) {
   EXPECT_TRUE(std::isnan(p.true_pose()[0]));
 }
 
+TEST(CanDrivesPlant, RealTimeStaleFeedbackIsCountedAndMoreThanTwoInARowIsANamedFault) {
+  // Issue #18, defect 14: in real time the loop ran 1778 of 2995 cycles on
+  // stale feedback and the run ended "ok". Now every stale read is counted,
+  // and the third in a row is the master's kStaleFeedback: advance() of that
+  // cycle sends the quick stop and reports the fault.
+  const std::array<DriveUnits, 3> units = huang2025_units();
+  LoopbackBus<2> bus;
+  MasterConfig c;
+  CanDrives drives(c, bus.endpoint(0), units);
+  CanDrivesPlant plant(drives);
+  std::array<SimulatedDrive, 3> sim;
+  for (int i = 0; i < 3; ++i) {
+    sim[i] = SimulatedDrive(static_cast<std::uint8_t>(i + 1), &bus.endpoint(1));
+    sim[i].start(0);
+  }
+  drives.start(0);
+  rt::SensorFrame s;
+  TimeUs now = 0;
+  auto cycle = [&] {
+    plant.set_time(now += 1000);
+    plant.read(s);
+    plant.write(Vec3<double>(1, 1, 1));
+    const rt::PlantStatus st = plant.advance(0.001);
+    Frame f;
+    while (bus.endpoint(1).receive(f, nullptr))
+      for (auto& d : sim) d.on_frame(f, now);
+    for (auto& d : sim) d.poll(now);
+    return st;
+  };
+  for (int k = 0; k < 500 && drives.master().phase() != MasterPhase::kRunning; ++k)
+    ASSERT_EQ(cycle(), rt::PlantStatus::kOk);
+  ASSERT_EQ(drives.master().phase(), MasterPhase::kRunning);
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(cycle(), rt::PlantStatus::kOk);
+  // One lost TPDO, then two in a row: stale cycles, counted, no fault.
+  pkm::test::AllocationCounter counter;
+  for (const bool lose : {true, false, true, true, false, false}) {
+    bus.set_drop_id(lose ? 0x183u : 0xFFFFFFFFu);
+    ASSERT_EQ(cycle(), rt::PlantStatus::kOk) << plant.fault_message();
+  }
+  EXPECT_EQ(plant.counters().stale_reads, 3u);
+  EXPECT_EQ(plant.counters().longest_stale_run, 2u);
+  // Lost for good: reads 1 and 2 stale and tolerated, read 3 stops.
+  bus.set_drop_id(0x183u);
+  ASSERT_EQ(cycle(), rt::PlantStatus::kOk);  // the answer to this SYNC is lost
+  ASSERT_EQ(cycle(), rt::PlantStatus::kOk);
+  ASSERT_EQ(cycle(), rt::PlantStatus::kOk);
+  EXPECT_EQ(cycle(), rt::PlantStatus::kFault);
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_STREQ(plant.fault_message(), "axis 2 (node 3): stale feedback, no TPDO for 3 cycles in a row");
+  EXPECT_EQ(plant.counters().stale_reads, 6u);
+  EXPECT_EQ(plant.counters().longest_stale_run, 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(drives.master().last_controlword(i), controlword::kQuickStop) << i;
+}
+
 TEST(CanDrivesPlant, LockstepAdvanceReturnsWithTheTpdosOfItsSyncWithoutAllocating) {
   fake::AnsweringLink link;
   MasterConfig c;

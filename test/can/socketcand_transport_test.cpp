@@ -209,7 +209,26 @@ TEST(SocketcandServer, ClientServerRoundTripAndHubForwarding) {
     ok = a->receive(got, nullptr);
   }
   ASSERT_TRUE(ok);
-  EXPECT_EQ(got.id, 0x181u);
+  EXPECT_EQ(got.id, 0x181u);  // the first frame `a` gets: its own 0x201 did not come back
+
+  // A second SYNC producer: b's SYNC reaches a, and nobody hears its own
+  // frames (what the master's foreign-SYNC check relies on, master.hpp).
+  for (int k = 0; k < 5; ++k) {  // b has the server's 0x181 queued: take it first
+    b->wait_readable(5);
+    while (b->receive(got, nullptr)) {}
+  }
+  ASSERT_EQ(b->send(make_frame(0x080, 0)), TxStatus::kOk);
+  ok = false;
+  for (int k = 0; k < 100 && !ok; ++k) {
+    server.service(10);
+    a->wait_readable(1);
+    ok = a->receive(got, nullptr);
+  }
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(got.id, 0x080u);
+  for (int k = 0; k < 5; ++k) server.service(2);
+  EXPECT_FALSE(b->receive(got, nullptr)) << "echoed own frame 0x" << std::hex << got.id;
+  while (server.receive(got, nullptr)) {}
 
   // Frame path of the client: no allocation.
   pkm::test::AllocationCounter counter;

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   config.enable_timeout_us = 3'000'000;
   config.heartbeat_timeout_ms = 1000;  // python heartbeats on a 2-vCPU box
   config.tpdo_timeout_cycles = 0;      // lock-step below checks every TPDO
+  config.stale_limit_cycles = 0;
   CanopenMaster master(config, *t);
   master.start(now_us());
   Frame f;

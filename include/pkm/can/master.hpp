@@ -61,6 +61,8 @@ enum class MasterErrorCode : std::uint8_t {
   kTpdoTimeout,      ///< no TPDO for tpdo_timeout_cycles
   kBusOff,           ///< the controller went bus-off
   kStopRequested,    ///< request_quick_stop() / request_torque_off() by the application
+  kForeignSync,      ///< a SYNC (0x080) this master did not send: a second SYNC producer
+  kStaleFeedback,    ///< no TPDO for more than stale_limit_cycles cycles in a row (value = cycles)
 };
 
 constexpr std::string_view to_string(MasterErrorCode c) {
@@ -77,6 +79,8 @@ constexpr std::string_view to_string(MasterErrorCode c) {
     case MasterErrorCode::kTpdoTimeout: return "TPDO missing";
     case MasterErrorCode::kBusOff: return "bus-off";
     case MasterErrorCode::kStopRequested: return "stop requested";
+    case MasterErrorCode::kForeignSync: return "second SYNC producer on the bus";
+    case MasterErrorCode::kStaleFeedback: return "stale feedback";
   }
   return "unknown";
 }
@@ -105,7 +109,7 @@ inline int format_error(const MasterError& e, char* out, std::size_t n) {
   if (e.axis >= 0) {
     std::snprintf(head, sizeof head, "axis %d (node %u)", e.axis, e.node_id);
   } else {
-    std::snprintf(head, sizeof head, "all drives");  // bus-off, application stop
+    std::snprintf(head, sizeof head, "all drives");  // bus-off, application stop, foreign SYNC
   }
   switch (e.code) {
     case MasterErrorCode::kSdoAbort:
@@ -130,6 +134,9 @@ inline int format_error(const MasterError& e, char* out, std::size_t n) {
     case MasterErrorCode::kEmergency:
       return std::snprintf(out, n, "%s: %.*s, error code 0x%04X, error register 0x%02X", head,
                            int(what.size()), what.data(), e.emcy_code, e.emcy_register);
+    case MasterErrorCode::kStaleFeedback:
+      return std::snprintf(out, n, "%s: %.*s, no TPDO for %u cycles in a row", head, int(what.size()), what.data(),
+                           e.value);
     default:
       return std::snprintf(out, n, "%s: %.*s", head, int(what.size()), what.data());
   }
@@ -158,6 +165,7 @@ class CanopenMaster {
     std::uint64_t tx_failures{0};
     std::uint64_t emcy{0};
     std::uint64_t later_errors{0};
+    std::uint64_t foreign_syncs{0};  ///< SYNCs received that this master did not send
   };
 
   /// `config` must pass validate() (it is not checked again here).
@@ -191,6 +199,10 @@ class CanopenMaster {
         bus_off_ = true;
         fail_all(MasterErrorCode::kBusOff, -1, Cia402Target::kDisableVoltage, now);
       }
+      return;
+    }
+    if (f.id == 0x080 && !f.is_extended()) {
+      on_sync_received(now);
       return;
     }
     const std::uint32_t fn = f.id & 0x780;
@@ -255,6 +267,14 @@ class CanopenMaster {
       const bool tpdo_lost = config_.tpdo_timeout_cycles > 0 && a.fb.cycles_since_tpdo > config_.tpdo_timeout_cycles;
       if (tpdo_lost && !a.tpdo_lost) fail_all(MasterErrorCode::kTpdoTimeout, i, Cia402Target::kDisableVoltage, now);
       a.tpdo_lost = tpdo_lost;
+      // cycles_since_tpdo is 1 on a cycle whose TPDO came in (this update counts itself).
+      const int stale_cycles = a.fb.cycles_since_tpdo - 1;
+      const bool stale = config_.stale_limit_cycles > 0 && stale_cycles > config_.stale_limit_cycles;
+      if (stale && !a.stale && running_phase()) {
+        MasterError& e = fail_all(MasterErrorCode::kStaleFeedback, i, Cia402Target::kQuickStop, now);
+        if (e.axis == i && e.code == MasterErrorCode::kStaleFeedback) e.value = static_cast<std::uint32_t>(stale_cycles);
+      }
+      a.stale = stale;
       const Cia402State s = decode_statusword(a.fb.statusword);
       if (phase_ == MasterPhase::kRunning &&
           (s == Cia402State::kFault || s == Cia402State::kFaultReactionActive)) {
@@ -293,6 +313,7 @@ class CanopenMaster {
       sync.len = 0;
       tx(sync);
       ++counters_.syncs;
+      if (config_.own_frames_echoed && own_sync_echoes_ < 2) ++own_sync_echoes_;
     }
     if (config_.heartbeat_ms > 0 && now >= next_hb_us_) {
       Frame hb;
@@ -381,6 +402,7 @@ class CanopenMaster {
     TimeUs last_hb_us{0};
     bool hb_lost{false};
     bool tpdo_lost{false};
+    bool stale{false};
     std::int16_t target_permille{0};
     std::int16_t enable_permille{0};
   };
@@ -390,6 +412,21 @@ class CanopenMaster {
     for (int i = 0; i < config_.drive_count; ++i)
       if (axes_[i].node == node) return i;
     return -1;
+  }
+  /// The master is the only SYNC producer (CiA 301: one SYNC producer per network): a SYNC it did not
+  /// send means a second producer (another master, a stuck tool) stepping the
+  /// drives at its own rate, so the drives' PDOs no longer follow this loop.
+  /// With config.own_frames_echoed the link hands back the master's own
+  /// frames: each SYNC sent may come back once (at most two outstanding),
+  /// any SYNC beyond that is foreign.
+  void on_sync_received(TimeUs now) {
+    if (phase_ == MasterPhase::kIdle) return;  // not on the bus yet
+    if (config_.own_frames_echoed && own_sync_echoes_ > 0) {
+      --own_sync_echoes_;
+      return;
+    }
+    ++counters_.foreign_syncs;
+    fail_all(MasterErrorCode::kForeignSync, -1, Cia402Target::kQuickStop, now);
   }
   void tx(const Frame& f) {
     if (sink_->send(f) != TxStatus::kOk) ++counters_.tx_failures;
@@ -617,6 +654,7 @@ class CanopenMaster {
   TimeUs next_hb_us_{0};
   bool bus_off_{false};
   bool pdo_started_{false};  ///< NMT start sent: RPDO + SYNC every cycle from then on
+  int own_sync_echoes_{0};   ///< own_frames_echoed: SYNCs sent whose echo has not come back yet
 };
 
 }  // namespace pkm::can

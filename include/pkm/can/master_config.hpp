@@ -39,6 +39,20 @@ struct MasterConfig {
   TimeUs mode_timeout_us{500'000};     ///< 0x6061 must match 0x6060 within this
   TimeUs enable_timeout_us{1'000'000}; ///< per 402 transition during start-up
   int tpdo_timeout_cycles{20};         ///< no TPDO for this many cycles → torque off (0 = off)
+  /// Stale feedback (issue #18, defect 14): an axis whose TPDO did not come in
+  /// for more than this many cycles in a row is quick-stopped with all the
+  /// others (kStaleFeedback), so the loop never runs more than this many
+  /// cycles on old positions. 2: one lost TPDO (or one late over a busy link)
+  /// is a counted stale cycle, not a stop; the third stale cycle in a row
+  /// stops, in that cycle's RPDOs — within 2 cycles of the first lost TPDO.
+  /// 0 = off (then only tpdo_timeout_cycles).
+  int stale_limit_cycles{2};
+  /// The link hands the master's own frames back to it (a SocketCAN socket
+  /// with CAN_RAW_RECV_OWN_MSGS). None of pkm's transports does (SocketCAN's
+  /// default, socketcand's raw mode and the loopback bus deliver only other
+  /// nodes' frames), so any SYNC received is a second producer; set this for a
+  /// link that echoes, and each SYNC sent may come back once.
+  bool own_frames_echoed{false};
   double max_bus_utilisation{0.9};
   int drive_count{3};
   std::array<DriveConfig, kMaxDrives> drives{};
@@ -90,6 +104,8 @@ inline ConfigCheck validate(const MasterConfig& c) {
   if (c.heartbeat_timeout_ms <= c.heartbeat_ms && c.heartbeat_ms > 0)
     return fail("heartbeat_timeout_ms %u must exceed the producer time %u ms", c.heartbeat_timeout_ms,
                 c.heartbeat_ms);
+  if (c.tpdo_timeout_cycles < 0) return fail("tpdo_timeout_cycles %d: must be >= 0", c.tpdo_timeout_cycles);
+  if (c.stale_limit_cycles < 0) return fail("stale_limit_cycles %d: must be >= 0", c.stale_limit_cycles);
   for (int i = 0; i < c.drive_count; ++i) {
     const DriveConfig& d = c.drives[i];
     if (d.node_id < 1 || d.node_id > 127) return fail("drives[%d].node_id %d: must be 1..127", i, d.node_id);

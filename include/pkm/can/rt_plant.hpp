@@ -13,7 +13,10 @@
 /// timeouts live on), or without one the adapter's own clock advanced by dt
 /// (set_time() sets it). advance() returns kFault once the master is in safe
 /// stop or start-up failed, or when a lock-step wait times out;
-/// fault_message() then says which drive and why.
+/// fault_message() then says which drive and why. Stale feedback (a read
+/// after a SYNC that finds no new TPDO from some axis) is counted here; more
+/// than MasterConfig::stale_limit_cycles of them in a row are the master's
+/// fault kStaleFeedback (quick stop), reported like any other.
 ///
 /// Feedback is one period old: the drives sample their TPDO at the SYNC that
 /// applies the torque, so the read of cycle k sees the pose at the SYNC of
@@ -43,6 +46,8 @@ struct CanPlantOptions {
 struct CanPlantCounters {
   std::uint64_t syncs{0};            ///< advance() calls that sent RPDOs + SYNC
   std::uint64_t stale_reads{0};      ///< reads after a SYNC with no new TPDO from some axis
+  std::uint64_t longest_stale_run{0};  ///< most stale reads in a row (the master stops above
+                                       ///< MasterConfig::stale_limit_cycles: kStaleFeedback)
   std::uint64_t feedback_timeouts{0};  ///< lock-step waits that gave up
 };
 
@@ -60,8 +65,14 @@ class CanDrivesPlant final : public rt::Plant {
   void set_time(TimeUs now_us) { now_us_ = now_us; }
 
   void read(rt::SensorFrame& sensors) override {
+    const bool was_running = last_.phase == MasterPhase::kRunning;  // the SYNC went out while running
     drives_->read_sensors(now(), last_);
-    if (synced_since_read_ && !last_.fresh && last_.phase == MasterPhase::kRunning) ++counters_.stale_reads;
+    if (synced_since_read_ && !last_.fresh && was_running) {
+      ++counters_.stale_reads;
+      if (++stale_run_ > counters_.longest_stale_run) counters_.longest_stale_run = stale_run_;
+    } else if (last_.fresh) {
+      stale_run_ = 0;
+    }
     synced_since_read_ = false;
     for (int i = 0; i < 3; ++i) sensors.encoder_counts[i] = last_.encoder_counts[i];
     sensors.use_heights = false;
@@ -121,6 +132,7 @@ class CanDrivesPlant final : public rt::Plant {
   CanPlantCounters counters_{};
   rt::LatencyHistogram feedback_wait_{1000};
   bool synced_since_read_{false};
+  std::uint64_t stale_run_{0};
   bool failed_{false};
   char fault_[192]{};
 };
