@@ -74,10 +74,11 @@ if wanted ci; then
     fi
   done
   cmake --build "$ci_dir" -j"$jobs" --target "${verify_targets[@]}"
-  # Everything but the `package` label (stage 4 runs that check itself), one
+  # Everything but the `package` label (stage 4 runs that check itself) and the
+  # long fault soak (`soak`: ctest -L soak; its short variant is a unit test), one
   # test at a time (some tests use fixed scratch paths); then the timing tests,
   # alone.
-  ctest --test-dir "$ci_dir" --output-on-failure --no-tests=error -LE 'timing|package'
+  ctest --test-dir "$ci_dir" --output-on-failure --no-tests=error -LE 'timing|package|soak'
   timing_tests=$(ctest --test-dir "$ci_dir" -N -L timing)
   if [[ $timing_tests =~ Total\ Tests:\ [1-9] ]]; then
     ctest --test-dir "$ci_dir" --output-on-failure -L timing

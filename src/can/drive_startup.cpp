@@ -54,7 +54,9 @@ bool finish_cycle(CanDrives& drives, const DriveCycleOptions& o, ClockUs clock, 
 }
 
 /// Keeps RPDOs + SYNCs going (targets as the master set them after a stop)
-/// until no axis is in Operation enabled, or `timeout_us`.
+/// until no axis is in Operation enabled, or `timeout_us`. A lock-step wait
+/// that runs out (a SYNC or its answer lost: a stalled link) does not end it:
+/// the next SYNC carries the stop again.
 bool wind_down(CanDrives& drives, const DriveCycleOptions& o, ClockUs clock, TimeUs timeout_us) {
   const CanopenMaster& m = drives.master();
   const TimeUs t0 = clock();
@@ -69,7 +71,7 @@ bool wind_down(CanDrives& drives, const DriveCycleOptions& o, ClockUs clock, Tim
     if (now - t0 > timeout_us) return false;
     drives.write_forces(Vec3<double>::Zero(), now);
     int missing = -1;
-    if (!finish_cycle(drives, o, clock, next_sync, missing, true)) return false;
+    (void)finish_cycle(drives, o, clock, next_sync, missing, true);
   }
 }
 

@@ -88,6 +88,7 @@ void run_cycles(ControlLoop& loop, Plant& plant, const SessionOptions& o, Shared
     if (plant.advance(dt) != PlantStatus::kOk) {
       loop.request_stop(kStopPlant);
       res.plant_fault = plant.fault_message();
+      r.stop_reason = loop.stop_reason();  // the log's last row says why the run ends
     }
     Nanoseconds end = realtime ? monotonic_now() : deadline;
     if (!realtime && o.lockstep_overrun_every > 0 && res.cycles % o.lockstep_overrun_every == 0) {
