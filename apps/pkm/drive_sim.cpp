@@ -6,6 +6,10 @@
 /// apply, then the drives sample their TPDOs. While not every drive is in
 /// Operation enabled the plant is held (brakes), so an idle machine does not fall.
 /// Faults can be injected at a time: --fault AXIS@SECONDS[:CODE].
+/// SIGINT/SIGTERM (issue #18): every drive goes to Quick stop active (torque
+/// 0) at once and refuses to be enabled again (SimulatedDrive::quick_stop),
+/// the drives keep answering for 50 ms so a master sees the stop in their
+/// TPDOs, then the summary and exit 128 + the signal.
 
 #include <cstdio>
 #include <ctime>
@@ -16,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "pkm/can/fault_injection.hpp"
 #include "pkm/can/simulated_drive.hpp"
 #include "pkm/can/socketcand_server.hpp"
@@ -42,6 +47,7 @@ can::TimeUs monotonic_us() {
 }
 
 int run_drive_sim(const DriveSimOptions& o) {
+  const StopSignals signals;
   const io::RobotDescription robot = load_robot_argument(o.robot);
   if (robot.mechanism != io::Mechanism::kPrs3) throw UsageError("drive-sim: the robot must be a 3-PRS");
   const auto colon = o.listen.rfind(':');
@@ -93,9 +99,15 @@ int run_drive_sim(const DriveSimOptions& o) {
   const can::TimeUs t_start = monotonic_us();
   std::size_t syncs = 0;
   bool fault_done = fault_axis < 0;
+  can::TimeUs stopping_since = -1;  // a stop signal came: the drives are in quick stop since then
   for (;;) {
     server.service(1);
     const can::TimeUs now = monotonic_us();
+    if (stopping_since < 0 && g_stop_requested.load(std::memory_order_relaxed)) {
+      for (auto& d : drives) d.quick_stop();
+      stopping_since = now;
+    }
+    if (stopping_since >= 0 && now - stopping_since > 50'000) break;
     can::Frame f;
     while (server.receive(f, nullptr)) {
       if (f.id == 0x080 && !f.is_error()) {
@@ -126,6 +138,14 @@ int run_drive_sim(const DriveSimOptions& o) {
     if (o.duration_s > 0 && now - t_start > static_cast<can::TimeUs>(o.duration_s * 1e6)) break;
   }
   if (!o.quiet) std::printf("pkm drive-sim: %zu SYNCs, plant t = %.3f s\n", syncs, plant.state().t_s);
+  if (stopping_since >= 0) {
+    std::printf("pkm drive-sim: stopped by signal %d: drives quick-stopped and held off, torque 0 (states %s, %s, %s)\n",
+                g_stop_signal.load(), std::string(can::to_string(drives[0].state())).c_str(),
+                std::string(can::to_string(drives[1].state())).c_str(),
+                std::string(can::to_string(drives[2].state())).c_str());
+    std::fflush(stdout);
+    return 128 + g_stop_signal.load();
+  }
   return kExitOk;
 }
 
@@ -142,6 +162,10 @@ Command add_drive_sim_command(CLI::App& pkm) {
   app->add_option("--beta-deg", o->beta_deg, "start pose beta, deg");
   app->add_option("--fault", o->fault, "inject a drive fault: AXIS@SECONDS[:HEXCODE] (SYNC time)");
   app->add_flag("--quiet", o->quiet, "no summary at exit");
+  app->footer(
+      "Exit codes: 0 --duration-s reached, 2 usage or input error, 130 / 143 stopped by SIGINT / SIGTERM (every\n"
+      "drive goes to Quick stop active with zero torque and is not enabled again, the drives answer 50 ms more,\n"
+      "then the summary).");
   return {app, [o] { return run_drive_sim(*o); }};
 }
 

@@ -119,3 +119,9 @@ if(Python3_Interpreter_FOUND)
                    --pkm $<TARGET_FILE:pkm> --check)
   set_tests_properties(control_robustness PROPERTIES LABELS "control" TIMEOUT 300)
 endif()
+# SIGINT / SIGTERM stop `pkm drive-sim` cleanly (issue #18): quick stop, summary,
+# exit 128 + signal; the connected run ends in a safe stop.
+add_test(NAME pkm_cli.drive_sim_signal_stop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_sim_signal_test.sh $<TARGET_FILE:pkm>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/hold-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/drive-sim-signal-work)
+set_tests_properties(pkm_cli.drive_sim_signal_stop PROPERTIES LABELS "cli" TIMEOUT 60)

@@ -99,6 +99,15 @@ class SimulatedDrive {
     set(0x1001, 0, 0x01);
     send_emcy(code, 0x01);
   }
+  /// A local quick stop (the drive's own stop input held active; `pkm
+  /// drive-sim` on SIGINT/SIGTERM): Operation enabled → Quick stop active,
+  /// torque 0 from now on, and no controlword enables it again (transition 16
+  /// is refused); the next TPDO shows it. Other states stay as they are.
+  void quick_stop() {
+    local_stop_ = true;
+    if (state_ == Cia402State::kOperationEnabled) state_ = Cia402State::kQuickStopActive;
+    update_statusword();
+  }
   void set_position_counts(std::int32_t counts) { set(0x6064, 0, static_cast<std::uint32_t>(counts)); }
   void set_velocity_counts(std::int32_t counts_per_s) { set(0x606C, 0, static_cast<std::uint32_t>(counts_per_s)); }
   void set_options(const SimulatedDriveOptions& o) { options_ = o; }
@@ -271,7 +280,7 @@ class SimulatedDrive {
       case S::kSwitchedOn:
         if (disable_voltage || quick_stop) state_ = S::kSwitchOnDisabled;
         else if (shutdown) state_ = S::kReadyToSwitchOn;
-        else if (enable_op) state_ = S::kOperationEnabled;
+        else if (enable_op && !local_stop_) state_ = S::kOperationEnabled;
         break;
       case S::kOperationEnabled:
         if (disable_voltage) state_ = S::kSwitchOnDisabled;
@@ -282,7 +291,7 @@ class SimulatedDrive {
       case S::kQuickStopActive: {
         const auto option = static_cast<std::int16_t>(value(0x605A, 0));
         if (disable_voltage) state_ = S::kSwitchOnDisabled;
-        else if (option >= 5 && enable_op) state_ = S::kOperationEnabled;  // 16
+        else if (option >= 5 && enable_op && !local_stop_) state_ = S::kOperationEnabled;  // 16
         else if (option < 5) state_ = S::kSwitchOnDisabled;  // ramp done → 12 (one step here)
         break;
       }
@@ -543,6 +552,7 @@ class SimulatedDrive {
   std::uint8_t nmt_{0x00};
   Cia402State state_{Cia402State::kNotReadyToSwitchOn};
   bool fault_persistent_{false};
+  bool local_stop_{false};  ///< quick_stop(): held in Quick stop active
   std::uint16_t last_cw_{0};
   int mode_delay_{0};
   Frame rpdo_{};

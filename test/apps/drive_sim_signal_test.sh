@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# `pkm drive-sim` under SIGINT / SIGTERM (issue #18): the drives go to Quick
+# stop active and are not enabled again by the master, the summary is printed
+# and the exit code is 128 + signal; a
+# `pkm run --plant can` connected to it then ends in a safe stop (exit 1),
+# not as if the run had completed.
+#   drive_sim_signal_test.sh PKM RUN_FILE WORK_DIR
+set -euo pipefail
+pkm=$1 run_file=$2 work=$3
+mkdir -p "$work"
+for sig in INT TERM; do
+  log="$work/drive-sim-$sig.txt"
+  rm -f "$log"  # the port is read from it: no earlier run's
+  "$pkm" drive-sim --robot huang2025 --listen 127.0.0.1:0 >"$log" 2>&1 &
+  pid=$!
+  port=
+  for _ in $(seq 100); do
+    port=$(sed -n 's/.*socketcand raw mode on 127.0.0.1:\([0-9]*\).*/\1/p' "$log")
+    [[ -n $port ]] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  [[ -n $port ]] || { echo "SIG$sig: drive-sim did not start"; cat "$log"; exit 1; }
+  run_log="$work/run-$sig.txt"
+  rc_run=0
+  "$pkm" run --config "$run_file" --plant can --can "socketcand://127.0.0.1:$port" --lockstep \
+    --duration 30 >"$run_log" 2>&1 &
+  run_pid=$!
+  # Let the run get going (start-up takes milliseconds; lock-step runs ~20x real time), then stop the drives.
+  sleep 1
+  kill -0 "$run_pid" || { echo "SIG$sig: the run ended before the signal"; cat "$run_log"; exit 1; }
+  kill -0 "$pid" || { echo "SIG$sig: drive-sim ended before the signal"; cat "$log"; exit 1; }
+  kill -"$sig" "$pid"
+  rc=0
+  wait "$pid" || rc=$?
+  expected=$((128 + $(kill -l "$sig")))
+  [[ $rc -eq $expected ]] || { echo "SIG$sig: drive-sim exit $rc, expected $expected"; cat "$log"; exit 1; }
+  line=$(grep "pkm drive-sim: stopped by signal $(kill -l "$sig"): drives quick-stopped and held off, torque 0" "$log") \
+    || { cat "$log"; exit 1; }
+  # No drive enabled again by the master's RPDOs after the stop.
+  [[ $line != *"Operation enabled"* ]] || { echo "SIG$sig: $line"; exit 1; }
+  wait "$run_pid" || rc_run=$?
+  [[ $rc_run -eq 1 ]] || { echo "SIG$sig: pkm run exit $rc_run, expected 1 (safe stop)"; cat "$run_log"; exit 1; }
+  grep -q "SAFE STOP" "$run_log" || { cat "$run_log"; exit 1; }
+done
+echo "drive-sim signal stop: ok"
