@@ -266,7 +266,9 @@ TEST_F(Running, ASyncItDidNotSendIsASecondProducerAndQuickStopsAllAxesInTheSameC
   EXPECT_EQ(rig.master.counters().foreign_syncs, 0u);
   // Another producer's SYNC (a second master, a tool on the bus monitor port).
   ASSERT_EQ(rig.bus.endpoint(2).send(make_frame(0x080, 0)), TxStatus::kOk);
+  pkm::test::AllocationCounter counter;
   rig.cycle();  // the SYNC is read and the RPDOs of this very cycle carry the quick stop
+  EXPECT_EQ(counter.allocations(), 0u);
   EXPECT_EQ(rig.master.phase(), MasterPhase::kSafeStop);
   EXPECT_EQ(rig.master.error().code, MasterErrorCode::kForeignSync);
   EXPECT_EQ(rig.master.counters().foreign_syncs, 1u);
