@@ -24,6 +24,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
 #include "pkm/rt/session.hpp"
@@ -35,47 +36,6 @@
 namespace pkm::app {
 
 namespace {
-
-/// SIGINT/SIGTERM stop the run at the next cycle (issue #18, defect 8): the
-/// handler only stores; the loop reads the flag once per cycle, latches
-/// kStopRequested, the drives get their quick stop, whole rows are flushed
-/// and the summary printed; the exit code is 128 + the signal.
-std::atomic<bool> g_stop_requested{false};
-std::atomic<int> g_stop_signal{0};
-static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
-              "the signal handler needs lock-free atomics");
-
-extern "C" void on_stop_signal(int signo) {
-  g_stop_signal.store(signo, std::memory_order_relaxed);
-  g_stop_requested.store(true, std::memory_order_relaxed);
-}
-
-/// Installs the handlers from the start of the command (before the drives are
-/// enabled) and restores the previous ones. SA_RESETHAND: a second signal
-/// takes the default action (a user pressing Ctrl-C twice means it).
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_requested.store(false);
-    g_stop_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    ::sigaction(SIGINT, &sa, &old_int_);
-    ::sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 struct RunArgs {
   std::string config;
@@ -110,11 +70,12 @@ void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bo
               "(run file initial_pose: z %.4f mm, alpha %.4f deg, beta %.4f deg)\n",
               q_start[0] * 1000, q_start[1] * deg, q_start[2] * deg, initial_pose[0] * 1000, initial_pose[1] * deg,
               initial_pose[2] * deg);
-  std::printf("  %llu cycles, %llu SYNCs; dropped cycles: %llu (stale feedback %llu, TPDO wait timeouts %llu, "
-              "skipped slots %llu)\n",
+  std::printf("  %llu cycles, %llu SYNCs; dropped cycles: %llu (stale feedback %llu, at most %llu in a row of the %d "
+              "allowed; TPDO wait timeouts %llu, skipped slots %llu)\n",
               static_cast<unsigned long long>(res.cycles), static_cast<unsigned long long>(c.syncs),
               static_cast<unsigned long long>(c.stale_reads + c.feedback_timeouts + res.schedule.skipped_slots),
-              static_cast<unsigned long long>(c.stale_reads), static_cast<unsigned long long>(c.feedback_timeouts),
+              static_cast<unsigned long long>(c.stale_reads), static_cast<unsigned long long>(c.longest_stale_run),
+              m.config().stale_limit_cycles, static_cast<unsigned long long>(c.feedback_timeouts),
               static_cast<unsigned long long>(res.schedule.skipped_slots));
   if (!realtime) {
     const auto& w = rig.plant->feedback_wait();
@@ -124,9 +85,11 @@ void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bo
                 static_cast<double>(res.wall_time_ns) * 1e-9);
   }
   const auto& mc = m.counters();
-  std::printf("  master: %llu frames in, %llu tx failures, %llu EMCY, %llu later errors; drives %s after the run\n",
+  std::printf("  master: %llu frames in, %llu tx failures, %llu EMCY, %llu foreign SYNCs, %llu later errors; drives %s "
+              "after the run\n",
               static_cast<unsigned long long>(mc.frames_in), static_cast<unsigned long long>(mc.tx_failures),
-              static_cast<unsigned long long>(mc.emcy), static_cast<unsigned long long>(mc.later_errors),
+              static_cast<unsigned long long>(mc.emcy), static_cast<unsigned long long>(mc.foreign_syncs),
+              static_cast<unsigned long long>(mc.later_errors),
               stopped ? "in quick stop" : "NOT confirmed stopped");
 }
 
