@@ -15,6 +15,7 @@ add_library(pkm_io
   io/urdf_xml_check.cpp
   io/csv.cpp
   io/input_file.cpp
+  io/output_file.cpp
   io/plot.cpp
   io/kinematics_table.cpp
   io/dynamics_table.cpp)

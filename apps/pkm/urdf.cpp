@@ -1,12 +1,13 @@
 /// \file urdf.cpp
 /// `pkm urdf`: the URDF of a parametric 3-PRS robot.
 
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
+#include "pkm/io/output_file.hpp"
 #include "pkm/io/urdf.hpp"
 
 namespace pkm::app {
@@ -37,10 +38,12 @@ Command add_urdf_command(CLI::App& pkm) {
               std::cout.flush();
               return std::cout ? kExitOk : kExitUsage;
             }
-            std::ofstream out(options->out, std::ios::binary | std::ios::trunc);
-            out << text;
-            out.flush();
-            if (!out) throw UsageError(options->out + ": cannot write");
+            check_output_path("--out", options->out, true);
+            try {
+              io::write_file_replacing(options->out, text);  // whole or not at all
+            } catch (const std::runtime_error& e) {
+              throw UsageError(e.what());
+            }
             return kExitOk;
           }};
 }
