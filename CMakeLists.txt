@@ -18,11 +18,26 @@ option(PKM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
 option(PKM_CORE_ONLY "Build only the Eigen-only core (firmware check)" OFF)
 option(PKM_BUILD_IDENT "Build pkm::ident, parameter identification (docs/identification.md; needs Ceres)" ON)
 option(PKM_FIRMWARE_CHECK "Build pkm_core_firmware_check (all core headers, -fno-exceptions -fno-rtti)" OFF)
+option(PKM_BUILD_FUZZERS "Build only the libFuzzer targets in fuzz/ (clang only; docs/robustness.md, Fuzzing)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(cmake/PkmWarnings.cmake)
 include(cmake/PkmBuildSpeed.cmake)
+
+# libFuzzer needs clang. Every translation unit of the fuzz build gets the
+# coverage instrumentation and the sanitizers (-fsanitize=fuzzer-no-link: the
+# libraries the targets link are instrumented, but only the targets link
+# libFuzzer's main, -fsanitize=fuzzer in fuzz/CMakeLists.txt).
+if(PKM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PKM_BUILD_FUZZERS=ON needs clang (libFuzzer), but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER}: use the `fuzz` preset "
+                        "(clang++-14; Debian 12: apt-get install clang-14 libclang-rt-14-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -56,14 +71,19 @@ if(PKM_FIRMWARE_CHECK)
   include(cmake/PkmFirmwareCheck.cmake)
 endif()
 
-if(NOT PKM_CORE_ONLY)
+# A fuzz build is the fuzz targets alone: they compile the sources they call
+# (fuzz/CMakeLists.txt), and the rest of the libraries would need what clang
+# does not bring on Debian (SUNDIALS' OpenMP).
+if(PKM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+elseif(NOT PKM_CORE_ONLY)
   add_subdirectory(src)
   if(PKM_BUILD_APPS)
     add_subdirectory(apps)
   endif()
 endif()
 
-if(PKM_BUILD_TESTS OR PKM_BUILD_BENCHMARKS)
+if((PKM_BUILD_TESTS OR PKM_BUILD_BENCHMARKS) AND NOT PKM_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(test)
 endif()
@@ -166,7 +186,7 @@ install(DIRECTORY config/robots DESTINATION ${CMAKE_INSTALL_DATADIR}/pkmcore)
 
 # Install into a scratch prefix, then build and run test/consumer against it
 # (scripts/check-package.sh; scripts/test.sh runs the same script as a stage).
-if(PKM_BUILD_TESTS AND NOT PKM_CORE_ONLY AND NOT CMAKE_CROSSCOMPILING)
+if(PKM_BUILD_TESTS AND NOT PKM_CORE_ONLY AND NOT PKM_BUILD_FUZZERS AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME pkm_package_consumer
     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-package.sh
             ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/package-test)
