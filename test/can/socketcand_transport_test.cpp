@@ -60,6 +60,33 @@ TEST(SocketcandCodec, ParsesBothDataSpellingsAndSingleDigitBytes) {
   EXPECT_EQ(socketcand::parse(" open can0 ").argument, "can0");
 }
 
+// fuzz_socketcand_codec found "< frame f00 0 >" taken as the 11-bit identifier
+// 0xF00 (which format_send writes back as 0x700); a timestamp of 20 digits
+// wrapped to a negative time. Both are malformed messages now.
+TEST(SocketcandCodec, RefusesIdentifiersWiderThanTheirFieldAndTimestampsThatOverflow) {
+  EXPECT_EQ(socketcand::parse(" frame f00 0 ").kind, socketcand::Kind::kMalformed);
+  EXPECT_EQ(socketcand::parse(" frame 800 1.0 00 ").kind, socketcand::Kind::kMalformed);
+  EXPECT_EQ(socketcand::parse(" send 800 0 ").kind, socketcand::Kind::kMalformed);
+  EXPECT_EQ(socketcand::parse(" frame 20000181 1.0 00 ").kind, socketcand::Kind::kMalformed);
+  EXPECT_EQ(socketcand::parse(" frame 7FF 1.0 00 ").kind, socketcand::Kind::kFrame);  // the largest of each width
+  const auto extended = socketcand::parse(" frame 1FFFFFFF 1.0 00 ");
+  ASSERT_EQ(extended.kind, socketcand::Kind::kFrame);
+  EXPECT_EQ(extended.frame.id, 0x1FFFFFFFu);
+  EXPECT_TRUE(extended.frame.is_extended());
+  // An error message's ID is the error classes, not an identifier.
+  EXPECT_EQ(socketcand::parse(" error 840 1.0 ").kind, socketcand::Kind::kError);
+
+  EXPECT_EQ(socketcand::parse(" frame 181 99999999999999999999.0 00 ").kind, socketcand::Kind::kMalformed);
+  EXPECT_EQ(socketcand::parse(" error 040 18446744073709552.0 ").kind, socketcand::Kind::kMalformed);
+  const std::string largest = " frame 181 " + std::to_string(socketcand::detail::kMaxSeconds) + ".999999 00 ";
+  const auto late = socketcand::parse(largest);
+  ASSERT_EQ(late.kind, socketcand::Kind::kFrame);
+  EXPECT_EQ(late.t_us, static_cast<TimeUs>(socketcand::detail::kMaxSeconds * 1'000'000 + 999'999));
+  EXPECT_GT(late.t_us, 0);
+  const std::string one_more = " frame 181 " + std::to_string(socketcand::detail::kMaxSeconds + 1) + ".0 00 ";
+  EXPECT_EQ(socketcand::parse(one_more).kind, socketcand::Kind::kMalformed);
+}
+
 TEST(SocketcandCodec, RoundTripsEveryLength) {
   char buf[socketcand::kMaxMessage];
   for (int len = 0; len <= 8; ++len) {

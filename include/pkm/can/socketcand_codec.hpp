@@ -5,7 +5,9 @@
 ///   server → client  "< hi >", "< ok >", "< frame ID SEC.USEC DATA >",
 ///                    "< error CLASS SEC.USEC >"
 ///   client → server  "< open CHANNEL >", "< rawmode >", "< send ID LEN B0 B1 … >"
-/// ID is 3 hex digits for an 11-bit identifier, 8 for a 29-bit one. DATA in
+/// ID is 3 hex digits for an 11-bit identifier, 8 for a 29-bit one (parse:
+/// up to 3 digits an 11-bit one ≤ 7FF, 4 to 8 a 29-bit one ≤ 1FFFFFFF; SEC at
+/// most kMaxSeconds; anything else is kMalformed). DATA in
 /// a frame is hex without separators in older socketcand and python-can,
 /// "%02X " with spaces in newer socketcand: the parser accepts both.
 /// No OS calls, no allocation: formats into and parses from caller buffers.
@@ -13,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string_view>
 
 #include "pkm/can/frame.hpp"
@@ -114,12 +117,17 @@ inline bool parse_hex(std::string_view s, std::uint32_t& v) {
   }
   return true;
 }
+/// The most seconds a timestamp may have: SEC × 10⁶ + USEC still fits TimeUs
+/// (a longer one wrapped to a negative or arbitrary time).
+inline constexpr std::uint64_t kMaxSeconds =
+    (static_cast<std::uint64_t>(std::numeric_limits<TimeUs>::max()) - 999'999) / 1'000'000;
 inline bool parse_time(std::string_view s, TimeUs& t) {
   std::uint64_t sec = 0, usec = 0;
   std::size_t i = 0;
   for (; i < s.size() && s[i] != '.'; ++i) {
     if (s[i] < '0' || s[i] > '9') return false;
     sec = sec * 10 + static_cast<std::uint64_t>(s[i] - '0');
+    if (sec > kMaxSeconds) return false;
   }
   int digits = 0;
   if (i < s.size()) {
@@ -181,6 +189,11 @@ inline Message parse(std::string_view text) {
     std::uint32_t id = 0;
     const std::string_view id_text = c.token();
     if (!parse_hex(id_text, id)) return m.kind = Kind::kMalformed, m;
+    // A CAN identifier fits its width: 11 bits when written with up to 3
+    // digits, 29 bits with more. Masking an out-of-range one instead would
+    // alias it onto another node's identifier ("F81" → 0x781, "20000181" →
+    // 0x181). An error message's ID is error classes, not an identifier.
+    if (cmd != "error" && id > (id_text.size() > 3 ? 0x1FFFFFFFu : 0x7FFu)) return m.kind = Kind::kMalformed, m;
     m.frame.id = id & 0x1FFFFFFF;
     if (id_text.size() > 3) m.frame.flags = Frame::kExtended;
     if (cmd == "send") {
