@@ -124,6 +124,23 @@ TEST(Cia402Stepper, FaultResetIsARisingEdgeOverTwoCycles) {
   EXPECT_EQ(b.stepper.status(), Cia402StepStatus::kReached);
 }
 
+// fuzz_cia402_status found the stepper reporting kFault (no fault reset left)
+// after the drive had left Fault, while it sent Enable operation from
+// Switched on: kFault is the drive in Fault now, so the status follows the drive.
+TEST(Cia402Stepper, FaultStatusEndsWhenTheDriveLeavesFault) {
+  Cia402Stepper stepper(500'000, /*fault_resets=*/0);
+  stepper.set_target(Cia402Target::kOperationEnabled, 0);
+  EXPECT_EQ(stepper.step(0x0008, 1000), controlword::kDisableVoltage);  // Fault, no reset allowed
+  ASSERT_EQ(stepper.status(), Cia402StepStatus::kFault);
+  EXPECT_EQ(stepper.step(0x0033, 2000), controlword::kEnableOperation);  // Switched on (reset elsewhere)
+  EXPECT_EQ(stepper.state(), Cia402State::kSwitchedOn);
+  EXPECT_EQ(stepper.status(), Cia402StepStatus::kInProgress);
+  EXPECT_EQ(stepper.step(0x0037, 3000), controlword::kEnableOperation);
+  EXPECT_EQ(stepper.status(), Cia402StepStatus::kReached);
+  EXPECT_EQ(stepper.step(0x0008, 4000), controlword::kDisableVoltage);  // a new fault: reported again
+  EXPECT_EQ(stepper.status(), Cia402StepStatus::kFault);
+}
+
 TEST(Cia402Stepper, PersistentFaultEndsInFaultStatusNotAnEndlessLoop) {
   Bench b;
   b.drive.inject_fault(0x3210, /*persistent=*/true);

@@ -156,6 +156,10 @@ class Cia402Stepper {
  private:
   std::uint16_t enable_step(Cia402State s, TimeUs now, bool& reached) {
     using namespace controlword;
+    // kFault means the drive is in Fault now: once it has left Fault (reset by
+    // someone else, or a statusword that had it wrong), the status follows
+    // the new state instead of staying kFault while the stepper enables.
+    if (s != Cia402State::kFault && status_ == Cia402StepStatus::kFault) status_ = Cia402StepStatus::kInProgress;
     switch (s) {
       case Cia402State::kFault:
         // Fault reset needs a 0→1 edge of bit 7: one cycle with bit 7 clear,
@@ -184,7 +188,6 @@ class Cia402Stepper {
       case Cia402State::kUnknown: break;
     }
     (void)now;
-    if (status_ == Cia402StepStatus::kFault) status_ = Cia402StepStatus::kInProgress;
     return kDisableVoltage;
   }
 
