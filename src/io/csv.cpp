@@ -94,9 +94,11 @@ void on_row(int /*terminator*/, void* data) {
   table.rows.push_back(std::move(row));
 }
 
+// libcsv trims spaces and tabs around an unquoted field: a name that starts or
+// ends with either is quoted, or it would not read back.
 bool needs_quotes(const std::string& name) {
   return name.find_first_of(",\"\r\n") != std::string::npos || name.empty() ||
-         name.front() == ' ' || name.back() == ' ';
+         name.front() == ' ' || name.back() == ' ' || name.front() == '\t' || name.back() == '\t';
 }
 
 }  // namespace

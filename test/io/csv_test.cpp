@@ -117,6 +117,18 @@ TEST(CsvTable, MissingColumnNamesFileAndColumn) {
   EXPECT_FALSE(t.find_column("alpha").has_value());
 }
 
+// fuzz_csv found the header `\t"t\t"` (a quoted name ending in a tab) written
+// back unquoted, so libcsv trimmed the tab and the name read back as "t".
+TEST(CsvTable, NamesWithEdgeSpacesOrTabsRoundTrip) {
+  const CsvTable t = parse_csv("\t\"t\t\",\"\tu\",\" v \"\n1,2,3\n", "x");
+  ASSERT_EQ(t.columns, (std::vector<std::string>{"t\t", "\tu", " v "}));
+  std::ostringstream out;
+  write_csv(t, out);
+  const CsvTable back = parse_csv(out.str(), "written");
+  EXPECT_EQ(back.columns, t.columns) << out.str();
+  EXPECT_EQ(back.rows, t.rows);
+}
+
 TEST(CsvTable, AddColumnKeepsAnExistingOne) {
   CsvTable t = parse_csv("a,b\n1,2\n3,4\n", "x");
   EXPECT_EQ(t.add_column("b", -1), 1u);
