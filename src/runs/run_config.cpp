@@ -415,12 +415,16 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
   if (const YAML::Node ip = root["initial_pose"]) {
     if (is_delta) {
       rd.check_keys(ip, "initial_pose", {"x", "y", "z"});
-      cfg.initial_pose << rd.number(ip, "x", "initial_pose.", 0), rd.number(ip, "y", "initial_pose.", 0),
-          rd.number(ip, "z", "initial_pose.", 0);
+      // Read first, then assign: an error thrown inside an Eigen comma
+      // initializer (<< a, b, c) aborts on its "too few coefficients" assert.
+      const double x = rd.number(ip, "x", "initial_pose.", 0);
+      const double y = rd.number(ip, "y", "initial_pose.", 0);
+      cfg.initial_pose = Vec3<double>(x, y, rd.number(ip, "z", "initial_pose.", 0));
     } else {
       rd.check_keys(ip, "initial_pose", {"z", "alpha", "alpha_deg", "beta", "beta_deg"});
-      cfg.initial_pose << rd.number(ip, "z", "initial_pose.", 0), angle(rd, ip, "alpha", "initial_pose.", 0),
-          angle(rd, ip, "beta", "initial_pose.", 0);
+      const double z = rd.number(ip, "z", "initial_pose.", 0);
+      const double alpha = angle(rd, ip, "alpha", "initial_pose.", 0);
+      cfg.initial_pose = Vec3<double>(z, alpha, angle(rd, ip, "beta", "initial_pose.", 0));
     }
   }
   if (!root["trajectory"]) rd.fail("trajectory", "missing", root);

@@ -88,6 +88,17 @@ TEST(RunConfig, ErrorsNameFileLineAndKey) {
                "controller.kp", 3);
 }
 
+// fuzz_run_file found that a bad number as the second or third value of
+// initial_pose aborted a build with asserts on (the error unwound through an
+// Eigen comma initializer, whose destructor asserts on too few coefficients)
+// instead of naming the key. The asan stage runs this with asserts on.
+TEST(RunConfig, BadInitialPoseNumberIsAnErrorNotAnAbort) {
+  const std::string rest = "trajectory: {type: hold}\ncontroller: {type: decoupling}\n";
+  expect_error(with_robot("initial_pose: {z: 0.15, alpha: 0.01, beta: 0.x1}\n" + rest), "initial_pose.beta", 2);
+  expect_error(with_robot("initial_pose: {z: 0.15, alpha_deg: [1]}\n" + rest), "initial_pose.alpha_deg", 2);
+  expect_error("robot: minh2020\ninitial_pose: {x: 0, y: oops, z: -0.3}\n" + rest, "initial_pose.y", 2);
+}
+
 // trajectory {type: csv}: the table's own rates when it has them (a `pkm
 // excite` output), central differences otherwise; a missing column is named.
 TEST(RunConfig, CsvTrajectoryReadsTheTable) {
