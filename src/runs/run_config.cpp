@@ -80,11 +80,11 @@ class Reader {
     }
   }
   double number(const YAML::Node& map, const std::string& name, const std::string& prefix, double fallback) const {
-    const YAML::Node n = map[name];
+    const YAML::Node n = child(map, name, prefix);
     return n ? number(n, prefix + name) : fallback;
   }
   bool boolean(const YAML::Node& map, const std::string& name, const std::string& prefix, bool fallback) const {
-    const YAML::Node n = map[name];
+    const YAML::Node n = child(map, name, prefix);
     if (!n) return fallback;
     try {
       return n.as<bool>();
@@ -94,7 +94,7 @@ class Reader {
   }
   std::string text(const YAML::Node& map, const std::string& name, const std::string& prefix,
                    const std::string& fallback) const {
-    const YAML::Node n = map[name];
+    const YAML::Node n = child(map, name, prefix);
     if (!n) return fallback;
     if (!n.IsScalar()) fail(prefix + name, "must be a string", n);
     return n.as<std::string>();
@@ -102,7 +102,7 @@ class Reader {
   /// A scalar (same on all three axes) or a list of three numbers.
   Vec3<double> vec3(const YAML::Node& map, const std::string& name, const std::string& prefix,
                     const Vec3<double>& fallback, double scale = 1) const {
-    const YAML::Node n = map[name];
+    const YAML::Node n = child(map, name, prefix);
     if (!n) return fallback;
     if (n.IsScalar()) return Vec3<double>::Constant(number(n, prefix + name) * scale);
     if (!n.IsSequence() || n.size() != 3) fail(prefix + name, "must be a number or a list of 3 numbers", n);
@@ -119,6 +119,14 @@ class Reader {
   const std::string& file() const { return file_; }
 
  private:
+  /// `map[name]` of a section `prefix` ("controller."), which must be a
+  /// mapping: yaml-cpp throws its own BadSubscript for a key looked up in a
+  /// scalar (`controller: pid`), which named neither the file nor the key.
+  YAML::Node child(const YAML::Node& map, const std::string& name, const std::string& prefix) const {
+    if (!map.IsMap()) fail(prefix.empty() ? "(top level)" : prefix.substr(0, prefix.size() - 1), "must be a mapping", map);
+    return map[name];
+  }
+
   std::string file_;
 };
 

@@ -99,6 +99,15 @@ TEST(RunConfig, BadInitialPoseNumberIsAnErrorNotAnAbort) {
   expect_error("robot: minh2020\ninitial_pose: {x: 0, y: oops, z: -0.3}\n" + rest, "initial_pose.y", 2);
 }
 
+// fuzz_run_file found `controller:` given a scalar escaping as yaml-cpp's
+// BadSubscript (a key looked up in a scalar) instead of a RunConfigError.
+TEST(RunConfig, ASectionThatIsNotAMappingIsAnError) {
+  expect_error(with_robot("trajectory: {type: hold}\ncontroller: sliding_mode\n"), "controller", 3);
+  expect_error(with_robot("trajectory: {type: hold}\ncontroller:\n  typed 8)\n  e C q + G)\n"), "controller", 4);
+  expect_error(with_robot("trajectory: hold\ncontroller: {type: decoupling}\n"), "trajectory", 2);
+  expect_error(with_robot("trajectory: [hold]\ncontroller: {type: decoupling}\n"), "trajectory", 2);
+}
+
 // trajectory {type: csv}: the table's own rates when it has them (a `pkm
 // excite` output), central differences otherwise; a missing column is named.
 TEST(RunConfig, CsvTrajectoryReadsTheTable) {
