@@ -19,6 +19,9 @@ PKM_APT_PACKAGES=(
 # The CANopen interop test (ctest -L interop) runs python canopen from a venv
 # that test/interop/setup.sh makes with pip (PyPI).
 PKM_APT_PACKAGES_CAN=(python3 python3-venv)
+# The libFuzzer targets (fuzz/, preset fuzz, scripts/fuzz.sh): clang 14 and its
+# runtime libraries (libFuzzer, ASan, UBSan).
+PKM_APT_PACKAGES_FUZZ=(clang-14 libclang-rt-14-dev)
 
 # Prints the packages of "$@" that are not installed, one per line.
 pkm_missing_packages() {
@@ -34,13 +37,13 @@ pkm_missing_packages() {
 pkm_install_deps() {
   if ! command -v dpkg-query >/dev/null 2>&1; then
     echo "install-deps: dpkg-query not found; this script is for Debian 12." >&2
-    echo "install-deps: install by hand: ${PKM_APT_PACKAGES[*]} ${PKM_APT_PACKAGES_CAN[*]}" >&2
+    echo "install-deps: install by hand: ${PKM_APT_PACKAGES[*]} ${PKM_APT_PACKAGES_CAN[*]} ${PKM_APT_PACKAGES_FUZZ[*]}" >&2
     return 1
   fi
   local missing
-  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}")
+  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}")
   if [[ ${#missing[@]} -eq 0 ]]; then
-    echo "install-deps: all ${#PKM_APT_PACKAGES[@]} packages present"
+    echo "install-deps: all $((${#PKM_APT_PACKAGES[@]} + ${#PKM_APT_PACKAGES_CAN[@]} + ${#PKM_APT_PACKAGES_FUZZ[@]})) packages present"
     return 0
   fi
   local -a sudo=()
@@ -55,7 +58,7 @@ pkm_install_deps() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
     apt-get install -y --no-install-recommends "${missing[@]}"
-  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}")
+  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}")
   if [[ ${#missing[@]} -ne 0 ]]; then
     echo "install-deps: still missing after apt-get: ${missing[*]}" >&2
     return 1

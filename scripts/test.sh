@@ -3,19 +3,23 @@
 # missing first (Debian 12, apt). Stages, each timed:
 #   1. ci        Release, warnings as errors, everything; every public header of
 #                the compiled libraries alone; ctest runs every test (unit,
-#                timing, …; the `package` test is stage 4)
+#                timing, …; the `package` test is stage 5)
 #   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build of the areas
 #                that handle raw memory, threads, sockets, C libraries; unit tests
 #   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
 #                header in one TU (pkm_core_firmware_check) and each header alone
-#   4. package   install into a scratch prefix, build and run test/consumer
+#   4. fuzz      the libFuzzer targets (preset fuzz, clang-14): each one for
+#                PKM_FUZZ_SECONDS (default 8) from its seed corpus; fails on any
+#                finding (scripts/fuzz.sh)
+#   5. package   install into a scratch prefix, build and run test/consumer
 #                (find_package(pkmcore)) — for the full and the core-only tree
 # Exits non-zero on the first failure.
 #
 #   scripts/test.sh
 # Environment: PKM_JOBS (build parallelism, default 2 — CI has 2 cores),
-# PKM_BUILD_DIR_PREFIX (default <repo>/build-: build-ci, build-asan, build-firmware),
-# PKM_TEST_STAGES (default "ci asan firmware package"; a subset for local runs —
+# PKM_BUILD_DIR_PREFIX (default <repo>/build-: build-ci, build-asan, build-firmware,
+# build-fuzz), PKM_FUZZ_SECONDS (per fuzz target, default 8),
+# PKM_TEST_STAGES (default "ci asan firmware fuzz package"; a subset for local runs —
 # package installs the ci and firmware trees, so they must be built).
 set -euo pipefail
 
@@ -26,7 +30,8 @@ build_prefix=${PKM_BUILD_DIR_PREFIX:-$repo/build-}
 ci_dir=${build_prefix}ci
 asan_dir=${build_prefix}asan
 firmware_dir=${build_prefix}firmware
-stages=" ${PKM_TEST_STAGES:-ci asan firmware package} "
+fuzz_dir=${build_prefix}fuzz
+stages=" ${PKM_TEST_STAGES:-ci asan firmware fuzz package} "
 wanted() { [[ $stages == *" $1 "* ]]; }
 
 stage_name=setup
@@ -100,6 +105,12 @@ if wanted firmware; then
   cmake --preset firmware -B "$firmware_dir"
   cmake --build "$firmware_dir" -j"$jobs" --target pkm_core_firmware_check all_verify_interface_header_sets
   ctest --test-dir "$firmware_dir" --output-on-failure --no-tests=error
+  stage_done
+fi
+
+if wanted fuzz; then
+  stage fuzz
+  PKM_FUZZ_BUILD_DIR=$fuzz_dir PKM_JOBS=$jobs bash "$repo/scripts/fuzz.sh"
   stage_done
 fi
 
