@@ -118,7 +118,12 @@ struct LoopJoint {
 
 class UrdfReader {
  public:
-  UrdfReader(const std::string& text, std::string file) : text_(text), file_(std::move(file)) {}
+  // TinyXML 2.6.2 (under read_xml and urdfdom) steps over a UTF-8 lead byte's
+  // whole length without looking for the end (TiXmlBase::GetChar): a cut
+  // multi-byte character at the end made it parse on past the terminator.
+  // Both parse a copy with NULs enough after the text to stop every such step.
+  UrdfReader(const std::string& text, std::string file)
+      : text_(text + std::string(8, '\0')), file_(std::move(file)) {}
 
   [[noreturn]] void fail(const std::string& element, const std::string& reason, int line = 0) const {
     throw RobotFileError(file_, element, reason, line);
@@ -327,6 +332,7 @@ class UrdfReader {
     const TiXmlElement* robot = doc.FirstChildElement("robot");
     if (!robot) fail("robot", "no <robot> element");
     std::map<std::string, std::string> parent_of;
+    std::map<std::string, std::string> parent_link_of;  // child link → parent link
     for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
       const char* name = j->Attribute("name");
       const TiXmlElement* child = j->FirstChildElement("child");
@@ -339,6 +345,26 @@ class UrdfReader {
                  "': a URDF is a tree; close the loop with a top-level <loop_joint> instead "
                  "(docs/robot-format.md §URDF)",
              j->Row());
+      const TiXmlElement* parent = j->FirstChildElement("parent");
+      if (const char* parent_link = parent ? parent->Attribute("link") : nullptr)
+        parent_link_of.emplace(child_link, parent_link);
+    }
+    // Joints that form a loop (a link its own ancestor): urdfdom then finds no
+    // root and leaks the links it built, which hold each other (fuzz_urdf).
+    // Each link is walked up once: `in_tree` are links whose ancestors end at a root.
+    std::set<std::string> in_tree;
+    for (const auto& [start, unused] : parent_link_of) {
+      std::set<std::string> walk;
+      for (std::string l = start; !in_tree.contains(l);) {
+        if (!walk.insert(l).second)
+          fail("link '" + l + "'",
+               "is its own ancestor: the joints form a loop; a URDF is a tree, close the loop with a "
+               "top-level <loop_joint> instead (docs/robot-format.md §URDF)");
+        const auto up = parent_link_of.find(l);
+        if (up == parent_link_of.end()) break;
+        l = up->second;
+      }
+      in_tree.insert(walk.begin(), walk.end());
     }
     for (const TiXmlElement* e = robot->FirstChildElement("loop_joint"); e;
          e = e->NextSiblingElement("loop_joint")) {
@@ -494,7 +520,7 @@ class UrdfReader {
     return b;
   }
 
-  const std::string& text_;
+  const std::string text_;  ///< the URDF text, then the NULs above
   std::string file_;
   urdf::ModelInterfaceSharedPtr model_;
   std::vector<LoopJoint> loops_;

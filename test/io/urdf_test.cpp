@@ -263,6 +263,41 @@ TEST(UrdfErrors, XmlSyntax) {
   expect_urdf_error(replace(huang_urdf(), "</robot>", "</robbot>"), "xml", "XML error");
 }
 
+// fuzz_urdf found a heap over-read (ASan, in TinyXML 2.6.2 under both readers):
+// TiXmlBase::GetChar steps over a UTF-8 lead byte's whole length without
+// looking for the end, so a text ending in a cut multi-byte character was
+// parsed on past its terminator. Made visible without ASan: bytes left in the
+// string's buffer past its end form a valid document there, which the reader
+// took (and failed later, on a missing link 'platform') instead of reporting
+// the cut XML.
+TEST(UrdfErrors, CutUtf8CharacterAtTheEndIsAnXmlErrorNotAReadPastTheEnd) {
+  const std::string shown = "<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"\xE1";  // declaration: UTF-8
+  const std::string hidden = "\"/></robot>";
+  std::string text(256, '\0');
+  text.replace(0, shown.size(), shown);
+  text.replace(shown.size() + 2, hidden.size(), hidden);  // where the 3-byte step past the end lands
+  text.resize(shown.size());                              // the hidden bytes stay in the buffer
+  ASSERT_EQ(text, shown);
+  ASSERT_EQ(text.data()[shown.size() + 2], '"');
+  expect_urdf_error(text, "xml", "XML error");
+}
+
+// fuzz_urdf found a joint whose parent is its child (minimised below): urdfdom
+// found no root and leaked the links it had built, which held each other
+// (LeakSanitizer). Joints that form a loop are refused before urdfdom sees them.
+TEST(UrdfErrors, JointsThatFormALoop) {
+  expect_urdf_error("<robot name=\"r\"><link name=\"a\"/><joint name=\"j\" type=\"continuous\"><parent "
+                    "link=\"a\"/><child link=\"a\"/></joint></robot>",
+                    "link 'a'", "is its own ancestor");
+  // A loop of two links beside the real tree: x → y → x.
+  const std::string loop = replace(huang_urdf(), "</robot>", R"(  <link name="x"/>
+  <link name="y"/>
+  <joint name="to_y" type="fixed"><parent link="x"/><child link="y"/></joint>
+  <joint name="to_x" type="fixed"><parent link="y"/><child link="x"/></joint>
+</robot>)");
+  expect_urdf_error(loop, "link 'x'", "is its own ancestor");
+}
+
 TEST(UrdfErrors, LoopJointNotSpherical) {
   expect_urdf_error(replace(huang_urdf(), "name=\"leg_3_sphere\" type=\"spherical\"", "name=\"leg_3_sphere\" type=\"revolute\""),
                     "loop_joint 'leg_3_sphere'", "type must be \"spherical\"");
