@@ -116,6 +116,17 @@ class Reader {
     return v;
   }
 
+  /// A whole number in [lo, hi], for the integer settings: a value outside its
+  /// type's range (timing.cpu: 1e300) was cast with undefined behaviour (fuzz_run_file).
+  long long whole(const YAML::Node& map, const std::string& name, const std::string& prefix, long long fallback,
+                  long long lo, long long hi) const {
+    const double v = number(map, name, prefix, static_cast<double>(fallback));
+    if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)) || v != std::floor(v))
+      fail(prefix + name, "must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi),
+           map[name] ? map[name] : map);
+    return static_cast<long long>(v);
+  }
+
   const std::string& file() const { return file_; }
 
  private:
@@ -348,7 +359,9 @@ void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool
   L.friction_feedforward = rd.boolean(c, "friction_feedforward", p, false);
   L.disturbance_compensation = rd.boolean(c, "disturbance_compensation", p, false);
   L.estimator.bandwidth_rad_s = rd.positive(c, "estimator_bandwidth", p, L.estimator.bandwidth_rad_s);
-  L.stall_timeout_ns = static_cast<rt::Nanoseconds>(rd.positive(c, "watchdog_timeout", p, 0.01) * 1e9);
+  const double watchdog_s = rd.positive(c, "watchdog_timeout", p, 0.01);
+  if (watchdog_s > 3600) rd.fail("controller.watchdog_timeout", "must be at most 3600 s", c["watchdog_timeout"]);
+  L.stall_timeout_ns = static_cast<rt::Nanoseconds>(watchdog_s * 1e9);
   const std::string model = rd.text(c, "model", p, "model1");
   if (model != "model1" && model != "model2") rd.fail("controller.model", "must be model1 or model2", c["model"]);
   cfg.delta_model2 = model == "model2";
@@ -504,8 +517,8 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
     cfg.plant.encoder_noise_counts = rd.number(pl, "encoder_noise", p, 0);
     if (cfg.plant.encoder_noise_counts < 0) rd.fail("plant.encoder_noise", "must be >= 0", pl["encoder_noise"]);
     cfg.plant.friction = rd.boolean(pl, "friction", p, false);
-    cfg.plant.substeps = static_cast<int>(rd.positive(pl, "substeps", p, 1));
-    cfg.plant.seed = static_cast<std::uint64_t>(rd.number(pl, "seed", p, 1));
+    cfg.plant.substeps = static_cast<int>(rd.whole(pl, "substeps", p, 1, 1, 10000));
+    cfg.plant.seed = static_cast<std::uint64_t>(rd.whole(pl, "seed", p, 1, 0, 1LL << 53));  // exact in a double
     if (const YAML::Node m = pl["mismatch"]) {
       const std::string mp = "plant.mismatch.";
       rd.check_keys(m, "plant.mismatch", {"inertia", "platform_mass", "platform_inertia", "rod_mass", "rod_inertia",
@@ -553,11 +566,8 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
     } else {
       rd.fail("timing.overrun", "must be skip, catch_up or stop (got '" + policy + "')", t["overrun"]);
     }
-    cfg.schedule.max_catch_up = static_cast<int>(rd.number(t, "max_catch_up", p, 10));
-    cfg.realtime.fifo_priority = static_cast<int>(rd.number(t, "fifo_priority", p, 0));
-    if (cfg.realtime.fifo_priority < 0 || cfg.realtime.fifo_priority > 99) {
-      rd.fail("timing.fifo_priority", "must be in 0..99 (0: no SCHED_FIFO)", t["fifo_priority"]);
-    }
+    cfg.schedule.max_catch_up = static_cast<int>(rd.whole(t, "max_catch_up", p, 10, 0, 1'000'000));
+    cfg.realtime.fifo_priority = static_cast<int>(rd.whole(t, "fifo_priority", p, 0, 0, 99));  // 0: no SCHED_FIFO
     cfg.realtime.lock_memory = rd.boolean(t, "lock_memory", p, false);
     // Bounded: the loop thread's stack is 8 MiB; prefaulting beyond it (or a
     // negative size) crashed the run (issue #18, defect 3).
@@ -566,7 +576,7 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
       rd.fail("timing.prefault_stack_kib", "must be in 0..4096 KiB (half the 8 MiB thread stack)", t["prefault_stack_kib"]);
     }
     cfg.realtime.prefault_stack_bytes = static_cast<std::size_t>(prefault_kib * 1024);
-    cfg.realtime.cpu = static_cast<int>(rd.number(t, "cpu", p, -1));
+    cfg.realtime.cpu = static_cast<int>(rd.whole(t, "cpu", p, -1, -1, 1023));  // -1: no pinning; CPU_SETSIZE
   }
   return cfg;
 }

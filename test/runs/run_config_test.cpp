@@ -108,6 +108,38 @@ TEST(RunConfig, ASectionThatIsNotAMappingIsAnError) {
   expect_error(with_robot("trajectory: [hold]\ncontroller: {type: decoupling}\n"), "trajectory", 2);
 }
 
+// fuzz_run_file (UBSan float-cast-overflow): an integer setting far outside its
+// type (timing.max_catch_up: 1e300) was cast to int with undefined behaviour.
+// The integer settings are whole numbers in a range now; the watchdog at most an hour.
+TEST(RunConfig, IntegerSettingsAreWholeNumbersInTheirRange) {
+  const std::string head = "robot: huang2025\ntrajectory: {type: hold}\n";
+  const std::string controller = "controller: {type: decoupling}\n";
+  const auto expect_key = [&](const std::string& body, const std::string& key, const std::string& words) {
+    try {
+      (void)load_run_config_from_string(head + body, "t.yaml", ".", kRobots);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const RunConfigError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  expect_key(controller + "timing: {max_catch_up: 1e300}\n", "timing.max_catch_up", "whole number in 0..1000000");
+  expect_key(controller + "timing: {cpu: -1e300}\n", "timing.cpu", "whole number in -1..1023");
+  expect_key(controller + "timing: {fifo_priority: 1e10}\n", "timing.fifo_priority", "0..99");
+  expect_key(controller + "timing: {fifo_priority: 2.5}\n", "timing.fifo_priority", "whole number");
+  expect_key(controller + "plant: {substeps: 1e300}\n", "plant.substeps", "1..10000");
+  expect_key(controller + "plant: {seed: -1}\n", "plant.seed", "whole number");
+  expect_key("controller: {type: decoupling, watchdog_timeout: 1e300}\n", "controller.watchdog_timeout", "3600 s");
+  const RunConfig c = load_run_config_from_string(
+      head + controller + "plant: {substeps: 4, seed: 7}\ntiming: {cpu: 1, fifo_priority: 99, max_catch_up: 0}\n",
+      "t.yaml", ".", kRobots);
+  EXPECT_EQ(c.plant.substeps, 4);
+  EXPECT_EQ(c.plant.seed, 7u);
+  EXPECT_EQ(c.realtime.cpu, 1);
+  EXPECT_EQ(c.realtime.fifo_priority, 99);
+  EXPECT_EQ(c.schedule.max_catch_up, 0);
+}
+
 // trajectory {type: csv}: the table's own rates when it has them (a `pkm
 // excite` output), central differences otherwise; a missing column is named.
 TEST(RunConfig, CsvTrajectoryReadsTheTable) {
