@@ -148,6 +148,7 @@ TEST(RunConfig, CsvRatesThatContradictThePositionsAreRefused) {
       EXPECT_NE(std::string(e.what()).find("contradicts"), std::string::npos) << e.what();
     }
   }
+}
 
 // fuzz_run_file found that a bad number as the second or third value of
 // initial_pose aborted a build with asserts on (the error unwound through an
