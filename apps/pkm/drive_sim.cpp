@@ -103,7 +103,7 @@ int run_drive_sim(const DriveSimOptions& o) {
   for (;;) {
     server.service(1);
     const can::TimeUs now = monotonic_us();
-    if (stopping_since < 0 && g_stop_requested.load(std::memory_order_relaxed)) {
+    if (stopping_since < 0 && g_stop_requested.load(std::memory_order_acquire)) {
       for (auto& d : drives) d.quick_stop();
       stopping_since = now;
     }

@@ -21,7 +21,7 @@ static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_alw
 
 extern "C" inline void on_stop_signal(int signo) {
   g_stop_signal.store(signo, std::memory_order_relaxed);
-  g_stop_requested.store(true, std::memory_order_relaxed);
+  g_stop_requested.store(true, std::memory_order_release);  // publishes g_stop_signal to the acquire load
 }
 
 /// Installs the handlers from the start of the command (before the drives are

@@ -816,12 +816,18 @@ Eigen::VectorXd solve_weighted(const LinearSystem& system, const Vec3<double>& i
   return Eigen::VectorXd(x.cwiseQuotient(col_scale));
 }
 
-/// √(λ_max/λ_min) of (W S⁻¹)ᵀ(W S⁻¹), S the column norms.
+/// σ_max/σ_min of W S⁻¹, S the column norms, from the SVD of R of its QR
+/// factors (the same singular values): forming (W S⁻¹)ᵀ(W S⁻¹) would square
+/// the conditioning, so a rank-deficient W with no exactly zero column came
+/// out near 1/√ε ≈ 7·10⁷ instead of ≥ 1/ε (found in review).
 double condition_number(const LinearSystem& system) {
   const Eigen::MatrixXd Ws = system.W * system.col_scale.cwiseInverse().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(Ws.transpose() * Ws));
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Ws);
+  const Eigen::Index p = Ws.cols();
+  const Eigen::MatrixXd R = qr.matrixQR().topRows(p).triangularView<Eigen::Upper>();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(R);
   const Eigen::VectorXd sv = svd.singularValues();
-  return std::sqrt(sv[0] / sv[sv.size() - 1]);
+  return sv[0] / sv[sv.size() - 1];
 }
 
 /// Per-axis σ_j of the residual of x: Gautier & Poignet 2001, σ_j² = ‖ρ_j‖² /

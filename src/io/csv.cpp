@@ -4,6 +4,7 @@
 #include "pkm/io/csv.hpp"
 
 #include "pkm/io/input_file.hpp"
+#include "pkm/io/output_file.hpp"
 
 #include <csv.h>
 
@@ -230,26 +231,28 @@ void write_csv(const CsvTable& table, std::ostream& out) {
 }
 
 void write_csv(const CsvTable& table, const std::string& path) {
-  // Written beside `path` and renamed when complete: a crash, a kill or a full
-  // disk never leaves an existing file empty or cut (docs/robustness.md).
-  const std::string partial = path + ".partial";
+  // Written to a temporary beside `path` and renamed when complete: a crash,
+  // a kill or a full disk never leaves an existing file empty or cut
+  // (io/output_file.hpp, docs/robustness.md).
+  PartialFile file;
+  try {
+    file = create_partial_file(path);
+  } catch (const std::runtime_error& e) {
+    throw CsvError(path, std::string("cannot open for writing: ") + e.what());
+  }
   {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw CsvError(path, "cannot open for writing (" + partial + ")");
+    std::ofstream out(file.temporary, std::ios::binary | std::ios::trunc);
     write_csv(table, out);
     out.close();
     if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(partial, ignored);
+      discard_partial_file(file);
       throw CsvError(path, "write error (disk full?); the earlier file, if any, is unchanged");
     }
   }
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    throw CsvError(path, "cannot replace the file (" + error.message() + ")");
+  try {
+    commit_partial_file(file, path);
+  } catch (const std::runtime_error& e) {
+    throw CsvError(path, e.what());
   }
 }
 

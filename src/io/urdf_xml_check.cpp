@@ -38,9 +38,11 @@ std::optional<int> find_excess_nesting(std::string_view xml, int max_depth) {
       if (!skip_past("-->")) break;
     } else if (rest.starts_with("<![CDATA[")) {
       if (!skip_past("]]>")) break;
-    } else if (rest.starts_with("<?")) {
-      if (!skip_past("?>")) break;
-    } else if (rest.starts_with("<!")) {
+    } else if (rest.starts_with("<?") || rest.starts_with("<!")) {
+      // A declaration, processing instruction or DOCTYPE: TinyXML 2.6 reads
+      // these (TiXmlDeclaration, TiXmlUnknown) to the first '>', not to "?>"
+      // or a DOCTYPE's closing bracket, and parses what follows as markup;
+      // so does this scan (skipping to "?>" let "<?x>" hide a nest).
       if (!skip_past(">")) break;
     } else if (rest.starts_with("</")) {
       if (depth > 0) --depth;

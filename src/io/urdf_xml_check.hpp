@@ -20,8 +20,10 @@ namespace pkm::io::detail {
 inline constexpr int kMaxUrdfElementDepth = 64;
 
 /// The 1-based line at which `xml` nests elements deeper than `max_depth`, or
-/// nullopt. A lexical scan (comments, CDATA, processing instructions,
-/// declarations and quoted attribute values skipped) that never recurses.
+/// nullopt. A lexical scan that never recurses and skips what TinyXML 2.6
+/// does not nest: comments (to "-->"), CDATA (to "]]>"), processing
+/// instructions, declarations and DOCTYPEs (to the first '>', as TinyXML
+/// reads them) and quoted attribute values.
 std::optional<int> find_excess_nesting(std::string_view xml, int max_depth);
 
 /// A numeric attribute that is not what urdfdom needs.

@@ -169,41 +169,59 @@ std::string resolve_robot(const std::string& value, const std::string& base_dir,
 
 /// The given rate columns of a CSV trajectory agree with its positions
 /// (issue #18, defect 1: a `ddz` column that contradicted `z` drove the
-/// slider out of its stroke): at every interior row the central difference of
-/// the positions (of the velocities) must match the velocity (acceleration)
+/// slider out of its stroke): at every row the finite difference of the
+/// positions (of the velocities) must match the velocity (acceleration)
 /// column to 5 % of the column's scale, max |given| + max |difference|, plus
-/// a floor of 1e-6 (1e-4 for accelerations) in SI units. A smooth table
-/// sampled at ≥ 10 samples per period of its fastest harmonic passes (the
-/// central difference's error is (ωΔt)²/6 of the amplitude: 6.6 % at 10, 0.07 %
-/// at 100); `pkm excite` writes 1000. Throws CsvError naming the row and column.
+/// a floor of 1e-6 (1e-4 for accelerations) in SI units. Interior rows use
+/// the central difference, the first and the last row the second-order
+/// one-sided one (the table's end values are what the reference holds after
+/// it ends); a two-row table, the one difference for both rows. A smooth
+/// table sampled at ≥ 10 samples per period of its fastest harmonic passes
+/// (the central difference's error is (ωΔt)²/6 of the amplitude: 6.6 % at
+/// 10, 0.07 % at 100; the one-sided one's twice that); `pkm excite` writes
+/// 1000. A difference that overflows (rows 1e-310 s apart) is refused too.
+/// Throws CsvError naming the row and column.
 void check_rates_match_positions(const std::string& path, const std::vector<std::string>& axes,
                                  const std::vector<double>& time, const std::vector<control::TrajectorySample>& s) {
   const std::size_t n = time.size();
-  if (n < 3) return;
+  if (n < 2) return;
   for (int order = 1; order <= 2; ++order) {
     for (int i = 0; i < 3; ++i) {
       const auto value = [&](std::size_t k) { return order == 1 ? s[k].q[i] : s[k].qd[i]; };
       const auto given = [&](std::size_t k) { return order == 1 ? s[k].qd[i] : s[k].qdd[i]; };
-      double scale = 0, worst = -1;
+      // The derivative of `value` at row k from its neighbours.
+      const auto difference = [&](std::size_t k) {
+        if (n == 2) return (value(1) - value(0)) / (time[1] - time[0]);
+        if (k > 0 && k + 1 < n) return (value(k + 1) - value(k - 1)) / (time[k + 1] - time[k - 1]);
+        // Second-order one-sided, on rows a, b, c (k = a) or c, b, a (k = a, the last).
+        const std::size_t a = k, b = k == 0 ? 1 : n - 2, c = k == 0 ? 2 : n - 3;
+        const double h1 = time[b] - time[a], h2 = time[c] - time[b];  // both negative at the last row
+        return -(2 * h1 + h2) / (h1 * (h1 + h2)) * value(a) + (h1 + h2) / (h1 * h2) * value(b) -
+               h1 / (h2 * (h1 + h2)) * value(c);
+      };
+      const std::string column = (order == 1 ? "d" : "dd") + axes[static_cast<std::size_t>(i)];
+      const std::string from = (order == 1 ? "" : "d") + axes[static_cast<std::size_t>(i)];
+      double scale = 0, worst = -1, worst_difference = 0;
       std::size_t worst_row = 0;
-      double worst_difference = 0;
-      for (std::size_t k = 1; k + 1 < n; ++k) {
-        const double difference = (value(k + 1) - value(k - 1)) / (time[k + 1] - time[k - 1]);
-        scale = std::max({scale, std::abs(given(k)), std::abs(difference)});
-        const double error = std::abs(given(k) - difference);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double d = difference(k);
+        if (!std::isfinite(d)) {
+          throw CsvError(path, "data row " + std::to_string(k + 1) + ": the difference of '" + from +
+                                   "' over the neighbouring rows is not finite (rows too close in t?)");
+        }
+        scale = std::max({scale, std::abs(given(k)), std::abs(d)});
+        const double error = std::abs(given(k) - d);
         if (error > worst) {
           worst = error;
           worst_row = k;
-          worst_difference = difference;
+          worst_difference = d;
         }
       }
       const double tolerance = 0.05 * scale + (order == 1 ? 1e-6 : 1e-4);
       if (!(worst <= tolerance)) {
-        const std::string column = (order == 1 ? "d" : "dd") + axes[static_cast<std::size_t>(i)];
-        const std::string from = (order == 1 ? "" : "d") + axes[static_cast<std::size_t>(i)];
         throw CsvError(path, "data row " + std::to_string(worst_row + 1) + ": column '" + column + "' = " +
                                  io::format_csv_number(given(worst_row)) + " contradicts '" + from +
-                                 "' (its central difference is " + io::format_csv_number(worst_difference) +
+                                 "' (its finite difference is " + io::format_csv_number(worst_difference) +
                                  "; tolerance 5 % of the column's scale): fix the rates or leave all six out");
       }
     }

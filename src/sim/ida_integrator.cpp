@@ -205,6 +205,7 @@ struct IdaIntegrator::Impl {
   Eigen::Matrix<double, kN, kN> dF_dy{Eigen::Matrix<double, kN, kN>::Zero()};
   Mat6<double> M_cached{Mat6<double>::Zero()};
   Vec6<double> s_cached{Vec6<double>::Zero()};
+  int contacts_cached{0};  // end_stop_contacts() where dF_dy was evaluated
   double t_cached{0};
   long convergence_failures_cached{-1};
   bool jacobian_cached{false};
@@ -238,6 +239,43 @@ struct IdaIntegrator::Impl {
     AppliedLoads<double> loads = held;
     if (load_function) load_function(time, loads);
     return loads;
+  }
+
+  /// loads_at(t) with the end-stop forces at slider heights h and rates ḣ
+  /// added (end_stop.hpp): what the consistent states (v̇, λ at a restart, the
+  /// holding friction of a stuck slider) must balance, as the residual does.
+  AppliedLoads<double> loads_with_end_stops(double time, const Vec3<double>& h, const Vec3<double>& hd) const {
+    AppliedLoads<double> loads = loads_at(time);
+    const prs3::Limits<double>& lim = model.parameters().limits;
+    for (int i = 0; i < 3; ++i) {
+      loads.slider_force_N[i] += end_stop_force(h[i], hd[i], lim.slider_min_m, lim.slider_max_m, options.end_stops);
+    }
+    return loads;
+  }
+
+  /// loads_at(t) with the end stops at the pose q, rates q̇ (the slider
+  /// heights from IK, their rates J_h q̇); loads_at(t) if IK fails there (the
+  /// consistent-state solve that follows reports it).
+  AppliedLoads<double> loads_with_end_stops_at_pose(double time, const Vec3<double>& q, const Vec3<double>& qd) const {
+    prs3::Configuration<double> config;
+    Mat3<double> J_h_q;
+    if (!options.end_stops.enabled || prs3::compute_inverse_kinematics(model, q, config) != KinematicsStatus::kOk ||
+        prs3::compute_slider_jacobian(model, config, J_h_q) != KinematicsStatus::kOk) {
+      return loads_at(time);
+    }
+    return loads_with_end_stops(time, config.h_m, J_h_q * qd);
+  }
+
+  /// Which stops a state presses (bit 2i: lower stop of slider i, 2i + 1:
+  /// upper): a Jacobian evaluated with one pattern is not reused with another.
+  int end_stop_contacts(const double* Y) const {
+    const prs3::Limits<double>& lim = model.parameters().limits;
+    int mask = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (Y[3 + i] < lim.slider_min_m) mask |= 1 << (2 * i);
+      if (Y[3 + i] > lim.slider_max_m) mask |= 1 << (2 * i + 1);
+    }
+    return mask;
   }
 
   void update_state() {
@@ -340,6 +378,7 @@ bool evaluate_jacobian_parts(IdaIntegrator::Impl& impl, sunrealtype t, const dou
     }
   }
   impl.s_cached = s0;
+  impl.contacts_cached = impl.end_stop_contacts(Y);
   impl.t_cached = t;
   impl.jacobian_cached = A.allFinite() && impl.M_cached.allFinite();
   return impl.jacobian_cached;
@@ -369,6 +408,7 @@ int ida_jacobian(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vect
   const double moved = (Eigen::Map<const Vec6<double>>(Y) - impl.s_cached).cwiseAbs().maxCoeff();
   const bool reuse = impl.jacobian_cached && convergence_failures == impl.convergence_failures_cached &&
                      moved <= impl.options.jacobian_reuse_distance &&
+                     impl.end_stop_contacts(Y) == impl.contacts_cached &&
                      std::abs(t - impl.t_cached) <= impl.options.jacobian_reuse_age_s;
   impl.convergence_failures_cached = convergence_failures;
   if (reuse) {
@@ -549,7 +589,11 @@ KinematicsStatus consistent_state_with_modes(IdaIntegrator::Impl& m, double t, c
   const KinematicsStatus st = compute_redundant_start(m.model, q, qd_in, stuck, m.data, out);
   if (st != KinematicsStatus::kOk) return st;
   Vec6<double> r0;
-  const Mat6<double> M = redundant_mass_matrix(m.model, out.v, m.loads_at(t), FrictionSwitch{}, m.data, r0);
+  // The end stops are in the balance (stuck sliders too: the stop carries its
+  // share and the holding friction only the rest), as in the residual.
+  const AppliedLoads<double> loads =
+      m.loads_with_end_stops(t, Vec3<double>(out.s.tail<3>()), Vec3<double>(out.v.tail<3>()));
+  const Mat6<double> M = redundant_mass_matrix(m.model, out.v, loads, FrictionSwitch{}, m.data, r0);
   const auto& law = m.model.parameters().friction.prismatic;
   Eigen::Matrix<double, 12, 12> kkt = Eigen::Matrix<double, 12, 12>::Zero();
   Eigen::Matrix<double, 12, 1> rhs = Eigen::Matrix<double, 12, 1>::Zero();
@@ -609,7 +653,8 @@ bool restart_consistently(IdaIntegrator::Impl& m, double t) {
   ConsistentState cs;
   const KinematicsStatus st = m.modes.enabled
                                   ? settle_modes(m, t, q, qd, cs)
-                                  : compute_consistent_state(m.model, q, qd, m.loads_at(t), m.options.friction, m.data, cs);
+                                  : compute_consistent_state(m.model, q, qd, m.loads_with_end_stops_at_pose(t, q, qd),
+                                                             m.options.friction, m.data, cs);
   if (st != KinematicsStatus::kOk) return false;
   return reinit_from(m, t, cs, /*restart=*/true);
 }
@@ -652,8 +697,8 @@ SimStatus IdaIntegrator::initialize(double t0_s, const Vec3<double>& q0, const V
     for (int i = 0; i < 3; ++i) m.modes.sign[i] = hd[i] > 0 ? 1 : (hd[i] < 0 ? -1 : 0);
     if (settle_modes(m, t0_s, q0, qd0, cs) != KinematicsStatus::kOk) return SimStatus::kInconsistentStart;
     m.jacobian_cached = false;
-  } else if (compute_consistent_state(m.model, q0, qd0, m.loads_at(t0_s), m.options.friction, m.data, cs) !=
-             KinematicsStatus::kOk) {
+  } else if (compute_consistent_state(m.model, q0, qd0, m.loads_with_end_stops_at_pose(t0_s, q0, qd0),
+                                      m.options.friction, m.data, cs) != KinematicsStatus::kOk) {
     return SimStatus::kInconsistentStart;
   }
   if (!reinit_from(m, t0_s, cs, /*restart=*/false)) return SimStatus::kIntegratorError;

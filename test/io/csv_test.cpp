@@ -208,6 +208,32 @@ TEST(CsvTable, NonPrintableCellIsEscapedInTheMessage) {
   EXPECT_NE(m.find("'\\x1B]0;pwned\\x07' is not a number"), std::string::npos) << m;
 }
 
+// The temporary is created exclusively: a link planted as `<out>.partial` is
+// removed, not written through; an output that is a symlink is written
+// through to its file (found in review).
+TEST(CsvTable, WriteNeverFollowsAPlantedTemporaryAndKeepsASymlinkedOutput) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_csv_partial_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "victim.txt") << "precious\n";
+  std::filesystem::create_symlink(dir / "victim.txt", dir / "out.csv.partial");
+  CsvTable t;
+  t.columns = {"a"};
+  t.rows = {{1.0}};
+  write_csv(t, (dir / "out.csv").string());
+  std::ifstream victim(dir / "victim.txt");
+  std::string line;
+  std::getline(victim, line);
+  EXPECT_EQ(line, "precious");
+  EXPECT_EQ(read_csv((dir / "out.csv").string()).at(0, "a"), 1.0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.csv.partial"));
+  std::filesystem::create_symlink(dir / "out.csv", dir / "link.csv");
+  t.rows = {{2.0}};
+  write_csv(t, (dir / "link.csv").string());
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.csv"));
+  EXPECT_EQ(read_csv((dir / "out.csv").string()).at(0, "a"), 2.0);
+}
+
 TEST(CsvTable, WriteFailsLoudly) {
   CsvTable t;
   t.columns = {"a"};

@@ -398,6 +398,11 @@ TEST(UrdfErrors, DeepNestingIsRefusedBeforeParsing) {
   for (int i = 0; i < 50000; ++i) deep += "</a>";
   deep += "\n</robot>\n";
   expect_urdf_error(deep, "xml", "nested deeper than 64 levels");
+  // Behind a processing instruction TinyXML ends at its first '>' (review finding).
+  std::string hidden = "<?xml version=\"1.0\"?>\n<robot name=\"deep\"><?x>";
+  for (int i = 0; i < 50000; ++i) hidden += "<a>";
+  hidden += "?>";
+  expect_urdf_error(hidden, "xml", "nested deeper than 64 levels");
 }
 
 TEST(UrdfXmlCheck, NestingScanSkipsCommentsQuotesAndSelfClosingTags) {
@@ -406,6 +411,13 @@ TEST(UrdfXmlCheck, NestingScanSkipsCommentsQuotesAndSelfClosingTags) {
   EXPECT_EQ(find_excess_nesting("<a><b><c/></b></a>", 2), std::nullopt);
   EXPECT_EQ(find_excess_nesting("<a>\n<b>\n<c>\n</c></b></a>", 2), std::optional<int>(3));
   EXPECT_EQ(find_excess_nesting("<a><![CDATA[<b><c><d>]]></a>", 1), std::nullopt);
+  // TinyXML ends "<?…" and "<!…" at the first '>' and parses what follows:
+  // so does the scan (found in review: skipping "<?x>" to "?>" hid a nest).
+  std::string nest;
+  for (int i = 0; i < 100; ++i) nest += "<a>";
+  EXPECT_NE(find_excess_nesting("<robot><?x>" + nest + "?>", 64), std::nullopt);
+  EXPECT_NE(find_excess_nesting("<robot><?>" + nest, 64), std::nullopt);
+  EXPECT_NE(find_excess_nesting("<!DOCTYPE r [<!ENTITY e \"x\">]><robot>" + nest, 64), std::nullopt);
   // The shipped URDF is far from the limit.
   EXPECT_EQ(find_excess_nesting(huang_urdf(), 8), std::nullopt);
 }

@@ -120,26 +120,31 @@ TEST(RunConfig, LimitsNarrowTheRobotsAndEndStopsAreChecked) {
 TEST(RunConfig, CsvRatesThatContradictThePositionsAreRefused) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pkm_run_config_rates";
   std::filesystem::create_directories(dir);
-  const auto write = [&](const std::string& name, double ddz_factor, double dbeta_offset) {
+  const auto write = [&](const std::string& name, double ddz_factor, double dbeta_offset, double last_ddz_offset = 0) {
     std::ofstream csv(dir / name);
     csv.precision(17);
     csv << "t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta\n";
     const double w = 2 * std::numbers::pi;  // 1 Hz, 100 samples per period
     for (int k = 0; k <= 200; ++k) {
       const double t = 0.01 * k;
+      const double offset = k == 200 ? last_ddz_offset : 0.0;
       csv << t << "," << 0.01 * std::sin(w * t) << "," << 0.05 * std::cos(w * t) << ",0," << 0.01 * w * std::cos(w * t)
-          << "," << -0.05 * w * std::sin(w * t) << "," << dbeta_offset << "," << -ddz_factor * 0.01 * w * w * std::sin(w * t)
+          << "," << -0.05 * w * std::sin(w * t) << "," << dbeta_offset << "," << -ddz_factor * 0.01 * w * w * std::sin(w * t) + offset
           << "," << -0.05 * w * w * std::cos(w * t) << ",0\n";
     }
   };
   write("good.csv", 1.0, 0.0);
   write("ddz.csv", 10.0, 0.0);
   write("dbeta.csv", 1.0, 0.3);
+  // The last row's rates are what the reference holds after the table ends:
+  // checked too (one-sided differences; found in review).
+  write("last.csv", 1.0, 0.0, 1.0);  // 1 m/s² off in the last row only
   const auto run = [&](const std::string& csv) {
     return "robot: huang2025\ntrajectory: {type: csv, file: " + csv + "}\ncontroller: {type: decoupling}\n";
   };
   EXPECT_NO_THROW(load_run_config_from_string(run("good.csv"), "r.yaml", dir.string(), kRobots));
-  for (const auto& [csv, column] : {std::pair{"ddz.csv", "'ddz'"}, std::pair{"dbeta.csv", "'dbeta'"}}) {
+  for (const auto& [csv, column] :
+       {std::pair{"ddz.csv", "'ddz'"}, std::pair{"dbeta.csv", "'dbeta'"}, std::pair{"last.csv", "'ddz'"}}) {
     try {
       load_run_config_from_string(run(csv), "r.yaml", dir.string(), kRobots);
       ADD_FAILURE() << csv << " accepted";

@@ -66,13 +66,15 @@ struct PushResult {
   SimStatus last{SimStatus::kOk};
 };
 
-PushResult push_up(Method method, bool stops_on, double excess_N = 200) {
+PushResult push_up(Method method, bool stops_on, double excess_N = 200, bool held_command = false) {
   prs3::Parameters<double> p = test::huang2025_with_gravity(9.81);
   PlantOptions o;
   o.method = method;
   o.encoder_noise = false;
   o.clamp_force = false;
   o.ode.end_stops.enabled = stops_on;
+  o.ida.end_stops.enabled = stops_on;
+  if (held_command) o.ida = held_command_options();  // a restart at every command change, as in a run
   o.ida.end_stops.enabled = stops_on;
   o.ida.slider_end_stop_events = false;
   PushResult out;
@@ -85,10 +87,13 @@ PushResult push_up(Method method, bool stops_on, double excess_N = 200) {
   Plant plant(p, o);
   EXPECT_EQ(plant.reset(Vec3<double>::Zero()), SimStatus::kOk);
   const Vec3<double> F = Vec3<double>::Constant(test::static_share_N(p) + excess_N);
+  // A held command that changes every period (±1 N): the IDA plant restarts
+  // from a consistent state each time, in contact with the stop too.
+  const Vec3<double> ripple = Vec3<double>::Constant(held_command ? 1.0 : 0.0);
   out.highest = -INFINITY;
   SensorReadings r;
   for (int k = 0; k < 2000 && is_usable(out.last); ++k) {
-    out.last = plant.step(F, 1e-3, r);
+    out.last = plant.step(k % 2 == 0 ? Vec3<double>(F + ripple) : Vec3<double>(F - ripple), 1e-3, r);
     if (is_usable(out.last)) out.highest = std::max(out.highest, plant.state().h_m.maxCoeff());
   }
   out.final_height = plant.state().h_m.maxCoeff();
@@ -124,6 +129,17 @@ TEST(PlantEndStops, IdaHoldsASliderPushedPastItsStroke) {
   expect_held(with);
   const PushResult without = push_up(Method::kIda, false);
   EXPECT_GT(without.highest - without.slider_max, 0.1);
+}
+
+TEST(PlantEndStops, IdaRestartsConsistentlyAgainstTheStop) {
+  // The loop's IDA options restart at every command change; each restart's
+  // v̇ and λ must include the stop's force (found in review: without it every
+  // restart in contact started with v̇ off by F/m).
+  const PushResult with = push_up(Method::kIda, true, 200, true);
+  EXPECT_TRUE(is_usable(with.last)) << to_string(with.last);
+  expect_held(with);
+  const PushResult ode = push_up(Method::kOde, true, 200, true);
+  EXPECT_NEAR(ode.final_height, with.final_height, 1e-5);
 }
 
 TEST(PlantEndStops, OdeAndIdaAgreeAtTheStop) {

@@ -194,7 +194,7 @@ class ControlLoop {
   /// measured) slider speed above limits.slider_speed_max latches kStopSpeed
   /// (torque off on this cycle); false then.
   bool check_speed(const Vec3<double>& hd_m_s) {
-    if (hd_m_s.cwiseAbs().maxCoeff() > config_.limits.slider_speed_max_m_s) {
+    if (!(hd_m_s.cwiseAbs().maxCoeff() <= config_.limits.slider_speed_max_m_s)) {  // NaN too
       stop_reason_ |= kStopSpeed;
       return false;
     }
