@@ -120,8 +120,11 @@ void on_row(int /*terminator*/, void* data) {
 // libcsv trims spaces and tabs around an unquoted field: a name that starts or
 // ends with either is quoted, or it would not read back.
 bool needs_quotes(const std::string& name) {
+  // A name that starts with a UTF-8 BOM is quoted too: unquoted at the start
+  // of the file, parse_csv would drop it as the file's BOM (fuzz_csv).
   return name.find_first_of(",\"\r\n") != std::string::npos || name.empty() ||
-         name.front() == ' ' || name.back() == ' ' || name.front() == '\t' || name.back() == '\t';
+         name.front() == ' ' || name.back() == ' ' || name.front() == '\t' || name.back() == '\t' ||
+         name.rfind("\xEF\xBB\xBF", 0) == 0;
 }
 
 }  // namespace

@@ -172,6 +172,15 @@ TEST(CsvTable, Utf8ByteOrderMarkIsDropped) {
   ASSERT_EQ(t.columns.size(), 2u);
   EXPECT_EQ(t.columns[0], "t");
   EXPECT_EQ(t.at(0, "z"), 1.0);
+  // A column whose name itself starts with a BOM (two at the start of the
+  // file) round-trips: write_csv quotes it (fuzz_csv: it was written bare and
+  // read back as an empty file).
+  const CsvTable named = parse_csv("\xEF\xBB\xBF\xEF\xBB\xBF\n", "two-boms.csv");
+  ASSERT_EQ(named.columns.size(), 1u);
+  EXPECT_EQ(named.columns[0], "\xEF\xBB\xBF");
+  std::ostringstream out;
+  write_csv(named, out);
+  EXPECT_EQ(parse_csv(out.str(), "again.csv").columns, named.columns);
 }
 
 // Issue #18, defect 12: the duplicate-name check of the header compared every
