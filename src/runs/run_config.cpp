@@ -162,7 +162,11 @@ std::string resolve_robot(const std::string& value, const std::string& base_dir,
     candidates.push_back(fs::path(d) / (value + ".yaml"));
   }
   for (const auto& c : candidates) {
-    if (fs::is_regular_file(c)) return c.string();
+    // The error_code form: a name the file system refuses (too long, …) is
+    // just not a candidate; load_robot then names it (fuzz_run_file: the
+    // throwing form let std::filesystem::filesystem_error escape the loader).
+    std::error_code error;
+    if (fs::is_regular_file(c, error)) return c.string();
   }
   return value;
 }
@@ -237,7 +241,8 @@ control::TableTrajectory read_csv_trajectory(const Reader& rd, const YAML::Node&
   const std::string value = rd.text(t, "file", "trajectory.", "");
   if (value.empty()) rd.fail("trajectory.file", "missing (a CSV file, relative to the run file)", t);
   const std::filesystem::path relative = std::filesystem::path(base_dir) / value;
-  const std::string path = std::filesystem::path(value).is_absolute() || !std::filesystem::exists(relative)
+  std::error_code missing;
+  const std::string path = std::filesystem::path(value).is_absolute() || !std::filesystem::exists(relative, missing)
                                ? value
                                : relative.string();
   const std::vector<std::string> axes =

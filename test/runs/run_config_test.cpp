@@ -155,6 +155,16 @@ TEST(RunConfig, CsvRatesThatContradictThePositionsAreRefused) {
   }
 }
 
+// fuzz_run_file (on the merged code, 2026-12-22): a robot name the file system
+// refuses (longer than NAME_MAX) let std::filesystem::filesystem_error escape
+// the loader; it is the robot file's error naming the file now.
+TEST(RunConfig, ARobotNameTheFileSystemRefusesIsARobotFileError) {
+  const std::string name(5000, 'r');
+  EXPECT_THROW(load_run_config_from_string("robot: " + name + "\ntrajectory: {type: hold}\ncontroller: {type: decoupling}\n",
+                                           "r.yaml", ".", kRobots),
+               io::RobotFileError);
+}
+
 // fuzz_run_file found that a bad number as the second or third value of
 // initial_pose aborted a build with asserts on (the error unwound through an
 // Eigen comma initializer, whose destructor asserts on too few coefficients)
