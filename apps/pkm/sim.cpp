@@ -207,8 +207,12 @@ Command add_sim_command(CLI::App& pkm) {
               return kExitRowsFailed;
             }
             if (sum.end_stop_contact || sum.status == sim::SimStatus::kSliderEndStop) {
-              std::cerr << "pkm sim: warning: a slider reached its end stop (compliant stop: k = 2e5 N/m, "
-                           "Hunt-Crossley damping 0.5 s/m; docs/robustness.md)\n";
+              const sim::EndStopParameters& stop = opt.plant.ode.end_stops;  // ode and ida: the same defaults
+              std::snprintf(line, sizeof line,
+                            "pkm sim: warning: a slider reached its end stop (compliant stop: k = %.3g N/m, "
+                            "Hunt-Crossley damping %.3g s/m; docs/robustness.md)\n",
+                            stop.stiffness_N_per_m, stop.damping_s_per_m);
+              std::cerr << line;
             }
             return kExitOk;
           }};

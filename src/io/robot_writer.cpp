@@ -3,6 +3,8 @@
 
 #include "pkm/io/robot_writer.hpp"
 
+#include "pkm/io/output_file.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -99,30 +101,25 @@ std::string robot_yaml(const prs3::Parameters<double>& p, const std::string& com
 }
 
 void save_robot(const prs3::Parameters<double>& p, const std::string& path, const std::string& comment) {
-  // Beside `path` (the rename stays on one file system), unique per process.
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+  // Beside `path` (the rename stays on one file system), created exclusively
+  // (io/output_file.hpp); renamed only once it loads.
+  const PartialFile file = create_partial_file(path);
   {
-    std::ofstream out(temporary);
-    if (!out) throw std::runtime_error(path + ": cannot write robot file (" + std::strerror(errno) + ")");
+    std::ofstream out(file.temporary);
     out << robot_yaml(p, comment);
     out.close();
     if (!out) {
-      std::filesystem::remove(temporary);
+      discard_partial_file(file);
       throw std::runtime_error(path + ": error while writing robot file");
     }
   }
   try {
-    (void)load_robot(temporary);
+    (void)load_robot(file.temporary);
   } catch (const RobotFileError& e) {
-    std::filesystem::remove(temporary);
+    discard_partial_file(file);
     throw RobotFileError(path, e.key(), e.reason() + " (the file does not load; not written)", e.line());
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary);
-    throw std::runtime_error(path + ": cannot write robot file (" + ec.message() + ")");
-  }
+  commit_partial_file(file, path);
 }
 
 }  // namespace pkm::io

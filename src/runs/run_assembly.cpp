@@ -50,10 +50,8 @@ sim::PlantOptions prs3_plant_options(const RunConfig& cfg, sim::Method method) {
   po.encoder_noise = cfg.plant.encoder_noise_counts > 0;
   po.clamp_force = false;  // the loop's limiter saturates
   po.seed = cfg.plant.seed;
-  const sim::EndStopParameters stops{cfg.plant.end_stops, cfg.plant.end_stop_stiffness_N_per_m,
-                                     cfg.plant.end_stop_damping_s_per_m};
-  po.ode.end_stops = stops;
-  po.ida.end_stops = stops;
+  po.ode.end_stops = cfg.plant.end_stops;
+  po.ida.end_stops = cfg.plant.end_stops;
   return po;
 }
 
@@ -92,7 +90,7 @@ void AssembledRun::assemble_delta(const RunOptions& options) {
   po.inertia_scale = cfg.plant.mismatch.platform_mass;
   po.disturbance_scale = cfg.plant.disturbance == Disturbance::kMinh2020 ? cfg.plant.disturbance_scale : 0.0;
   po.substeps = cfg.plant.substeps;
-  po.end_stops = {cfg.plant.end_stops, cfg.plant.end_stop_stiffness_N_per_m, cfg.plant.end_stop_damping_s_per_m};
+  po.end_stops = cfg.plant.end_stops;
   sim_->delta = std::make_unique<sim::DeltaPlant>(cfg.robot.delta, po);
   if (!sim_->delta->reset(cfg.initial_pose)) throw RunSetupError(cfg.source_path + ": initial_pose is out of reach");
   sim_->adapter = std::make_unique<DeltaSimPlantAdapter>(*sim_->delta);

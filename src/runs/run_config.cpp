@@ -575,13 +575,14 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
                    "drive_path", "end_stops"});
     if (const YAML::Node es = pl["end_stops"]) {
       rd.check_keys(es, "plant.end_stops", {"enabled", "stiffness", "damping"});
-      cfg.plant.end_stops = rd.boolean(es, "enabled", "plant.end_stops.", true);
-      cfg.plant.end_stop_stiffness_N_per_m = rd.number(es, "stiffness", "plant.end_stops.", 2e5);
-      cfg.plant.end_stop_damping_s_per_m = rd.number(es, "damping", "plant.end_stops.", 0.5);
-      if (!(cfg.plant.end_stop_stiffness_N_per_m > 0 && cfg.plant.end_stop_stiffness_N_per_m <= 1e9)) {
+      sim::EndStopParameters& stops = cfg.plant.end_stops;  // defaults: sim::EndStopParameters
+      stops.enabled = rd.boolean(es, "enabled", "plant.end_stops.", stops.enabled);
+      stops.stiffness_N_per_m = rd.number(es, "stiffness", "plant.end_stops.", stops.stiffness_N_per_m);
+      stops.damping_s_per_m = rd.number(es, "damping", "plant.end_stops.", stops.damping_s_per_m);
+      if (!(stops.stiffness_N_per_m > 0 && stops.stiffness_N_per_m <= 1e9)) {
         rd.fail("plant.end_stops.stiffness", "must be in (0, 1e9] N/m", es["stiffness"] ? es["stiffness"] : es);
       }
-      if (!(cfg.plant.end_stop_damping_s_per_m >= 0 && cfg.plant.end_stop_damping_s_per_m <= 100)) {
+      if (!(stops.damping_s_per_m >= 0 && stops.damping_s_per_m <= 100)) {
         rd.fail("plant.end_stops.damping", "must be in [0, 100] s/m", es["damping"] ? es["damping"] : es);
       }
     }

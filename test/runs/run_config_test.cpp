@@ -108,10 +108,10 @@ TEST(RunConfig, LimitsNarrowTheRobotsAndEndStopsAreChecked) {
   EXPECT_EQ(c.loop.limits.slider_min_m, 0.0);
   EXPECT_EQ(c.loop.limits.slider_max_m, 0.9);
   EXPECT_EQ(c.loop.limits.slider_speed_max_m_s, 1.5);
-  EXPECT_FALSE(c.plant.end_stops);
+  EXPECT_FALSE(c.plant.end_stops.enabled);
   const RunConfig d = load_run_config_from_string(with_robot(head), "ok.yaml", ".", kRobots);
   EXPECT_TRUE(std::isinf(d.loop.limits.slider_speed_max_m_s));  // huang2025 states no speed limit
-  EXPECT_TRUE(d.plant.end_stops);
+  EXPECT_TRUE(d.plant.end_stops.enabled);
 }
 
 // Issue #18, defect 1: rate columns that contradict the positions (a ddz

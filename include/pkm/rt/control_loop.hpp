@@ -204,16 +204,19 @@ class ControlLoop {
   /// the reference within limits.slider_speed_max; the reason, or nothing.
   std::optional<std::string> speed_violation(const Vec3<double>& hd_ref) const {
     if (!hd_ref.allFinite()) return std::string("the reference's slider speeds are not finite (check its rates)");
+    return over_limit(hd_ref, config_.limits.slider_speed_max_m_s,
+                      "the reference moves slider %d at %.4g m/s, above limits.slider_speed_max = %.4g m/s");
+  }
+  /// The sentence `pattern` (printf arguments: slider number, value, limit;
+  /// positional %1$d, %2$g, %3$g to reorder them) for the slider of
+  /// `values` with the largest magnitude when it is above `limit`; else nothing.
+  static std::optional<std::string> over_limit(const Vec3<double>& values, double limit, const char* pattern) {
     int worst = 0;
-    hd_ref.cwiseAbs().maxCoeff(&worst);
-    if (std::abs(hd_ref[worst]) > config_.limits.slider_speed_max_m_s) {
-      char text[160];
-      std::snprintf(text, sizeof text,
-                    "the reference moves slider %d at %.4g m/s, above limits.slider_speed_max = %.4g m/s", worst + 1,
-                    hd_ref[worst], config_.limits.slider_speed_max_m_s);
-      return std::string(text);
-    }
-    return std::nullopt;
+    values.cwiseAbs().maxCoeff(&worst);
+    if (!(std::abs(values[worst]) > limit)) return std::nullopt;
+    char text[160];
+    std::snprintf(text, sizeof text, pattern, worst + 1, values[worst], limit);
+    return std::string(text);
   }
   /// The run-time stroke check's tolerance, in encoder counts.
   static constexpr double kStrokeMarginCounts = 4;
@@ -251,15 +254,8 @@ class ControlLoop {
   /// limits.force_max, or no law can track it; the reason, or nothing.
   std::optional<std::string> force_violation(const Vec3<double>& F_ref) const {
     if (!F_ref.allFinite()) return std::string("the reference's inverse dynamics is not finite (check its rates)");
-    int worst = 0;
-    F_ref.cwiseAbs().maxCoeff(&worst);
-    if (std::abs(F_ref[worst]) > config_.limits.force_max_N) {
-      char text[160];
-      std::snprintf(text, sizeof text, "the reference needs %.4g N on slider %d, above limits.force_max = %.4g N",
-                    F_ref[worst], worst + 1, config_.limits.force_max_N);
-      return std::string(text);
-    }
-    return std::nullopt;
+    return over_limit(F_ref, config_.limits.force_max_N,
+                      "the reference needs %2$.4g N on slider %1$d, above limits.force_max = %3$.4g N");
   }
   /// The safety envelope's stroke check of one reference sample: every slider
   /// height of the reference inside [limits.slider_min, limits.slider_max]

@@ -18,6 +18,7 @@
 #include "pkm/rt/control_loop.hpp"
 #include "pkm/rt/cycle_scheduler.hpp"
 #include "pkm/rt/linux_runner.hpp"
+#include "pkm/sim/end_stop.hpp"
 
 namespace pkm::runs {
 
@@ -57,9 +58,7 @@ struct PlantSection {
   bool permille_torque{false};     ///< torque set-points in ‰ of the rated torque (INT16)
   bool feedback_latency{false};    ///< feedback one period old (the TPDO of the previous SYNC)
   /// plant.end_stops: the compliant end stops at the robot's stroke (sim/end_stop.hpp).
-  bool end_stops{true};
-  double end_stop_stiffness_N_per_m{2e5};
-  double end_stop_damping_s_per_m{0.5};
+  sim::EndStopParameters end_stops{};
   std::uint64_t seed{1};
 };
 
