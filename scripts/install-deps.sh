@@ -22,6 +22,10 @@ PKM_APT_PACKAGES_CAN=(python3 python3-venv)
 # The libFuzzer targets (fuzz/, preset fuzz, scripts/fuzz.sh): clang 14 and its
 # runtime libraries (libFuzzer, ASan, UBSan).
 PKM_APT_PACKAGES_FUZZ=(clang-14 libclang-rt-14-dev)
+# The firmware cross build and its emulation (examples/firmware/,
+# scripts/firmware-qemu.sh, the firmware-qemu stage): the GNU Arm Embedded
+# compiler with newlib and its C++ library, and QEMU's mps2 boards.
+PKM_APT_PACKAGES_FIRMWARE=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm)
 
 # Prints the packages of "$@" that are not installed, one per line.
 pkm_missing_packages() {
@@ -37,13 +41,13 @@ pkm_missing_packages() {
 pkm_install_deps() {
   if ! command -v dpkg-query >/dev/null 2>&1; then
     echo "install-deps: dpkg-query not found; this script is for Debian 12." >&2
-    echo "install-deps: install by hand: ${PKM_APT_PACKAGES[*]} ${PKM_APT_PACKAGES_CAN[*]} ${PKM_APT_PACKAGES_FUZZ[*]}" >&2
+    echo "install-deps: install by hand: ${PKM_APT_PACKAGES[*]} ${PKM_APT_PACKAGES_CAN[*]} ${PKM_APT_PACKAGES_FUZZ[*]} ${PKM_APT_PACKAGES_FIRMWARE[*]}" >&2
     return 1
   fi
   local missing
-  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}")
+  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}" "${PKM_APT_PACKAGES_FIRMWARE[@]}")
   if [[ ${#missing[@]} -eq 0 ]]; then
-    echo "install-deps: all $((${#PKM_APT_PACKAGES[@]} + ${#PKM_APT_PACKAGES_CAN[@]} + ${#PKM_APT_PACKAGES_FUZZ[@]})) packages present"
+    echo "install-deps: all $((${#PKM_APT_PACKAGES[@]} + ${#PKM_APT_PACKAGES_CAN[@]} + ${#PKM_APT_PACKAGES_FUZZ[@]} + ${#PKM_APT_PACKAGES_FIRMWARE[@]})) packages present"
     return 0
   fi
   local -a sudo=()
@@ -58,7 +62,7 @@ pkm_install_deps() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
     apt-get install -y --no-install-recommends "${missing[@]}"
-  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}")
+  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}" "${PKM_APT_PACKAGES_FIRMWARE[@]}")
   if [[ ${#missing[@]} -ne 0 ]]; then
     echo "install-deps: still missing after apt-get: ${missing[*]}" >&2
     return 1
