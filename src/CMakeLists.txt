@@ -130,7 +130,8 @@ endif()
 add_library(pkm_runs
   runs/run_config.cpp
   runs/run_assembly.cpp
-  runs/can_rig.cpp)
+  runs/can_rig.cpp
+  runs/firmware_header.cpp)
 add_library(pkm::runs ALIAS pkm_runs)
 set_target_properties(pkm_runs PROPERTIES EXPORT_NAME runs)
 target_link_libraries(pkm_runs PUBLIC pkm_core pkm_io pkm_rt pkm_sim pkm_can PRIVATE yaml-cpp)

@@ -8,6 +8,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -41,6 +42,7 @@ Command add_ici_command(CLI::App& pkm);
 Command add_sim_command(CLI::App& pkm);
 Command add_drive_sim_command(CLI::App& pkm);
 Command add_run_command(CLI::App& pkm);
+Command add_firmware_header_command(CLI::App& pkm);  ///< firmware_header.cpp
 #ifdef PKM_HAVE_IDENT
 Command add_excite_command(CLI::App& pkm);    ///< ident.cpp
 Command add_identify_command(CLI::App& pkm);  ///< ident.cpp
@@ -54,6 +56,10 @@ inline constexpr const char* kRobotHelp =
 /// shipped robot directories when that exists; else `robot` unchanged (so
 /// load_robot reports it).
 std::string resolve_robot_path(const std::string& robot);
+
+/// The shipped robot directories (source tree, install prefix) where a run
+/// file's bare robot name is looked up.
+std::vector<std::string> shipped_robot_dirs();
 
 /// Loads the robot named by --robot (throws RobotFileError).
 io::RobotDescription load_robot_argument(const std::string& robot);

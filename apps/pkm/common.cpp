@@ -38,6 +38,17 @@ std::vector<std::string> robot_directories() {
 
 }  // namespace
 
+std::vector<std::string> shipped_robot_dirs() {
+  std::vector<std::string> d;
+#ifdef PKM_SOURCE_ROBOT_DIR
+  d.emplace_back(PKM_SOURCE_ROBOT_DIR);
+#endif
+#ifdef PKM_INSTALL_ROBOT_DIR
+  d.emplace_back(PKM_INSTALL_ROBOT_DIR);
+#endif
+  return d;
+}
+
 std::string resolve_robot_path(const std::string& robot) {
   if (is_file(robot) || robot.find('/') != std::string::npos) return robot;
   const std::string file = robot.ends_with(".yaml") ? robot : robot + ".yaml";

@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
       pkm::app::add_ici_command(pkm),
       pkm::app::add_sim_command(pkm),
       pkm::app::add_drive_sim_command(pkm),
-      pkm::app::add_run_command(pkm)};
+      pkm::app::add_run_command(pkm),
+      pkm::app::add_firmware_header_command(pkm)};
 #ifdef PKM_HAVE_IDENT
   commands.push_back(pkm::app::add_excite_command(pkm));
   commands.push_back(pkm::app::add_identify_command(pkm));

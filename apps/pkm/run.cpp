@@ -113,17 +113,6 @@ Vec3<double> parse_vec3(const std::string& text, const std::string& option) {
   return v;
 }
 
-std::vector<std::string> robot_dirs() {
-  std::vector<std::string> d;
-#ifdef PKM_SOURCE_ROBOT_DIR
-  d.emplace_back(PKM_SOURCE_ROBOT_DIR);
-#endif
-#ifdef PKM_INSTALL_ROBOT_DIR
-  d.emplace_back(PKM_INSTALL_ROBOT_DIR);
-#endif
-  return d;
-}
-
 /// `from_truth`: plot the plant truth (`<axis>_true`), else the estimate (`<axis>`: the CAN plant has no truth).
 void draw_plots(const std::string& csv_path, const std::string& png, bool is_delta, bool from_truth) {
   io::CsvTable t = io::read_csv(csv_path);
@@ -227,7 +216,7 @@ int run_command(const RunArgs& a) {
                      "`pkm drive-sim --listen`, or socketcan://IFACE)");
   }
   if (!can_plant && !a.can_url.empty()) throw UsageError("--can URL is used only with --plant can");
-  runs::RunConfig cfg = runs::load_run_config(a.config, robot_dirs());
+  runs::RunConfig cfg = runs::load_run_config(a.config, shipped_robot_dirs());
   if (a.duration) {
     if (const std::string why = runs::run_length_problem(*a.duration, cfg.rate_hz); !why.empty()) {
       throw UsageError("--duration: " + why);

@@ -136,3 +136,16 @@ add_test(NAME pkm_cli.drive_sim_signal_stop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_sim_signal_test.sh $<TARGET_FILE:pkm>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/hold-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/drive-sim-signal-work)
 set_tests_properties(pkm_cli.drive_sim_signal_stop PROPERTIES LABELS "cli" TIMEOUT 60)
+
+# The firmware image's run header is the run file's (examples/firmware/,
+# docs/firmware.md): `pkm firmware-header` regenerates it, and it must equal
+# the committed one.
+add_test(NAME pkm_cli.firmware_header_up_to_date
+  COMMAND ${CMAKE_COMMAND} -DPKM=$<TARGET_FILE:pkm> -DRUN=config/runs/huang2025-smc.yaml
+          -DHEADER=examples/firmware/generated/huang2025-smc.hpp
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware-header-huang2025-smc.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware_header_check.cmake
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(pkm_cli.firmware_header_up_to_date PROPERTIES LABELS "unit;cli")
+pkm_cli_test(pkm_cli.firmware_header_refuses_plant_friction 2 "plant.friction: slider friction"
+  firmware-header --config ${PROJECT_SOURCE_DIR}/config/runs/huang2025-actual-ct.yaml)
