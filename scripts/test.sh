@@ -8,19 +8,28 @@
 #                that handle raw memory, threads, sockets, C libraries; unit tests
 #   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
 #                header in one TU (pkm_core_firmware_check) and each header alone
-#   4. fuzz      the libFuzzer targets (preset fuzz, clang-14): each one for
+#   4. firmware-qemu  the controller core on a microcontroller (scripts/firmware-qemu.sh):
+#                cross builds of examples/firmware/ (Cortex-M7 double and float,
+#                Cortex-M4F float; build-fw-m7, build-fw-m7-float, build-fw-m4f), each
+#                run under QEMU (mps2-an500 / mps2-an386): the closed loop completes,
+#                no allocator in the link map, no double arithmetic in the float
+#                images' controller step, the stack within its bound, tracking
+#                within 5 µm / 5e-5 rad of the host `pkm run` (needs the ci stage's pkm)
+#   5. fuzz      the libFuzzer targets (preset fuzz, clang-14): each one for
 #                PKM_FUZZ_SECONDS (default 8) from its seed corpus; fails on any
 #                finding (scripts/fuzz.sh)
-#   5. package   install into a scratch prefix, build and run test/consumer
+#   6. package   install into a scratch prefix, build and run test/consumer
 #                (find_package(pkmcore)) — for the full and the core-only tree
 # Exits non-zero on the first failure.
 #
 #   scripts/test.sh
 # Environment: PKM_JOBS (build parallelism, default 2 — CI has 2 cores),
 # PKM_BUILD_DIR_PREFIX (default <repo>/build-: build-ci, build-asan, build-firmware,
-# build-fuzz), PKM_FUZZ_SECONDS (per fuzz target, default 8),
-# PKM_TEST_STAGES (default "ci asan firmware fuzz package"; a subset for local runs —
-# package installs the ci and firmware trees, so they must be built).
+# build-fuzz, build-fw-m7, …), PKM_FUZZ_SECONDS (per fuzz target, default 8),
+# PKM_FW_DURATION_S (simulated seconds of the firmware runs, default 2),
+# PKM_TEST_STAGES (default "ci asan firmware firmware-qemu fuzz package"; a subset for
+# local runs — package installs the ci and firmware trees and firmware-qemu runs
+# the ci tree's pkm, so they must be built).
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -31,7 +40,7 @@ ci_dir=${build_prefix}ci
 asan_dir=${build_prefix}asan
 firmware_dir=${build_prefix}firmware
 fuzz_dir=${build_prefix}fuzz
-stages=" ${PKM_TEST_STAGES:-ci asan firmware fuzz package} "
+stages=" ${PKM_TEST_STAGES:-ci asan firmware firmware-qemu fuzz package} "
 wanted() { [[ $stages == *" $1 "* ]]; }
 
 stage_name=setup
@@ -54,7 +63,7 @@ stage() {
 }
 stage_done() {
   local line
-  line=$(printf 'test.sh: stage %-9s %4d s' "$stage_name" $((SECONDS - stage_t0)))
+  line=$(printf 'test.sh: stage %-13s %4d s' "$stage_name" $((SECONDS - stage_t0)))
   timings+=("$line")
   echo "=== $line"
 }
@@ -106,6 +115,13 @@ if wanted firmware; then
   cmake --preset firmware -B "$firmware_dir"
   cmake --build "$firmware_dir" -j"$jobs" --target pkm_core_firmware_check all_verify_interface_header_sets
   ctest --test-dir "$firmware_dir" --output-on-failure --no-tests=error
+  stage_done
+fi
+
+if wanted firmware-qemu; then
+  stage firmware-qemu
+  PKM_BUILD_DIR_PREFIX=$build_prefix PKM_JOBS=$jobs PKM_FW_PKM=$ci_dir/apps/pkm \
+    bash "$repo/scripts/firmware-qemu.sh"
   stage_done
 fi
 
