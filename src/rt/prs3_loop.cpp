@@ -1,22 +1,17 @@
 /// \file prs3_loop.cpp
-/// The 3-PRS control cycle; equations in prs3_loop.hpp and docs/control.md.
+/// The 3-PRS control cycle around the controller step (control/prs3_controller.hpp).
 #include "pkm/rt/prs3_loop.hpp"
 
 #include <cmath>
 
-#include "pkm/control/feedback_linearization.hpp"
-#include "pkm/core/friction.hpp"
+#include "pkm/prs3/dynamics.hpp"
 #include "pkm/prs3/workspace.hpp"
 
 namespace pkm::rt {
 
 Prs3ControlLoop::Prs3ControlLoop(const prs3::Model<double>& controller_model, const LoopConfig& config)
-    : ControlLoop(config, controller_model.parameters().actuator), model_(controller_model) {
+    : ControlLoop(config), model_(controller_model), controller_(model_, config) {
   validate_loop_config(config, "3-PRS", /*supports_task_space_laws=*/true);
-  estimator_ = control::Prs3StateEstimator(model_, config.estimator);
-  pid_ = control::JointPid(config.pid);
-  outer_ = control::JointSpaceOuterLoop(config.computed_torque);
-  smc_ = control::SlidingModeOuterLoop(config.sliding_mode);
 }
 
 control::TrajectorySample Prs3ControlLoop::reference(double t_s, const Vec3<double>& q0) const {
@@ -60,115 +55,15 @@ std::optional<TrajectoryViolation> Prs3ControlLoop::find_workspace_violation(dou
 
 void Prs3ControlLoop::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
   reset_common(t0_ns);
-  pid_.reset();
-  outer_.reset();
-  smc_.reset();
-  const Vec3<double> h0 = heights(sensors);
-  if (!h0.allFinite()) {
-    stop_reason_ |= kStopNonFiniteInput;
-    return;
-  }
-  estimator_.reset(h0);
-  // One update at the start pose converges the FK: q₀ is the measured pose.
-  if (estimator_.update(h0, to_seconds(config_.period_ns)) != KinematicsStatus::kOk) {
-    stop_reason_ |= kStopEstimator;
-    return;
-  }
-  q0_ = estimator_.q();
+  stop_reason_ |= controller_.start(controller_input(sensors), to_seconds(config_.period_ns));
 }
 
 const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanoseconds now_ns) {
   const auto [dt, t] = begin_step(now_ns);
-  CycleRecord& r = record_;
   const control::TrajectorySample ref = reference(t);
-  r.q_ref = ref.q;
+  record_.q_ref = ref.q;
   if (stopped()) return output_stopped();
-
-  // 1. Sensors → state.
-  Vec3<double> h;
-  if (!measure_heights(sensors, h)) return output_stopped();
-  if (estimator_.update(h, dt) != KinematicsStatus::kOk) {
-    stop_reason_ |= kStopEstimator;
-    return output_stopped();
-  }
-  const Vec3<double>& q = estimator_.q();
-  Vec3<double> qd = estimator_.qd();
-  Vec3<double> hd = estimator_.hd();
-  if (sensors.use_rates) hd = sensors.hd_m_s;
-  if (!check_speed(hd)) return output_stopped();
-  // The joint-space laws act on the measured heights with the α–β filter, on
-  // the estimated ones (now, across the feedback latency) with the observer.
-  const Vec3<double> h_state = estimator_.uses_model() ? estimator_.h() : h;
-
-  // 2. Model terms at the estimate and the reference.
-  if (prs3::compute_dynamics_terms(model_, q, qd, data_) != KinematicsStatus::kOk) {
-    stop_reason_ |= kStopEstimator;
-    return output_stopped();
-  }
-  if (sensors.use_rates) {
-    qd = data_.vel.J_h_q.inverse() * hd;
-    if (prs3::compute_dynamics_terms(model_, q, qd, data_) != KinematicsStatus::kOk) {
-      stop_reason_ |= kStopEstimator;
-      return output_stopped();
-    }
-  }
-  const bool ref_ok = prs3::compute_dynamics_terms(model_, ref.q, ref.qd, data_ref_) == KinematicsStatus::kOk;
-  const Vec3<double> h_ref = ref_ok ? data_ref_.config.h_m : h_state;
-  const Vec3<double> hd_ref = ref_ok ? Vec3<double>(data_ref_.vel.J_h_q * ref.qd) : Vec3<double>::Zero();
-  const Vec3<double> hdd_ref =
-      ref_ok ? Vec3<double>(data_ref_.vel.J_h_q * ref.qdd + data_ref_.rates.hdd_bias) : Vec3<double>::Zero();
-  r.h_ref_m = h_ref;
-  r.q = q;
-  r.error = q - ref.q;
-
-  // 3. Controller. d̂: the observer's estimate of the slider acceleration the
-  // model misses (zero unless estimated), subtracted from v when asked.
-  const Vec3<double>& d_hat = estimator_.joints().observer().disturbance();
-  Vec3<double> F = Vec3<double>::Zero();
-  switch (config_.controller) {
-    case ControllerKind::kJointPid: {
-      Vec3<double> ff = Vec3<double>::Zero();
-      if (config_.gravity_feedforward) ff = data_.vel.J_h_q.transpose().inverse() * data_.G;
-      F = pid_.update(h_ref, hd_ref, h_state, ff, dt);
-      break;
-    }
-    case ControllerKind::kComputedTorque: {
-      Vec3<double> v = outer_.update(h_state, hd, h_ref, hd_ref, hdd_ref, dt);
-      if (config_.disturbance_compensation) v -= d_hat;
-      F = control::prs3_joint_space_forces(data_, v);
-      break;
-    }
-    case ControllerKind::kSlidingMode: {
-      Vec3<double> v = smc_.update(q, qd, ref.q, ref.qd, ref.qdd, dt);
-      r.surface = smc_.surface();
-      if (config_.disturbance_compensation) v -= data_.vel.J_h_q.inverse() * d_hat;
-      F = control::feedback_linearizing_forces(data_, v);
-      break;
-    }
-    case ControllerKind::kDecoupling: {
-      Vec3<double> v = config_.virtual_input;
-      if (config_.disturbance_compensation) v -= data_.vel.J_h_q.inverse() * d_hat;
-      F = control::feedback_linearizing_forces(data_, v);
-      break;
-    }
-  }
-  if (config_.friction_feedforward) {
-    const auto& fr = model_.parameters().friction.prismatic;
-    for (int i = 0; i < 3; ++i) F[i] += friction_force(fr, hd_ref[i], 0.0);
-  }
-
-  // 4. Limits, torque, record (non-finite → safe stop).
-  const Vec3<double>& command = finish_step(F, h, dt);
-
-  // 5. The observer predicts the next period with the model's acceleration
-  // for the command applied (its friction included, at the estimated rates).
-  if (estimator_.uses_model()) {
-    Vec3<double> F_net = command;
-    const auto& fr = model_.parameters().friction.prismatic;
-    for (int i = 0; i < 3; ++i) F_net[i] -= friction_force(fr, hd[i], 0.0);
-    estimator_.set_applied_acceleration(prs3::joint_space_accelerations(data_, F_net));
-  }
-  return command;
+  return take_output(controller_.step(controller_input(sensors), ref, dt));
 }
 
 }  // namespace pkm::rt

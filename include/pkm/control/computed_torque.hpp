@@ -13,9 +13,11 @@
 ///
 /// For the 3-PRS the projected model follows from the task-space terms:
 /// ḧ = J q̈ + ḣ_bias, so F = J⁻ᵀ [M J⁻¹ (v − ḣ_bias) + C q̇ + G].
+/// Scalar-templated; `ComputedTorqueGains`, `JointSpaceOuterLoop` are the double instantiations.
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -24,14 +26,23 @@
 
 namespace pkm::control {
 
-struct ComputedTorqueGains {
-  Vec3<double> kp{Vec3<double>::Constant(2500)};  ///< 1/s²  (Minh 2020 §5: 2500)
-  Vec3<double> kd{Vec3<double>::Constant(150)};   ///< 1/s   (Minh 2020 §5: 150)
-  Vec3<double> ki{Vec3<double>::Zero()};          ///< 1/s³  (Minh 2020 §5 PID: 250)
-  double integral_limit_m_s{INFINITY};            ///< bound on |K_I ∫e|, m/s² units of v
+template <class Scalar>
+struct ComputedTorqueGainsTpl {
+  Vec3<Scalar> kp{Vec3<Scalar>::Constant(Scalar(2500))};  ///< 1/s²  (Minh 2020 §5: 2500)
+  Vec3<Scalar> kd{Vec3<Scalar>::Constant(Scalar(150))};   ///< 1/s   (Minh 2020 §5: 150)
+  Vec3<Scalar> ki{Vec3<Scalar>::Zero()};                  ///< 1/s³  (Minh 2020 §5 PID: 250)
+  Scalar integral_limit_m_s{std::numeric_limits<Scalar>::infinity()};  ///< bound on |K_I ∫e|, m/s² units of v
+
+  template <class NewScalar>
+  ComputedTorqueGainsTpl<NewScalar> cast() const {
+    return {kp.template cast<NewScalar>(), kd.template cast<NewScalar>(), ki.template cast<NewScalar>(),
+            NewScalar(integral_limit_m_s)};
+  }
 };
+using ComputedTorqueGains = ComputedTorqueGainsTpl<double>;
 
 /// Minh 2020 eq. (37): the reason the gains are not Hurwitz, or nothing.
+/// Setup code (allocates the message).
 inline std::optional<std::string> check_hurwitz(const ComputedTorqueGains& g) {
   for (int i = 0; i < 3; ++i) {
     const std::string axis = "axis " + std::to_string(i + 1);
@@ -47,20 +58,23 @@ inline std::optional<std::string> check_hurwitz(const ComputedTorqueGains& g) {
 }
 
 /// The joint-space outer law v = ḧ_d − K_D ė − K_P e − K_I ∫e with a bounded integral.
-class JointSpaceOuterLoop {
+template <class Scalar>
+class JointSpaceOuterLoopTpl {
  public:
-  JointSpaceOuterLoop() = default;
-  explicit JointSpaceOuterLoop(const ComputedTorqueGains& gains) : gains_(gains) {}
+  JointSpaceOuterLoopTpl() = default;
+  explicit JointSpaceOuterLoopTpl(const ComputedTorqueGainsTpl<Scalar>& gains) : gains_(gains) {}
   void reset() { integral_.setZero(); }
-  Vec3<double> update(const Vec3<double>& h, const Vec3<double>& hd, const Vec3<double>& h_ref,
-                      const Vec3<double>& hd_ref, const Vec3<double>& hdd_ref, double dt) {
-    const Vec3<double> e = h - h_ref;
-    const Vec3<double> ed = hd - hd_ref;
+  Vec3<Scalar> update(const Vec3<Scalar>& h, const Vec3<Scalar>& hd, const Vec3<Scalar>& h_ref,
+                      const Vec3<Scalar>& hd_ref, const Vec3<Scalar>& hdd_ref, Scalar dt) {
+    using std::abs;
+    using std::copysign;
+    const Vec3<Scalar> e = h - h_ref;
+    const Vec3<Scalar> ed = hd - hd_ref;
     integral_ += e * dt;
-    Vec3<double> ki_int = gains_.ki.cwiseProduct(integral_);
+    Vec3<Scalar> ki_int = gains_.ki.cwiseProduct(integral_);
     for (int i = 0; i < 3; ++i) {
-      if (std::abs(ki_int[i]) > gains_.integral_limit_m_s && gains_.ki[i] > 0) {
-        ki_int[i] = std::copysign(gains_.integral_limit_m_s, ki_int[i]);
+      if (abs(ki_int[i]) > gains_.integral_limit_m_s && gains_.ki[i] > Scalar(0)) {
+        ki_int[i] = copysign(gains_.integral_limit_m_s, ki_int[i]);
         integral_[i] = ki_int[i] / gains_.ki[i];
       }
     }
@@ -68,15 +82,17 @@ class JointSpaceOuterLoop {
   }
 
  private:
-  ComputedTorqueGains gains_{};
-  Vec3<double> integral_{Vec3<double>::Zero()};
+  ComputedTorqueGainsTpl<Scalar> gains_{};
+  Vec3<Scalar> integral_{Vec3<Scalar>::Zero()};
 };
+using JointSpaceOuterLoop = JointSpaceOuterLoopTpl<double>;
 
 /// Slider forces for the joint-space acceleration `v` on the 3-PRS model at
 /// the state whose dynamics terms are in `data` (compute_dynamics_terms).
-inline Vec3<double> prs3_joint_space_forces(const prs3::DynamicsData<double>& data, const Vec3<double>& v) {
-  const Mat3<double>& J = data.vel.J_h_q;
-  const Vec3<double> qdd = J.inverse() * (v - data.rates.hdd_bias);
+template <class Scalar>
+Vec3<Scalar> prs3_joint_space_forces(const prs3::DynamicsData<Scalar>& data, const Vec3<Scalar>& v) {
+  const Mat3<Scalar>& J = data.vel.J_h_q;
+  const Vec3<Scalar> qdd = J.inverse() * (v - data.rates.hdd_bias);
   return J.transpose().inverse() * (data.M * qdd + data.C_qd + data.G);
 }
 

@@ -16,7 +16,8 @@
 namespace pkm::control {
 
 /// Slider forces that make q̈ = v at the state in `data` (compute_dynamics_terms).
-inline Vec3<double> feedback_linearizing_forces(const prs3::DynamicsData<double>& data, const Vec3<double>& v) {
+template <class Scalar>
+Vec3<Scalar> feedback_linearizing_forces(const prs3::DynamicsData<Scalar>& data, const Vec3<Scalar>& v) {
   return data.vel.J_h_q.transpose().inverse() * (data.M * v + data.C_qd + data.G);
 }
 

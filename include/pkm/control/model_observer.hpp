@@ -38,11 +38,13 @@
 
 namespace pkm::control {
 
-struct ModelObserverConfig {
-  double bandwidth_rad_s{300.0};      ///< ω: every error pole at e^{−ω T}
-  bool estimate_disturbance{false};   ///< third state: the acceleration the model misses
-  int latency_periods{0};             ///< 0 or 1: the measurement is this many periods old
+template <class Scalar>
+struct ModelObserverConfigTpl {
+  Scalar bandwidth_rad_s{Scalar(300)};  ///< ω: every error pole at e^{−ω T}
+  bool estimate_disturbance{false};     ///< third state: the acceleration the model misses
+  int latency_periods{0};               ///< 0 or 1: the measurement is this many periods old
 };
+using ModelObserverConfig = ModelObserverConfigTpl<double>;
 
 /// The discrete gains (l₁, l₂, l₃) of the observer for pole p = e^{−ω T}
 /// (the file comment); l₃ = 0 without the disturbance state.
@@ -73,7 +75,8 @@ template <class Scalar>
 class ModelObserver {
  public:
   ModelObserver() = default;
-  explicit ModelObserver(const ModelObserverConfig& config)
+  template <class ConfigScalar>
+  explicit ModelObserver(const ModelObserverConfigTpl<ConfigScalar>& config)
       : bandwidth_rad_s_(static_cast<Scalar>(config.bandwidth_rad_s)),
         estimate_disturbance_(config.estimate_disturbance),
         delayed_(config.latency_periods > 0) {}

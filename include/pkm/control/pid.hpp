@@ -9,29 +9,48 @@
 /// anti-windup by conditional integration: the integrator is frozen whenever
 /// the output is saturated and the error would drive it further into
 /// saturation (clamping), plus a hard bound |K_i ∫e| ≤ integral_limit.
-/// Allocation-free; update() is O(1) per axis.
+/// Allocation-free; update() is O(1) per axis. Scalar-templated
+/// (`JointPidTpl<float>` on a single-precision FPU); `JointPid` and `PidGains`
+/// are the double instantiations.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "pkm/core/types.hpp"
 
 namespace pkm::control {
 
-struct PidGains {
-  double kp{0};               ///< N/m
-  double ki{0};               ///< N/(m·s)
-  double kd{0};               ///< N·s/m
-  double derivative_filter_s{0.002};  ///< T_f of the derivative low-pass (0: raw difference)
-  double output_limit{INFINITY};      ///< |u| bound used for anti-windup, N
-  double integral_limit{INFINITY};    ///< |K_i ∫e| bound, N
-};
+template <class Scalar>
+struct PidGainsTpl {
+  Scalar kp{0};               ///< N/m
+  Scalar ki{0};               ///< N/(m·s)
+  Scalar kd{0};               ///< N·s/m
+  Scalar derivative_filter_s{Scalar(0.002)};  ///< T_f of the derivative low-pass (0: raw difference)
+  Scalar output_limit{std::numeric_limits<Scalar>::infinity()};    ///< |u| bound used for anti-windup, N
+  Scalar integral_limit{std::numeric_limits<Scalar>::infinity()};  ///< |K_i ∫e| bound, N
 
-class JointPid {
+  template <class NewScalar>
+  PidGainsTpl<NewScalar> cast() const {
+    return {NewScalar(kp), NewScalar(ki), NewScalar(kd), NewScalar(derivative_filter_s), NewScalar(output_limit),
+            NewScalar(integral_limit)};
+  }
+};
+using PidGains = PidGainsTpl<double>;
+
+/// The three axes' gains in another scalar.
+template <class NewScalar, class Scalar>
+std::array<PidGainsTpl<NewScalar>, 3> cast_gains(const std::array<PidGainsTpl<Scalar>, 3>& gains) {
+  return {gains[0].template cast<NewScalar>(), gains[1].template cast<NewScalar>(),
+          gains[2].template cast<NewScalar>()};
+}
+
+template <class Scalar>
+class JointPidTpl {
  public:
-  JointPid() = default;
-  explicit JointPid(const std::array<PidGains, 3>& gains) : gains_(gains) {}
+  JointPidTpl() = default;
+  explicit JointPidTpl(const std::array<PidGainsTpl<Scalar>, 3>& gains) : gains_(gains) {}
 
   void reset() {
     integral_.setZero();
@@ -43,27 +62,28 @@ class JointPid {
   /// One control period. `reference`, `measurement` in m (slider heights),
   /// `reference_rate` m/s (used as velocity feed-forward of the D term:
   /// −K_d (ẏ_f − ṙ)), `feedforward` N, `dt` s > 0. Returns the force, N.
-  Vec3<double> update(const Vec3<double>& reference, const Vec3<double>& reference_rate,
-                      const Vec3<double>& measurement, const Vec3<double>& feedforward, double dt) {
+  Vec3<Scalar> update(const Vec3<Scalar>& reference, const Vec3<Scalar>& reference_rate,
+                      const Vec3<Scalar>& measurement, const Vec3<Scalar>& feedforward, Scalar dt) {
+    using std::exp;
     if (!initialised_) {
       last_measurement_ = measurement;
       derivative_ = reference_rate;
       initialised_ = true;
     }
-    Vec3<double> u;
+    Vec3<Scalar> u;
     for (int i = 0; i < 3; ++i) {
-      const PidGains& g = gains_[i];
-      const double e = reference[i] - measurement[i];
-      const double raw_rate = (measurement[i] - last_measurement_[i]) / dt;
+      const PidGainsTpl<Scalar>& g = gains_[i];
+      const Scalar e = reference[i] - measurement[i];
+      const Scalar raw_rate = (measurement[i] - last_measurement_[i]) / dt;
       // Exact discretisation of the first-order low-pass.
-      const double a = g.derivative_filter_s > 0 ? std::exp(-dt / g.derivative_filter_s) : 0.0;
-      derivative_[i] = a * derivative_[i] + (1 - a) * raw_rate;
-      const double p_term = g.kp * e;
-      const double d_term = -g.kd * (derivative_[i] - reference_rate[i]);
-      const double candidate_integral = integral_[i] + g.ki * e * dt;
-      const double unsaturated = p_term + candidate_integral + d_term + feedforward[i];
-      const bool saturated_high = unsaturated > g.output_limit && e > 0;
-      const bool saturated_low = unsaturated < -g.output_limit && e < 0;
+      const Scalar a = g.derivative_filter_s > Scalar(0) ? exp(-dt / g.derivative_filter_s) : Scalar(0);
+      derivative_[i] = a * derivative_[i] + (Scalar(1) - a) * raw_rate;
+      const Scalar p_term = g.kp * e;
+      const Scalar d_term = -g.kd * (derivative_[i] - reference_rate[i]);
+      const Scalar candidate_integral = integral_[i] + g.ki * e * dt;
+      const Scalar unsaturated = p_term + candidate_integral + d_term + feedforward[i];
+      const bool saturated_high = unsaturated > g.output_limit && e > Scalar(0);
+      const bool saturated_low = unsaturated < -g.output_limit && e < Scalar(0);
       if (!saturated_high && !saturated_low) {
         integral_[i] = std::clamp(candidate_integral, -g.integral_limit, g.integral_limit);
       }
@@ -73,15 +93,16 @@ class JointPid {
     return u;
   }
 
-  const Vec3<double>& integral() const { return integral_; }
-  const Vec3<double>& filtered_rate() const { return derivative_; }
+  const Vec3<Scalar>& integral() const { return integral_; }
+  const Vec3<Scalar>& filtered_rate() const { return derivative_; }
 
  private:
-  std::array<PidGains, 3> gains_{};
-  Vec3<double> integral_{Vec3<double>::Zero()};
-  Vec3<double> derivative_{Vec3<double>::Zero()};
-  Vec3<double> last_measurement_{Vec3<double>::Zero()};
+  std::array<PidGainsTpl<Scalar>, 3> gains_{};
+  Vec3<Scalar> integral_{Vec3<Scalar>::Zero()};
+  Vec3<Scalar> derivative_{Vec3<Scalar>::Zero()};
+  Vec3<Scalar> last_measurement_{Vec3<Scalar>::Zero()};
   bool initialised_{false};
 };
+using JointPid = JointPidTpl<double>;
 
 }  // namespace pkm::control

@@ -9,6 +9,7 @@
 /// σ = sgn (paper; chatters) or sat(s/φ) with a boundary layer φ > 0 (option).
 /// Huang prints (48) and (51) with "c e" / "−ė" where the derivative of
 /// s = ė + c e needs c ė; we implement the derivation (docs/control.md).
+/// Scalar-templated; `SlidingModeOuterLoop` is the double instantiation.
 
 #include <algorithm>
 #include <cmath>
@@ -17,35 +18,45 @@
 
 namespace pkm::control {
 
-struct SlidingModeGains {
-  Vec3<double> c{Vec3<double>::Constant(10)};     ///< surface slope, 1/s (paper: 10)
-  Vec3<double> epsilon{Vec3<double>::Constant(1)};  ///< switching gain (paper: 1)
-  Vec3<double> kappa{Vec3<double>::Constant(1)};    ///< exponential reaching gain, 1/s (paper: 1)
-  Vec3<double> c_integral{Vec3<double>::Zero()};  ///< integral term of the surface, 1/s² (0: paper)
-  Vec3<double> boundary_layer{Vec3<double>::Zero()};  ///< φ; 0 = sign function (paper)
-};
+template <class Scalar>
+struct SlidingModeGainsTpl {
+  Vec3<Scalar> c{Vec3<Scalar>::Constant(Scalar(10))};       ///< surface slope, 1/s (paper: 10)
+  Vec3<Scalar> epsilon{Vec3<Scalar>::Constant(Scalar(1))};  ///< switching gain (paper: 1)
+  Vec3<Scalar> kappa{Vec3<Scalar>::Constant(Scalar(1))};    ///< exponential reaching gain, 1/s (paper: 1)
+  Vec3<Scalar> c_integral{Vec3<Scalar>::Zero()};      ///< integral term of the surface, 1/s² (0: paper)
+  Vec3<Scalar> boundary_layer{Vec3<Scalar>::Zero()};  ///< φ; 0 = sign function (paper)
 
-class SlidingModeOuterLoop {
+  template <class NewScalar>
+  SlidingModeGainsTpl<NewScalar> cast() const {
+    return {c.template cast<NewScalar>(), epsilon.template cast<NewScalar>(), kappa.template cast<NewScalar>(),
+            c_integral.template cast<NewScalar>(), boundary_layer.template cast<NewScalar>()};
+  }
+};
+using SlidingModeGains = SlidingModeGainsTpl<double>;
+
+template <class Scalar>
+class SlidingModeOuterLoopTpl {
  public:
-  SlidingModeOuterLoop() = default;
-  explicit SlidingModeOuterLoop(const SlidingModeGains& gains) : gains_(gains) {}
+  SlidingModeOuterLoopTpl() = default;
+  explicit SlidingModeOuterLoopTpl(const SlidingModeGainsTpl<Scalar>& gains) : gains_(gains) {}
   void reset() {
     integral_.setZero();
     surface_.setZero();
   }
 
   /// v for q̈ = v, given the state (q, q̇) and the reference (q_d, q̇_d, q̈_d).
-  Vec3<double> update(const Vec3<double>& q, const Vec3<double>& qd, const Vec3<double>& q_ref,
-                      const Vec3<double>& qd_ref, const Vec3<double>& qdd_ref, double dt) {
-    const Vec3<double> e = q - q_ref;
-    const Vec3<double> ed = qd - qd_ref;
+  Vec3<Scalar> update(const Vec3<Scalar>& q, const Vec3<Scalar>& qd, const Vec3<Scalar>& q_ref,
+                      const Vec3<Scalar>& qd_ref, const Vec3<Scalar>& qdd_ref, Scalar dt) {
+    const Vec3<Scalar> e = q - q_ref;
+    const Vec3<Scalar> ed = qd - qd_ref;
     integral_ += e * dt;
-    Vec3<double> v;
+    Vec3<Scalar> v;
     for (int i = 0; i < 3; ++i) {
-      const double s = ed[i] + gains_.c[i] * e[i] + gains_.c_integral[i] * integral_[i];
+      const Scalar s = ed[i] + gains_.c[i] * e[i] + gains_.c_integral[i] * integral_[i];
       surface_[i] = s;
-      const double phi = gains_.boundary_layer[i];
-      const double sigma = phi > 0 ? std::clamp(s / phi, -1.0, 1.0) : (s > 0 ? 1.0 : (s < 0 ? -1.0 : 0.0));
+      const Scalar phi = gains_.boundary_layer[i];
+      const Scalar one(1), zero(0);
+      const Scalar sigma = phi > zero ? std::clamp(s / phi, -one, one) : (s > zero ? one : (s < zero ? -one : zero));
       v[i] = qdd_ref[i] - gains_.c[i] * ed[i] - gains_.c_integral[i] * e[i] - gains_.epsilon[i] * sigma -
              gains_.kappa[i] * s;
     }
@@ -53,12 +64,13 @@ class SlidingModeOuterLoop {
   }
 
   /// The sliding variable s of the last update.
-  const Vec3<double>& surface() const { return surface_; }
+  const Vec3<Scalar>& surface() const { return surface_; }
 
  private:
-  SlidingModeGains gains_{};
-  Vec3<double> integral_{Vec3<double>::Zero()};
-  Vec3<double> surface_{Vec3<double>::Zero()};
+  SlidingModeGainsTpl<Scalar> gains_{};
+  Vec3<Scalar> integral_{Vec3<Scalar>::Zero()};
+  Vec3<Scalar> surface_{Vec3<Scalar>::Zero()};
 };
+using SlidingModeOuterLoop = SlidingModeOuterLoopTpl<double>;
 
 }  // namespace pkm::control

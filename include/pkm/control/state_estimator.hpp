@@ -11,7 +11,7 @@
 ///    predicts with the model's acceleration for the applied forces (the loop
 ///    hands it over: set_applied_acceleration) and may look across one period
 ///    of feedback latency; the pose from the estimated heights.
-/// Allocation-free.
+/// Allocation-free, Scalar-templated (`Prs3StateEstimator` is the double one).
 
 #include <algorithm>
 #include <cmath>
@@ -28,14 +28,15 @@ namespace pkm::control {
 /// Counts → h lives with the actuator (core/actuator.hpp); reachable here as before.
 using pkm::slider_height_from_counts;
 
-class Prs3StateEstimator {
+template <class Scalar>
+class Prs3StateEstimatorTpl {
  public:
-  Prs3StateEstimator() = default;
-  Prs3StateEstimator(const prs3::Model<double>& model, const EstimatorConfig& config)
+  Prs3StateEstimatorTpl() = default;
+  Prs3StateEstimatorTpl(const prs3::Model<Scalar>& model, const EstimatorConfigTpl<Scalar>& config)
       : model_(&model), joints_(config) {}
 
   /// Starts the estimator at rest at the heights h0 (e.g. the first reading).
-  void reset(const Vec3<double>& h0) {
+  void reset(const Vec3<Scalar>& h0) {
     joints_.reset(h0);
     initialised_ = true;
     q_ = prs3::forward_kinematics_cold_start(*model_, h0);
@@ -43,14 +44,14 @@ class Prs3StateEstimator {
 
   /// One update with measured slider heights. Returns the FK status; on
   /// failure the previous estimate is held (the caller decides to stop).
-  [[nodiscard]] KinematicsStatus update(const Vec3<double>& h_measured, double dt) {
+  [[nodiscard]] KinematicsStatus update(const Vec3<Scalar>& h_measured, Scalar dt) {
     if (!h_measured.allFinite()) return KinematicsStatus::kNonFiniteInput;
     if (!initialised_) reset(h_measured);
     joints_.update(h_measured, dt);
     // The pose from the measured heights with the α–β filter (FK is exact);
     // from the estimated ones with the observer (filtered, and with latency
     // the measured heights are a period old).
-    const Vec3<double>& h_pose = joints_.uses_model() ? joints_.h() : h_measured;
+    const Vec3<Scalar>& h_pose = joints_.uses_model() ? joints_.h() : h_measured;
     if (!h_pose.allFinite()) return KinematicsStatus::kNonFiniteInput;
     const prs3::ForwardKinematicsReport rep =
         prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_);
@@ -61,26 +62,27 @@ class Prs3StateEstimator {
     return KinematicsStatus::kOk;
   }
 
-  const Vec3<double>& q() const { return q_; }
-  const Vec3<double>& qd() const { return qd_; }
+  const Vec3<Scalar>& q() const { return q_; }
+  const Vec3<Scalar>& qd() const { return qd_; }
   /// Estimated heights (the α–β filter's smoothed ones, or the observer's now).
-  const Vec3<double>& h() const { return joints_.h(); }
-  const Vec3<double>& hd() const { return joints_.hd(); }
+  const Vec3<Scalar>& h() const { return joints_.h(); }
+  const Vec3<Scalar>& hd() const { return joints_.hd(); }
   /// kModelObserver: ḧ_model for the command just applied (the next prediction).
-  void set_applied_acceleration(const Vec3<double>& hdd_model) { joints_.set_applied_acceleration(hdd_model); }
+  void set_applied_acceleration(const Vec3<Scalar>& hdd_model) { joints_.set_applied_acceleration(hdd_model); }
   bool uses_model() const { return joints_.uses_model(); }
-  const JointStateEstimator& joints() const { return joints_; }
-  const prs3::Configuration<double>& configuration() const { return config_fk_; }
+  const JointStateEstimatorTpl<Scalar>& joints() const { return joints_; }
+  const prs3::Configuration<Scalar>& configuration() const { return config_fk_; }
   const prs3::ForwardKinematicsReport& last_fk() const { return last_fk_; }
 
  private:
-  const prs3::Model<double>* model_{nullptr};
-  prs3::Configuration<double> config_fk_{};
-  Mat3<double> J_h_q_{Mat3<double>::Identity()};
+  const prs3::Model<Scalar>* model_{nullptr};
+  prs3::Configuration<Scalar> config_fk_{};
+  Mat3<Scalar> J_h_q_{Mat3<Scalar>::Identity()};
   prs3::ForwardKinematicsReport last_fk_{};
-  JointStateEstimator joints_{};
-  Vec3<double> q_{Vec3<double>::Zero()}, qd_{Vec3<double>::Zero()};
+  JointStateEstimatorTpl<Scalar> joints_{};
+  Vec3<Scalar> q_{Vec3<Scalar>::Zero()}, qd_{Vec3<Scalar>::Zero()};
   bool initialised_{false};
 };
+using Prs3StateEstimator = Prs3StateEstimatorTpl<double>;
 
 }  // namespace pkm::control

@@ -18,48 +18,67 @@
 namespace pkm::control {
 
 /// Position, velocity and acceleration of the three task coordinates
-/// ((z, α, β) for the 3-PRS, (x, y, z) for the delta).
-struct TrajectorySample {
-  Vec3<double> q{Vec3<double>::Zero()}, qd{Vec3<double>::Zero()}, qdd{Vec3<double>::Zero()};
+/// ((z, α, β) for the 3-PRS, (x, y, z) for the delta). `TrajectorySample` is
+/// the double one; the analytic trajectories below sample in any scalar
+/// (`sample<float>(t)` on a single-precision MCU), their parameters stay double
+/// setup data.
+template <class Scalar>
+struct TrajectorySampleTpl {
+  Vec3<Scalar> q{Vec3<Scalar>::Zero()}, qd{Vec3<Scalar>::Zero()}, qdd{Vec3<Scalar>::Zero()};
+
+  template <class NewScalar>
+  TrajectorySampleTpl<NewScalar> cast() const {
+    return {q.template cast<NewScalar>(), qd.template cast<NewScalar>(), qdd.template cast<NewScalar>()};
+  }
 };
+using TrajectorySample = TrajectorySampleTpl<double>;
 
 /// Huang 2025 eq. (52) as docs/paper-readings.md §1 reads it: z = 0.05 t², α = atan(sin(πt/18)),
 /// β = atan(cos(πt/18)) (the printed constants atan(sin(π/18)) would start α off
 /// target, contradicting the text; this reading starts α on target, z and β not).
 struct Huang2025SlidingMode {
   double z_gain_m_s2{0.05};
-  TrajectorySample sample(double t) const {
-    const double w = std::numbers::pi / 18;
-    const double s = std::sin(w * t), c = std::cos(w * t);
-    TrajectorySample out;
-    out.q << z_gain_m_s2 * t * t, std::atan(s), std::atan(c);
-    out.qd << 2 * z_gain_m_s2 * t, w * c / (1 + s * s), -w * s / (1 + c * c);
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar t) const {
+    using std::atan;
+    using std::cos;
+    using std::sin;
+    const Scalar w = std::numbers::pi_v<Scalar> / Scalar(18);
+    const Scalar s = sin(w * t), c = cos(w * t);
+    const Scalar k = Scalar(z_gain_m_s2), one(1), two(2);
+    TrajectorySampleTpl<Scalar> out;
+    out.q << k * t * t, atan(s), atan(c);
+    out.qd << two * k * t, w * c / (one + s * s), -w * s / (one + c * c);
     // d/dt [w c / (1 + s²)] = −w² s (1 + s² + 2c²) / (1 + s²)²
-    out.qdd << 2 * z_gain_m_s2, -w * w * s * (1 + s * s + 2 * c * c) / ((1 + s * s) * (1 + s * s)),
-        -w * w * c * (1 + c * c + 2 * s * s) / ((1 + c * c) * (1 + c * c));
+    out.qdd << two * k, -w * w * s * (one + s * s + two * c * c) / ((one + s * s) * (one + s * s)),
+        -w * w * c * (one + c * c + two * s * s) / ((one + c * c) * (one + c * c));
     return out;
   }
 };
 
 /// Huang 2025 eq. (54): α = ½ (6π/180) t², z = β = 0.
 struct Huang2025Experiment54 {
-  TrajectorySample sample(double t) const {
-    const double a = 6 * std::numbers::pi / 180;
-    TrajectorySample out;
-    out.q << 0, 0.5 * a * t * t, 0;
-    out.qd << 0, a * t, 0;
-    out.qdd << 0, a, 0;
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar t) const {
+    const Scalar a = Scalar(6) * std::numbers::pi_v<Scalar> / Scalar(180);
+    const Scalar zero(0);
+    TrajectorySampleTpl<Scalar> out;
+    out.q << zero, Scalar(0.5) * a * t * t, zero;
+    out.qd << zero, a * t, zero;
+    out.qdd << zero, a, zero;
     return out;
   }
 };
 
 /// Huang 2025 eq. (55): z = 6 t² mm, α = β = 0.
 struct Huang2025Experiment55 {
-  TrajectorySample sample(double t) const {
-    TrajectorySample out;
-    out.q << 6e-3 * t * t, 0, 0;
-    out.qd << 12e-3 * t, 0, 0;
-    out.qdd << 12e-3, 0, 0;
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar t) const {
+    const Scalar zero(0);
+    TrajectorySampleTpl<Scalar> out;
+    out.q << Scalar(6e-3) * t * t, zero, zero;
+    out.qd << Scalar(12e-3) * t, zero, zero;
+    out.qdd << Scalar(12e-3), zero, zero;
     return out;
   }
 };
@@ -69,13 +88,16 @@ struct Chen2021Cone {
   double amplitude_rad{0.3};
   double omega_rad_s{0.4 * std::numbers::pi};
   double z_m{0};
-  TrajectorySample sample(double t) const {
-    const double s = std::sin(omega_rad_s * t), c = std::cos(omega_rad_s * t);
-    const double a = amplitude_rad, w = omega_rad_s;
-    TrajectorySample out;
-    out.q << z_m, a * s, a * c;
-    out.qd << 0, a * w * c, -a * w * s;
-    out.qdd << 0, -a * w * w * s, -a * w * w * c;
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar t) const {
+    using std::cos;
+    using std::sin;
+    const Scalar a = Scalar(amplitude_rad), w = Scalar(omega_rad_s), zero(0);
+    const Scalar s = sin(w * t), c = cos(w * t);
+    TrajectorySampleTpl<Scalar> out;
+    out.q << Scalar(z_m), a * s, a * c;
+    out.qd << zero, a * w * c, -a * w * s;
+    out.qdd << zero, -a * w * w * s, -a * w * w * c;
     return out;
   }
 };
@@ -85,13 +107,17 @@ struct Minh2020Circle {
   double radius_m{0.05};
   double frequency_hz{1.0};
   double z_m{-0.2};
-  TrajectorySample sample(double t) const {
-    const double w = 2 * std::numbers::pi * frequency_hz;
-    const double s = std::sin(w * t), c = std::cos(w * t);
-    TrajectorySample out;
-    out.q << -radius_m * c, radius_m * s, z_m;
-    out.qd << radius_m * w * s, radius_m * w * c, 0;
-    out.qdd << radius_m * w * w * c, -radius_m * w * w * s, 0;
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar t) const {
+    using std::cos;
+    using std::sin;
+    const Scalar w = Scalar(2) * std::numbers::pi_v<Scalar> * Scalar(frequency_hz);
+    const Scalar s = sin(w * t), c = cos(w * t);
+    const Scalar rho = Scalar(radius_m), zero(0);
+    TrajectorySampleTpl<Scalar> out;
+    out.q << -rho * c, rho * s, Scalar(z_m);
+    out.qd << rho * w * s, rho * w * c, zero;
+    out.qdd << rho * w * w * c, -rho * w * w * s, zero;
     return out;
   }
 };
@@ -101,21 +127,27 @@ struct Minh2020Circle {
 struct QuinticMove {
   Vec3<double> start{Vec3<double>::Zero()}, goal{Vec3<double>::Zero()};
   double t0_s{0}, duration_s{1};
-  TrajectorySample sample(double t) const {
-    const double tau = std::clamp((t - t0_s) / duration_s, 0.0, 1.0);
-    const double inside = (t > t0_s && t < t0_s + duration_s) ? 1.0 : 0.0;
-    const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
-    const double sd = 30 * tau * tau * (1 - tau) * (1 - tau) / duration_s;
-    const double sdd = 60 * tau * (1 - tau) * (1 - 2 * tau) / (duration_s * duration_s);
-    const Vec3<double> d = goal - start;
-    return {start + s * d, inside * sd * d, inside * sdd * d};
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar t) const {
+    const Scalar t0 = Scalar(t0_s), T = Scalar(duration_s), zero(0), one(1);
+    const Scalar tau = std::clamp((t - t0) / T, zero, one);
+    const Scalar inside = (t > t0 && t < t0 + T) ? one : zero;
+    const Scalar s = tau * tau * tau * (Scalar(10) - Scalar(15) * tau + Scalar(6) * tau * tau);
+    const Scalar sd = Scalar(30) * tau * tau * (one - tau) * (one - tau) / T;
+    const Scalar sdd = Scalar(60) * tau * (one - tau) * (one - Scalar(2) * tau) / (T * T);
+    const Vec3<Scalar> q0 = start.cast<Scalar>();
+    const Vec3<Scalar> d = goal.cast<Scalar>() - q0;
+    return {q0 + s * d, inside * sd * d, inside * sdd * d};
   }
 };
 
 /// A constant pose (hold).
 struct HoldPose {
   Vec3<double> q{Vec3<double>::Zero()};
-  TrajectorySample sample(double) const { return {q, Vec3<double>::Zero(), Vec3<double>::Zero()}; }
+  template <class Scalar = double>
+  TrajectorySampleTpl<Scalar> sample(Scalar) const {
+    return {q.cast<Scalar>(), Vec3<Scalar>::Zero(), Vec3<Scalar>::Zero()};
+  }
 };
 
 /// Samples at increasing times, linearly interpolated (q, q̇, q̈ each), held at the ends.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file control_loop.hpp
-/// The core of one control cycle, independent of the OS: a pure,
+/// One control cycle on a clock, independent of the OS: a pure,
 /// allocation-free step(sensors, now) → slider forces, in the fixed order
 /// read sensors → estimate state → reference → controller → limits → output
 /// (the ros2_control read/update/write order; docs/control.md). Firmware and
@@ -8,32 +8,31 @@
 /// CLOCK_MONOTONIC. Construction validates the configuration and throws
 /// std::invalid_argument with the key and the reason; step() never throws.
 ///
-/// Safe stop: any non-finite sensor value or controller output, an estimator
-/// failure, a stall longer than stall_timeout (two calls further apart than
-/// that), or request_stop() latches a stop reason (cycle_record.hpp); from then
-/// on step() returns zero force (torque off) until start() is called again.
+/// The arithmetic of a cycle is the mechanism's controller step in the core
+/// (control/prs3_controller.hpp, control/delta_controller.hpp, the same code a
+/// firmware image runs in float); this layer adds what a clock and a run need:
+/// the reference sampled at the cycle's time, the watchdog, the cycle record,
+/// and the pre-run checks of a whole trajectory.
 ///
-/// ControlLoop is the skeleton both mechanisms share (Prs3ControlLoop,
-/// DeltaControlLoop): the configuration check, the watchdog and time
-/// bookkeeping, counts → heights, and the tail of every cycle (non-finite
-/// check, ActuatorLimiter, torque, record). A mechanism's step() fills in
-/// only the estimate, the model terms and the law.
+/// Safe stop: any non-finite sensor value or controller output, an estimator
+/// failure, the stroke or speed envelope (the controller step's reasons), a
+/// stall longer than stall_timeout (two calls further apart than that), or
+/// request_stop() latches a stop reason (cycle_record.hpp); from then on
+/// step() returns zero force (torque off) until start() is called again.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
 
-#include "pkm/control/actuator_limits.hpp"
-#include "pkm/control/computed_torque.hpp"
-#include "pkm/control/pid.hpp"
-#include "pkm/control/sliding_mode.hpp"
-#include "pkm/control/joint_state_estimator.hpp"
+#include "pkm/control/controller_config.hpp"
+#include "pkm/control/controller_signals.hpp"
 #include "pkm/control/trajectory.hpp"
-#include "pkm/core/actuator.hpp"
 #include "pkm/core/types.hpp"
 #include "pkm/rt/cycle_record.hpp"
 #include "pkm/rt/plant.hpp"
@@ -41,42 +40,16 @@
 
 namespace pkm::rt {
 
-enum class ControllerKind : std::uint8_t {
-  kJointPid,        ///< PID per slider on h (pid.hpp), optional gravity / friction feed-forward
-  kComputedTorque,  ///< joint-space computed-torque PD/PID on the model (computed_torque.hpp)
-  kSlidingMode,     ///< feedback linearisation + sliding-mode outer law (Huang 2025 §4.1)
-  kDecoupling,      ///< feedback linearisation driven by a constant virtual input v (Huang 2025 Fig. 6–9)
-};
+using ControllerKind = control::ControllerKind;
+using control::needs_task_space_model;
 
 std::string_view to_string(ControllerKind kind);
 
-/// Whether a control law needs a task-space model of the mechanism (the
-/// 3-PRS's feedback linearisation); the joint-space laws serve every mechanism.
-constexpr bool needs_task_space_model(ControllerKind kind) {
-  return kind == ControllerKind::kSlidingMode || kind == ControllerKind::kDecoupling;
-}
-
-struct LoopConfig {
+/// A loop's configuration: the controller step's (control/controller_config.hpp:
+/// law, gains, estimator, limits, encoder offsets) and the cycle's.
+struct LoopConfig : control::ControllerConfig {
   Nanoseconds period_ns{1'000'000};
-  ControllerKind controller{ControllerKind::kComputedTorque};
-  std::array<control::PidGains, 3> pid{};
-  control::ComputedTorqueGains computed_torque{};
-  control::SlidingModeGains sliding_mode{};
-  /// kDecoupling: v = (z̈, α̈, β̈) (3-PRS); the reference is q₀ + ½ v t² (what
-  /// three exact double integrators do), so the error measures the decoupling.
-  Vec3<double> virtual_input{Vec3<double>::Zero()};
-  bool gravity_feedforward{false};   ///< kJointPid: + J⁻ᵀ G(q) from the controller's model
-  bool friction_feedforward{false};  ///< all laws: + the model's slider friction at ḣ_ref
-  /// Model-based laws: subtract the observer's estimate d̂ of the acceleration
-  /// the model misses from the outer law's v (computed torque: v_h − d̂;
-  /// FL + SMC and decoupling: v_q − J_h⁻¹ d̂), so the linearised plant is again
-  /// q̈ = v under a constant mismatch (payload, inertia, friction). Needs the
-  /// model observer with its disturbance state.
-  bool disturbance_compensation{false};
-  control::EstimatorConfig estimator{};
-  control::ActuatorLimitsConfig limits{};
   Nanoseconds stall_timeout_ns{10'000'000};  ///< watchdog: > this between steps → safe stop
-  Vec3<double> encoder_offset_m{Vec3<double>::Zero()};  ///< h = counts·lead/cpr + offset
   control::Trajectory trajectory{};
 };
 
@@ -119,11 +92,7 @@ class ControlLoop {
   const LoopConfig& config() const { return config_; }
 
  protected:
-  /// `actuator`: the controller model's actuator block (counts → h, F → τ).
-  ControlLoop(const LoopConfig& config, const ActuatorParameters<double>& actuator)
-      : config_(config), actuator_(actuator), limiter_(config.limits),
-        torque_per_force_m_(pkm::torque_per_force_m(actuator)),
-        stroke_margin_m_(kStrokeMarginCounts * metres_per_count(actuator)) {}
+  explicit ControlLoop(const LoopConfig& config) : config_(config) {}
 
   /// Where a cycle is in time: dt since the previous step (the period on the first), t since start().
   struct CycleTime {
@@ -155,50 +124,39 @@ class ControlLoop {
     stop_reason_ = kStopNone;
     cycle_ = 0;
     command_.setZero();
-    limiter_.reset();
     record_ = {};
   }
-  /// h from the sensor frame: the heights given, or the encoder counts through
-  /// the controller model's actuator and the configured offsets (core/actuator.hpp).
-  Vec3<double> heights(const SensorFrame& s) const {
-    if (s.use_heights) return s.h_m;
-    Vec3<double> h;
+  /// The sensor frame as the controller step's input. Counts beyond the INT32
+  /// range of CiA 402 0x6064 saturate (far outside any stroke: the step's
+  /// stroke check stops on them).
+  static control::ControllerInput controller_input(const SensorFrame& s) {
+    control::ControllerInput in;
     for (int i = 0; i < 3; ++i) {
-      h[i] = slider_height_from_counts(s.encoder_counts[i], actuator_, config_.encoder_offset_m[i]);
+      in.encoder_counts[i] = static_cast<std::int32_t>(
+          std::clamp<std::int64_t>(s.encoder_counts[i], std::numeric_limits<std::int32_t>::min(),
+                                   std::numeric_limits<std::int32_t>::max()));
     }
-    return h;
+    in.use_heights = s.use_heights;
+    in.h_m = s.h_m;
+    in.use_rates = s.use_rates;
+    in.hd_m_s = s.hd_m_s;
+    return in;
   }
-  /// The measured heights into `h` and the record; false, with the reason
-  /// latched, when a height or a given rate is not finite (kStopNonFiniteInput)
-  /// or a height is outside the stroke [limits.slider_min, limits.slider_max]
-  /// by more than kStrokeMarginCounts encoder counts (kStopStroke: the safety
-  /// envelope stops the loop, torque off, on the cycle that measures it).
-  bool measure_heights(const SensorFrame& sensors, Vec3<double>& h) {
-    h = heights(sensors);
-    record_.h_m = h;
-    if (!h.allFinite() || (sensors.use_rates && !sensors.hd_m_s.allFinite())) {
-      stop_reason_ |= kStopNonFiniteInput;
-      return false;
-    }
-    // A margin of a few counts: encoder rounding and noise around a reference
-    // that sits exactly at a stroke end are not a violation.
-    for (int i = 0; i < 3; ++i) {
-      if (h[i] < config_.limits.slider_min_m - stroke_margin_m_ || h[i] > config_.limits.slider_max_m + stroke_margin_m_) {
-        stop_reason_ |= kStopStroke;
-        return false;
-      }
-    }
-    return true;
-  }
-  /// The safety envelope's speed check at run time: an estimated (or
-  /// measured) slider speed above limits.slider_speed_max latches kStopSpeed
-  /// (torque off on this cycle); false then.
-  bool check_speed(const Vec3<double>& hd_m_s) {
-    if (!(hd_m_s.cwiseAbs().maxCoeff() <= config_.limits.slider_speed_max_m_s)) {  // NaN too
-      stop_reason_ |= kStopSpeed;
-      return false;
-    }
-    return true;
+  /// The controller step's output into the record and the command; its stop
+  /// reasons join the loop's.
+  const Vec3<double>& take_output(const control::ControllerOutput& out) {
+    stop_reason_ |= out.stop_reason;
+    record_.h_m = out.h_m;
+    record_.h_ref_m = out.h_ref_m;
+    record_.q = out.q;
+    record_.error = out.error;
+    record_.surface = out.surface;
+    record_.limit_flags = out.limit_flags;
+    record_.force_N = out.force_N;
+    record_.torque_Nm = out.torque_Nm;
+    record_.stop_reason = stop_reason_;
+    command_ = out.force_N;
+    return command_;
   }
   /// The pre-run speed check of one reference sample: every slider speed of
   /// the reference within limits.slider_speed_max; the reason, or nothing.
@@ -217,24 +175,6 @@ class ControlLoop {
     char text[160];
     std::snprintf(text, sizeof text, pattern, worst + 1, values[worst], limit);
     return std::string(text);
-  }
-  /// The run-time stroke check's tolerance, in encoder counts.
-  static constexpr double kStrokeMarginCounts = 4;
-  /// The tail of every step(): a non-finite force latches kStopNonFiniteOutput
-  /// (zero force); otherwise the limiter (saturation, slew, stroke at the
-  /// measured h), the motor torque τ = F P / (2π η) (Huang 2025 eq. (56)) and
-  /// the record. Returns the command.
-  const Vec3<double>& finish_step(Vec3<double> F, const Vec3<double>& h, double dt) {
-    if (!F.allFinite()) {
-      stop_reason_ |= kStopNonFiniteOutput;
-      return output_stopped();
-    }
-    record_.limit_flags = limiter_.apply(F, h, dt);
-    command_ = F;
-    record_.force_N = F;
-    record_.torque_Nm = torque_per_force_m_ * F;
-    record_.stop_reason = stop_reason_;
-    return command_;
   }
   /// The pre-run check's sampling, shared by both mechanisms: `check(t)` at
   /// every control instant t = k T of [0, duration]; the first violation it
@@ -282,10 +222,6 @@ class ControlLoop {
   }
 
   LoopConfig config_;
-  ActuatorParameters<double> actuator_;
-  control::ActuatorLimiter limiter_;
-  double torque_per_force_m_;
-  double stroke_margin_m_;  ///< kStrokeMarginCounts encoder counts, m
   CycleRecord record_{};
   Vec3<double> command_{Vec3<double>::Zero()};
   Nanoseconds t0_ns_{0};

@@ -9,24 +9,24 @@
 #include <cstdint>
 #include <string_view>
 
+#include "pkm/control/stop_reason.hpp"
 #include "pkm/core/types.hpp"
 
 namespace pkm::rt {
 
-/// Why the loop is in safe stop: bit flags in a std::uint16_t word (0 =
-/// running). Named constants of the flag word's type, not an unscoped enum,
-/// so a reason set never converts silently to or from another enum.
-inline constexpr std::uint16_t kStopNone = 0;
-inline constexpr std::uint16_t kStopNonFiniteInput = 1 << 0;   ///< a sensor value was NaN/inf
-inline constexpr std::uint16_t kStopNonFiniteOutput = 1 << 1;  ///< the controller produced NaN/inf
-inline constexpr std::uint16_t kStopEstimator = 1 << 2;        ///< forward kinematics failed on the measured heights
-inline constexpr std::uint16_t kStopWatchdog = 1 << 3;         ///< the loop stalled longer than the watchdog timeout
-inline constexpr std::uint16_t kStopOverrun = 1 << 4;          ///< overrun policy kStop
-inline constexpr std::uint16_t kStopPlant = 1 << 5;            ///< the (simulated) plant reported a fault
-inline constexpr std::uint16_t kStopRequested = 1 << 6;        ///< an operator / API stop
-inline constexpr std::uint16_t kStopStroke = 1 << 7;           ///< a measured slider height outside [slider_min, slider_max]
-inline constexpr std::uint16_t kStopSpeed = 1 << 8;            ///< an estimated slider speed above limits.slider_speed_max
-inline constexpr std::uint16_t kStopHighestBit = kStopSpeed;   ///< the last named bit (for listing them)
+/// Why the loop is in safe stop: the flag word of control/stop_reason.hpp
+/// (the controller step's reasons and the runner's), named here as before.
+using control::kStopEstimator;
+using control::kStopHighestBit;
+using control::kStopNonFiniteInput;
+using control::kStopNonFiniteOutput;
+using control::kStopNone;
+using control::kStopOverrun;
+using control::kStopPlant;
+using control::kStopRequested;
+using control::kStopSpeed;
+using control::kStopStroke;
+using control::kStopWatchdog;
 
 /// Human-readable list of the bits in `reasons` ("watchdog, plant fault").
 std::string_view stop_reason_name(std::uint16_t single_bit);

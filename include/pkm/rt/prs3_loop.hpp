@@ -1,30 +1,17 @@
 #pragma once
 /// \file prs3_loop.hpp
 /// The 3-PRS control cycle (control_loop.hpp) on a controller model that may
-/// differ from the plant's (model mismatch):
-///
-///   counts → h → state estimator (control/state_estimator.hpp): the α–β
-///   filter, or the model observer fed with ḧ_model = J_h M⁻¹(J_hᵀF − C q̇ − G)
-///   + ḣ_bias for the command sent → (h, ḣ) → warm-started FK → q, q̇ = J_h⁻¹ ḣ
-///   reference q_d(t) → h_d by IK, ḣ_d = J_h q̇_d, ḧ_d = J_h q̈_d + ḣ_bias
-///   kJointPid:        F = PID(h_d − h) [+ J_h⁻ᵀ G(q)] [+ friction(ḣ_d)]
-///   kComputedTorque:  F = J_h⁻ᵀ[M J_h⁻¹(v − ḣ_bias) + C q̇ + G],
-///                     v = ḧ_d − K_D ė − K_P e − K_I ∫e  (Minh 2020 eq. (24), (31))
-///   kSlidingMode:     F = J_h⁻ᵀ(M v + C q̇ + G),  v from (Huang 2025 eq. (46)–(51))
-///   kDecoupling:      F = J_h⁻ᵀ(M v + C q̇ + G),  v constant (Huang 2025 eq. (42), Fig. 6–9)
-///   [disturbance_compensation: v − d̂ (joint space) or v − J_h⁻¹ d̂ (task space),
-///    d̂ the observer's estimate of the acceleration the model misses]
-///   → ActuatorLimiter (non-finite → safe stop, saturation, slew, stroke)
-///   → motor torque τ = F P / (2π η)  (Huang 2025 eq. (56)).
+/// differ from the plant's (model mismatch): the reference q_d(t) at the
+/// cycle's time (the trajectory, or q₀ + ½ v t² for kDecoupling), then the
+/// 3-PRS controller step (control/prs3_controller.hpp: counts → h → state
+/// estimate → FK → the law → ActuatorLimiter → motor torque; its equations
+/// are written there), then the cycle record.
 
 #include <optional>
 
-#include "pkm/control/computed_torque.hpp"
-#include "pkm/control/pid.hpp"
-#include "pkm/control/sliding_mode.hpp"
+#include "pkm/control/prs3_controller.hpp"
 #include "pkm/control/state_estimator.hpp"
 #include "pkm/control/trajectory.hpp"
-#include "pkm/prs3/dynamics.hpp"
 #include "pkm/prs3/model.hpp"
 #include "pkm/rt/control_loop.hpp"
 
@@ -40,7 +27,7 @@ class Prs3ControlLoop final : public ControlLoop {
   const Vec3<double>& step(const SensorFrame& sensors, Nanoseconds now_ns) override;
 
   /// The reference at time t from the start (the trajectory, or q₀ + ½ v t² for kDecoupling).
-  control::TrajectorySample reference(double t_s) const { return reference(t_s, q0_); }
+  control::TrajectorySample reference(double t_s) const { return reference(t_s, controller_.q0()); }
   /// The same from the start pose q0 (the decoupling reference starts there).
   control::TrajectorySample reference(double t_s, const Vec3<double>& q0) const;
 
@@ -49,18 +36,14 @@ class Prs3ControlLoop final : public ControlLoop {
   /// `q0` is the start pose (used by kDecoupling).
   std::optional<TrajectoryViolation> find_workspace_violation(double duration_s, const Vec3<double>& q0) const;
 
-  const control::Prs3StateEstimator& estimator() const { return estimator_; }
+  const control::Prs3StateEstimator& estimator() const { return controller_.estimator(); }
   const prs3::Model<double>& model() const { return model_; }
+  /// The controller step this loop runs.
+  const control::Prs3Controller& controller() const { return controller_; }
 
  private:
   prs3::Model<double> model_;
-  control::Prs3StateEstimator estimator_;
-  control::JointPid pid_;
-  control::JointSpaceOuterLoop outer_;
-  control::SlidingModeOuterLoop smc_;
-  prs3::DynamicsData<double> data_{};
-  prs3::DynamicsData<double> data_ref_{};
-  Vec3<double> q0_{Vec3<double>::Zero()};
+  control::Prs3Controller controller_;
 };
 
 }  // namespace pkm::rt
