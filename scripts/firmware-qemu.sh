@@ -83,7 +83,7 @@ dir[m7-float]=${prefix}fw-m7-float;  toolchain[m7-float]=cortex-m7;   board[m7-f
 dir[m4f-float]=${prefix}fw-m4f;      toolchain[m4f-float]=cortex-m4f; board[m4f-float]=mps2-an386; cpu[m4f-float]=cortex-m4; scalar[m4f-float]=float
 
 # key=value of the first "PKM-FW <topic>" line of a log.
-field() { sed -n "s/^PKM-FW $2 .*\\b$3=\\([^ ]*\\).*/\\1/p" "$1" | head -n1; }
+field() { sed -n "/^PKM-FW $2 /{s/.*\\b$3=\\([^ ]*\\).*/\\1/p;q}" "$1"; }
 
 run_qemu() {  # board cpu elf log [extra qemu args...]
   local b=$1 c=$2 elf=$3 log=$4
@@ -126,13 +126,13 @@ for t in $targets; do
   fi
 
   # Float images: no double arithmetic in the controller step's object code.
-  obj=$(find "$d" -path '*pkm_fw_controller_step.dir*' -name 'controller.cpp.obj' | head -n1)
+  obj=$(find "$d" -path '*pkm_fw_controller_step.dir*' -name 'controller.cpp.obj' -print -quit)
   if [[ ${scalar[$t]} == float ]]; then
     arm-none-eabi-objdump -d "$obj" >"$d/controller_step.dis"
     doubles=$(grep -E '__aeabi_d[a-z0-9]*|\.f64' "$d/controller_step.dis" || true)
     if [[ -n $doubles ]]; then
       functions=$(awk '/^[0-9a-f]+ <.*>:$/ { fn = $2 } /__aeabi_d[a-z0-9]*|\.f64/ { n[fn]++ } END { for (f in n) printf "  %5d  %s\n", n[f], f }' \
-                  "$d/controller_step.dis" | sort -rn | head -n 12)
+                  "$d/controller_step.dis" | sort -rn | awk 'NR <= 12')
       failed "$t: the float controller step has $(wc -l <<<"$doubles") double-arithmetic instructions/calls (objdump -d $obj), in:"$'\n'"$functions"
     else
       echo "firmware-qemu: $t: controller step object code has no __aeabi_d* call and no .f64 instruction"
@@ -142,10 +142,10 @@ for t in $targets; do
   # -fstack-usage of the step's translation unit: its largest frames, and the sum
   # of all its frames — a bound on any call chain inside it (no recursion; libm
   # calls come on top). The painted high-water mark below is the measured depth.
-  su_file=$(find "$d" -path '*pkm_fw_controller_step.dir*' -name 'controller.cpp.su' | head -n1)
+  su_file=$(find "$d" -path '*pkm_fw_controller_step.dir*' -name 'controller.cpp.su' -print -quit)
   su_sum=$(awk -F'\t' '{ s += $2 } END { print s + 0 }' "$su_file")
-  su_top=$(sort -t$'\t' -k2 -n -r "$su_file" | head -n 3 |
-           awk -F'\t' '{ f = $1; sub(/^[^:]*:[0-9]+:[0-9]+:/, "", f); sub(/\(.*/, "", f); sub(/.* /, "", f); printf "%s %d B; ", f, $2 }')
+  su_top=$(sort -t$'\t' -k2 -n -r "$su_file" |
+           awk -F'\t' 'NR <= 3 { f = $1; sub(/^[^:]*:[0-9]+:[0-9]+:/, "", f); sub(/\(.*/, "", f); sub(/.* /, "", f); printf "%s %d B; ", f, $2 }')
   echo "firmware-qemu: $t: -fstack-usage of the controller step TU: sum of its frames $su_sum B; largest: $su_top"
 
   log=$d/pkm_fw_app.log

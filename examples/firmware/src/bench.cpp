@@ -118,7 +118,7 @@ int main() {
   Vec3<Scalar> h = config_d.h_m.cast<Scalar>();
   keep(h);
   pkm::Mat3<Scalar> J;
-  pkm::prs3::ForwardKinematicsReport fk{};
+  auto fk = pkm::prs3::compute_forward_kinematics(model, h, q_prev, config, J);
   report("fk_warm", instructions(kCalls, [&] {
            fk = pkm::prs3::compute_forward_kinematics(model, h, q_prev, config, J);
            keep(config);

@@ -32,16 +32,18 @@ int main() {
   return status;
 #else
   const pkm::prs3::Model<Scalar> model(pkm_fw_run::kControllerRobot.cast<Scalar>());
-  const pkm::Vec3<Scalar> q(g_in[0], g_in[1], g_in[2]);
+  const pkm::Vec3<Scalar> q = pkm::Vec3<Scalar>(static_cast<Scalar>(g_in[0]), static_cast<Scalar>(g_in[1]),
+                                                static_cast<Scalar>(g_in[2]));
   pkm::prs3::Configuration<Scalar> config;
   int status = static_cast<int>(pkm::prs3::compute_inverse_kinematics(model, q, config));
   pkm::Mat3<Scalar> J;
-  const pkm::prs3::ForwardKinematicsReport fk = pkm::prs3::compute_forward_kinematics(model, config.h_m, q, config, J);
+  const auto fk = pkm::prs3::compute_forward_kinematics(model, config.h_m, q, config, J);
   status |= static_cast<int>(fk.status);
   for (int i = 0; i < 3; ++i) g_out[i] = config.q[i];
 #if defined(PKM_FW_SIZE_DYN)
   pkm::prs3::DynamicsData<Scalar> data;
-  const pkm::Vec3<Scalar> qd(g_in[3], g_in[4], g_in[5]);
+  const pkm::Vec3<Scalar> qd = pkm::Vec3<Scalar>(static_cast<Scalar>(g_in[3]), static_cast<Scalar>(g_in[4]),
+                                                 static_cast<Scalar>(g_in[5]));
   status |= static_cast<int>(pkm::prs3::compute_dynamics_terms(model, q, qd, data));
   for (int i = 0; i < 3; ++i) g_out[i] = data.G[i] + data.M(i, i) + data.C_qd[i];
 #endif
