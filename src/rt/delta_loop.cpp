@@ -3,18 +3,25 @@
 #include "pkm/rt/delta_loop.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "pkm/delta/workspace.hpp"
 
 namespace pkm::rt {
 
-DeltaControlLoop::DeltaControlLoop(const delta::Model<double>& controller_model, const LoopConfig& config,
-                                   delta::DeltaDynamicsModel dynamics)
-    : ControlLoop(config), model_(controller_model), dynamics_(dynamics), controller_(model_, config, dynamics) {
+template <class S>
+DeltaControlLoopTpl<S>::DeltaControlLoopTpl(const delta::Model<double>& controller_model, const LoopConfig& config,
+                                            delta::DeltaDynamicsModel dynamics)
+    : ControlLoop(config),
+      model_(controller_model),
+      dynamics_(dynamics),
+      controller_model_(controller_model.parameters().template cast<S>()),
+      controller_(controller_model_, config.template cast<S>(), dynamics) {
   validate_loop_config(config, "linear delta", /*supports_task_space_laws=*/false);
 }
 
-std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(double duration_s) const {
+template <class S>
+std::optional<TrajectoryViolation> DeltaControlLoopTpl<S>::find_workspace_violation(double duration_s) const {
   delta::Configuration<double> cfg;
   delta::VelocityKinematics<double> vel;
   delta::DeltaDynamicsData<double> data;
@@ -35,17 +42,27 @@ std::optional<TrajectoryViolation> DeltaControlLoop::find_workspace_violation(do
   });
 }
 
-void DeltaControlLoop::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
+template <class S>
+void DeltaControlLoopTpl<S>::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
   reset_common(t0_ns);
-  stop_reason_ |= controller_.start(controller_input(sensors));
+  stop_reason_ |= controller_.start(controller_input<S>(sensors));
 }
 
-const Vec3<double>& DeltaControlLoop::step(const SensorFrame& sensors, Nanoseconds now_ns) {
+template <class S>
+const Vec3<double>& DeltaControlLoopTpl<S>::step(const SensorFrame& sensors, Nanoseconds now_ns) {
   const auto [dt, t] = begin_step(now_ns);
   const control::TrajectorySample ref = config_.trajectory.sample(t);
   record_.q_ref = ref.q;
   if (stopped()) return output_stopped();
-  return take_output(controller_.step(controller_input(sensors), ref, dt));
+  if constexpr (std::is_same_v<S, double>) {
+    return take_output(controller_.step(controller_input<S>(sensors), ref, dt));
+  } else {
+    return take_output(controller_.step(controller_input<S>(sensors), config_.trajectory.template sample_as<S>(S(t)),
+                                        S(dt)));
+  }
 }
+
+template class DeltaControlLoopTpl<double>;
+template class DeltaControlLoopTpl<float>;
 
 }  // namespace pkm::rt

@@ -3,18 +3,24 @@
 #include "pkm/rt/prs3_loop.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "pkm/prs3/dynamics.hpp"
 #include "pkm/prs3/workspace.hpp"
 
 namespace pkm::rt {
 
-Prs3ControlLoop::Prs3ControlLoop(const prs3::Model<double>& controller_model, const LoopConfig& config)
-    : ControlLoop(config), model_(controller_model), controller_(model_, config) {
+template <class S>
+Prs3ControlLoopTpl<S>::Prs3ControlLoopTpl(const prs3::Model<double>& controller_model, const LoopConfig& config)
+    : ControlLoop(config),
+      model_(controller_model),
+      controller_model_(controller_model.parameters().template cast<S>()),
+      controller_(controller_model_, config.template cast<S>()) {
   validate_loop_config(config, "3-PRS", /*supports_task_space_laws=*/true);
 }
 
-control::TrajectorySample Prs3ControlLoop::reference(double t_s, const Vec3<double>& q0) const {
+template <class S>
+control::TrajectorySample Prs3ControlLoopTpl<S>::reference(double t_s, const Vec3<double>& q0) const {
   if (config_.controller == ControllerKind::kDecoupling) {
     // Three exact double integrators from rest at q₀ (Huang 2025 eq. (42)–(45)).
     control::TrajectorySample s;
@@ -26,8 +32,9 @@ control::TrajectorySample Prs3ControlLoop::reference(double t_s, const Vec3<doub
   return config_.trajectory.sample(t_s);
 }
 
-std::optional<TrajectoryViolation> Prs3ControlLoop::find_workspace_violation(double duration_s,
-                                                                             const Vec3<double>& q0) const {
+template <class S>
+std::optional<TrajectoryViolation> Prs3ControlLoopTpl<S>::find_workspace_violation(double duration_s,
+                                                                                   const Vec3<double>& q0) const {
   prs3::Configuration<double> cfg;
   prs3::VelocityKinematics<double> vel;
   prs3::DynamicsData<double> data;
@@ -53,17 +60,30 @@ std::optional<TrajectoryViolation> Prs3ControlLoop::find_workspace_violation(dou
   return std::nullopt;
 }
 
-void Prs3ControlLoop::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
+template <class S>
+void Prs3ControlLoopTpl<S>::start(const SensorFrame& sensors, Nanoseconds t0_ns) {
   reset_common(t0_ns);
-  stop_reason_ |= controller_.start(controller_input(sensors), to_seconds(config_.period_ns));
+  stop_reason_ |= controller_.start(controller_input<S>(sensors), S(to_seconds(config_.period_ns)));
 }
 
-const Vec3<double>& Prs3ControlLoop::step(const SensorFrame& sensors, Nanoseconds now_ns) {
+template <class S>
+const Vec3<double>& Prs3ControlLoopTpl<S>::step(const SensorFrame& sensors, Nanoseconds now_ns) {
   const auto [dt, t] = begin_step(now_ns);
   const control::TrajectorySample ref = reference(t);
   record_.q_ref = ref.q;
   if (stopped()) return output_stopped();
-  return take_output(controller_.step(controller_input(sensors), ref, dt));
+  if constexpr (std::is_same_v<S, double>) {
+    return take_output(controller_.step(controller_input<S>(sensors), ref, dt));
+  } else {
+    // The reference in the controller's scalar, as a firmware image samples it.
+    const control::TrajectorySampleTpl<S> ref_s =
+        config_.controller == ControllerKind::kDecoupling ? ref.template cast<S>()
+                                                          : config_.trajectory.template sample_as<S>(S(t));
+    return take_output(controller_.step(controller_input<S>(sensors), ref_s, S(dt)));
+  }
 }
+
+template class Prs3ControlLoopTpl<double>;
+template class Prs3ControlLoopTpl<float>;
 
 }  // namespace pkm::rt

@@ -58,7 +58,9 @@ sim::PlantOptions prs3_plant_options(const RunConfig& cfg, sim::Method method) {
 /// The first command of a loop like `loop_config` on `model` at the encoder
 /// readings of the plant at rest at q0: a probe loop, started and stepped once
 /// at t = 0 (the run's own loop is started by the session). False when the
-/// probe stops (the plant then starts holding its pose instead).
+/// probe stops (the plant then starts holding its pose instead). The probe
+/// computes in the run's controller scalar.
+template <class ControllerScalar>
 bool first_command(const prs3::Model<double>& controller, const rt::LoopConfig& loop_config,
                    const prs3::Model<double>& plant_model, const Vec3<double>& q0, Vec3<double>& F) {
   prs3::Configuration<double> c;
@@ -66,7 +68,7 @@ bool first_command(const prs3::Model<double>& controller, const rt::LoopConfig& 
   rt::SensorFrame first;
   const ActuatorParameters<double>& a = plant_model.parameters().actuator;
   for (int i = 0; i < 3; ++i) first.encoder_counts[i] = encoder_counts_from_height(c.h_m[i], a);
-  rt::Prs3ControlLoop probe(controller, loop_config);
+  rt::Prs3ControlLoopTpl<ControllerScalar> probe(controller, loop_config);
   probe.start(first, 0);
   F = probe.step(first, 0);
   return !probe.stopped();
@@ -81,10 +83,19 @@ void AssembledRun::assemble_delta(const RunOptions& options) {
     throw RunSetupError(cfg.source_path + ": the linear delta " + cfg.robot.name +
                         " runs on its simulated plant only (ida, ode and can are 3-PRS plants)");
   }
-  auto loop = std::make_unique<rt::DeltaControlLoop>(
-      delta::Model<double>(cfg.robot.delta), cfg.loop,
-      cfg.delta_model2 ? delta::DeltaDynamicsModel::kModel2PointMasses : delta::DeltaDynamicsModel::kModel1RigidBars);
-  if (const auto v = loop->find_workspace_violation(cfg.duration_s)) throw_violation(cfg, *v);
+  const delta::Model<double> controller(cfg.robot.delta);
+  const delta::DeltaDynamicsModel which =
+      cfg.delta_model2 ? delta::DeltaDynamicsModel::kModel2PointMasses : delta::DeltaDynamicsModel::kModel1RigidBars;
+  std::unique_ptr<rt::ControlLoop> loop;
+  if (cfg.controller_scalar == ControllerScalar::kFloat) {
+    auto l = std::make_unique<rt::DeltaControlLoopTpl<float>>(controller, cfg.loop, which);
+    if (const auto v = l->find_workspace_violation(cfg.duration_s)) throw_violation(cfg, *v);
+    loop = std::move(l);
+  } else {
+    auto l = std::make_unique<rt::DeltaControlLoop>(controller, cfg.loop, which);
+    if (const auto v = l->find_workspace_violation(cfg.duration_s)) throw_violation(cfg, *v);
+    loop = std::move(l);
+  }
   sim::DeltaPlantOptions po;
   po.dynamics = delta::DeltaDynamicsModel::kModel1RigidBars;
   po.inertia_scale = cfg.plant.mismatch.platform_mass;
@@ -102,12 +113,20 @@ void AssembledRun::assemble_delta(const RunOptions& options) {
 void AssembledRun::assemble_prs3(const RunOptions& options) {
   const RunConfig& cfg = config_;
   const prs3::Model<double> controller(cfg.robot.prs3);
-  auto loop = std::make_unique<rt::Prs3ControlLoop>(controller, cfg.loop);
-  if (const auto v = loop->find_workspace_violation(cfg.duration_s, cfg.initial_pose)) throw_violation(cfg, *v);
+  std::unique_ptr<rt::ControlLoop> loop;
+  if (cfg.controller_scalar == ControllerScalar::kFloat) {
+    auto l = std::make_unique<rt::Prs3ControlLoopTpl<float>>(controller, cfg.loop);
+    if (const auto v = l->find_workspace_violation(cfg.duration_s, cfg.initial_pose)) throw_violation(cfg, *v);
+    loop = std::move(l);
+  } else {
+    auto l = std::make_unique<rt::Prs3ControlLoop>(controller, cfg.loop);
+    if (const auto v = l->find_workspace_violation(cfg.duration_s, cfg.initial_pose)) throw_violation(cfg, *v);
+    loop = std::move(l);
+  }
   if (options.plant == PlantChoice::kCan) {
     // Start-up (NMT, SDO scripts, CiA 402 enable) before the loop starts; the
     // loop then starts from wherever the encoders say the machine is.
-    const prs3::Model<double>& model = loop->model();
+    const prs3::Model<double>& model = controller;
     can_rig_ = open_can_rig(cfg, model.parameters().actuator, can::holding_force_preload(model), options.can_url,
                             !options.realtime);
     plant_ = can_rig_->plant.get();
@@ -128,7 +147,10 @@ void AssembledRun::assemble_prs3(const RunOptions& options) {
   // forces that hold the start pose.
   Vec3<double> F0;
   sim::SimStatus st = sim::SimStatus::kInconsistentStart;
-  if (first_command(controller, cfg.loop, plant.model(), cfg.initial_pose, F0)) {
+  const bool probed = cfg.controller_scalar == ControllerScalar::kFloat
+                          ? first_command<float>(controller, cfg.loop, plant.model(), cfg.initial_pose, F0)
+                          : first_command<double>(controller, cfg.loop, plant.model(), cfg.initial_pose, F0);
+  if (probed) {
     st = plant.reset(cfg.initial_pose, Vec3<double>::Zero(), F0);
   }
   if (!sim::is_usable(st)) {

@@ -376,7 +376,7 @@ void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool
   const std::string type = rd.text(c, "type", p, "");
   const std::set<std::string> common{"type",          "gravity_feedforward", "friction_feedforward",
                                      "estimator_bandwidth", "watchdog_timeout", "model",
-                                     "disturbance_compensation"};
+                                     "disturbance_compensation", "scalar"};
   auto keys = [&](std::set<std::string> extra) {
     extra.insert(common.begin(), common.end());
     rd.check_keys(c, "controller", extra);
@@ -436,6 +436,11 @@ void read_controller(const Reader& rd, const YAML::Node& c, RunConfig& cfg, bool
   const std::string model = rd.text(c, "model", p, "model1");
   if (model != "model1" && model != "model2") rd.fail("controller.model", "must be model1 or model2", c["model"]);
   cfg.delta_model2 = model == "model2";
+  const std::string scalar = rd.text(c, "scalar", p, "double");
+  if (scalar != "double" && scalar != "float") {
+    rd.fail("controller.scalar", "must be double or float (got '" + scalar + "')", c["scalar"]);
+  }
+  cfg.controller_scalar = scalar == "float" ? ControllerScalar::kFloat : ControllerScalar::kDouble;
 }
 
 /// The state estimator: `estimator: {type: alpha_beta | model_observer, bandwidth,

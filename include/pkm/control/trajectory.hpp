@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -208,6 +209,28 @@ struct Trajectory {
     TrajectorySample s = std::visit([t](const auto& k) { return k.sample(t); }, kind);
     s.q += offset;
     return s;
+  }
+
+  /// The same sampled in `Scalar` (float on a single-precision MCU): the
+  /// analytic kinds evaluate in Scalar, a table interpolates in double and
+  /// rounds. sample_as<double> is sample().
+  template <class Scalar>
+  TrajectorySampleTpl<Scalar> sample_as(Scalar t) const {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      return sample(t);
+    } else {
+      TrajectorySampleTpl<Scalar> s = std::visit(
+          [t](const auto& k) -> TrajectorySampleTpl<Scalar> {
+            if constexpr (std::is_same_v<std::decay_t<decltype(k)>, TableTrajectory>) {
+              return k.sample(static_cast<double>(t)).template cast<Scalar>();
+            } else {
+              return k.template sample<Scalar>(t);
+            }
+          },
+          kind);
+      s.q += offset.cast<Scalar>();
+      return s;
+    }
   }
 };
 

@@ -84,8 +84,8 @@ Scalar friction_force(const JointFriction<Scalar>& f, const Scalar& v, const Sca
   if (f.smooth) {
     sigma = tanh(v / f.smoothing_velocity_m_s);
   } else {
-    const double vv = value_of(v);
-    sigma = Scalar(vv > 0 ? 1.0 : (vv < 0 ? -1.0 : 0.0));
+    // sgn(v) on the value (a Jet compares its real part).
+    sigma = v > Scalar(0) ? Scalar(1) : (v < Scalar(0) ? Scalar(-1) : Scalar(0));
   }
   return friction_force_with_sign(f, v, f_n, sigma);
 }

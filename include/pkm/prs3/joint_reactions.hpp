@@ -13,8 +13,11 @@
 /// only re-solve the right-hand side); everything else follows leg by leg.
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "pkm/core/friction.hpp"
 #include "pkm/core/scalar.hpp"
@@ -44,10 +47,30 @@ struct JointReactions {
 };
 
 namespace detail {
+/// A positive floor under a squared norm, so that the norm of a zero vector is
+/// tiny but not zero (its direction then multiplies a zero): 1e-300 in double
+/// (and Jets), the smallest normal number in float (1e-300 would be 0 there).
+template <class Scalar>
+Scalar squared_norm_floor() {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return std::numeric_limits<float>::min();
+  } else {
+    return Scalar(1e-300);
+  }
+}
 template <class Scalar>
 Scalar safe_norm(const Vec3<Scalar>& v) {
   using std::sqrt;
-  return sqrt(v.squaredNorm() + Scalar(1e-300));
+  return sqrt(v.squaredNorm() + squared_norm_floor<Scalar>());
+}
+/// The plain value of a scalar in its own precision (float stays float).
+template <class Scalar>
+auto plain_value(const Scalar& s) {
+  if constexpr (std::is_arithmetic_v<Scalar>) {
+    return s;
+  } else {
+    return value_of(s);
+  }
 }
 }  // namespace detail
 
@@ -126,7 +149,14 @@ KinematicsStatus compute_joint_reactions(const Model<Scalar>& model, const Vec3<
       b[6 + i] = t.dot(rod_moment[i] + out.friction_S_W[i]) - out.friction_R_Nm[i];
     }
     const Vec9 f_S_new = lu.solve(b);
-    const double change = value_of((f_S_new - f_S).cwiseAbs().maxCoeff());
+    const auto change = detail::plain_value(Scalar((f_S_new - f_S).cwiseAbs().maxCoeff()));
+    // The fixed point's tolerance: options.tolerance_N, or a few rounding
+    // units of the largest reaction where the scalar cannot resolve that
+    // (float: 4 ε · 100 N ≈ 5e-5 N; in double the option always rules).
+    using Real = std::decay_t<decltype(change)>;
+    const Real scale = detail::plain_value(Scalar(f_S_new.cwiseAbs().maxCoeff()));
+    const Real tolerance =
+        std::max(static_cast<Real>(options.tolerance_N), Real(4) * std::numeric_limits<Real>::epsilon() * scale);
     f_S = f_S_new;
     out.iterations = iteration + 1;
     if (!with_friction) break;
@@ -145,7 +175,7 @@ KinematicsStatus compute_joint_reactions(const Model<Scalar>& model, const Vec3<
       const Scalar torque = fs.radius_m * friction_force(fs, fs.radius_m * w_rel_norm, detail::safe_norm(fS));
       out.friction_S_W[i] = -(torque / w_rel_norm) * w_rel;
     }
-    if (iteration > 0 && change <= options.tolerance_N) {
+    if (iteration > 0 && change <= tolerance) {
       out.converged = true;
       break;
     }

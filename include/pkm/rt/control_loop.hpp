@@ -126,36 +126,38 @@ class ControlLoop {
     command_.setZero();
     record_ = {};
   }
-  /// The sensor frame as the controller step's input. Counts beyond the INT32
-  /// range of CiA 402 0x6064 saturate (far outside any stroke: the step's
-  /// stroke check stops on them).
-  static control::ControllerInput controller_input(const SensorFrame& s) {
-    control::ControllerInput in;
+  /// The sensor frame as the controller step's input, in its scalar. Counts
+  /// beyond the INT32 range of CiA 402 0x6064 saturate (far outside any
+  /// stroke: the step's stroke check stops on them).
+  template <class Scalar>
+  static control::ControllerInputTpl<Scalar> controller_input(const SensorFrame& s) {
+    control::ControllerInputTpl<Scalar> in;
     for (int i = 0; i < 3; ++i) {
       in.encoder_counts[i] = static_cast<std::int32_t>(
           std::clamp<std::int64_t>(s.encoder_counts[i], std::numeric_limits<std::int32_t>::min(),
                                    std::numeric_limits<std::int32_t>::max()));
     }
     in.use_heights = s.use_heights;
-    in.h_m = s.h_m;
+    in.h_m = s.h_m.cast<Scalar>();
     in.use_rates = s.use_rates;
-    in.hd_m_s = s.hd_m_s;
+    in.hd_m_s = s.hd_m_s.cast<Scalar>();
     return in;
   }
-  /// The controller step's output into the record and the command; its stop
-  /// reasons join the loop's.
-  const Vec3<double>& take_output(const control::ControllerOutput& out) {
+  /// The controller step's output into the record and the command (in
+  /// double); its stop reasons join the loop's.
+  template <class Scalar>
+  const Vec3<double>& take_output(const control::ControllerOutputTpl<Scalar>& out) {
     stop_reason_ |= out.stop_reason;
-    record_.h_m = out.h_m;
-    record_.h_ref_m = out.h_ref_m;
-    record_.q = out.q;
-    record_.error = out.error;
-    record_.surface = out.surface;
+    record_.h_m = out.h_m.template cast<double>();
+    record_.h_ref_m = out.h_ref_m.template cast<double>();
+    record_.q = out.q.template cast<double>();
+    record_.error = out.error.template cast<double>();
+    record_.surface = out.surface.template cast<double>();
     record_.limit_flags = out.limit_flags;
-    record_.force_N = out.force_N;
-    record_.torque_Nm = out.torque_Nm;
+    record_.force_N = out.force_N.template cast<double>();
+    record_.torque_Nm = out.torque_Nm.template cast<double>();
     record_.stop_reason = stop_reason_;
-    command_ = out.force_N;
+    command_ = out.force_N.template cast<double>();
     return command_;
   }
   /// The pre-run speed check of one reference sample: every slider speed of

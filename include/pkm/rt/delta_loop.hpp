@@ -16,12 +16,15 @@
 
 namespace pkm::rt {
 
-class DeltaControlLoop final : public ControlLoop {
+/// `ControllerScalar`: double (`DeltaControlLoop`) or float (the run file's
+/// `controller.scalar: float`, docs/firmware.md), as for the 3-PRS loop.
+template <class ControllerScalar>
+class DeltaControlLoopTpl final : public ControlLoop {
  public:
   /// Throws std::invalid_argument for an unsupported law (sliding mode and
   /// decoupling are 3-PRS only) or non-Hurwitz gains (validate_loop_config).
-  DeltaControlLoop(const delta::Model<double>& controller_model, const LoopConfig& config,
-                   delta::DeltaDynamicsModel dynamics = delta::DeltaDynamicsModel::kModel1RigidBars);
+  DeltaControlLoopTpl(const delta::Model<double>& controller_model, const LoopConfig& config,
+                      delta::DeltaDynamicsModel dynamics = delta::DeltaDynamicsModel::kModel1RigidBars);
 
   void start(const SensorFrame& sensors, Nanoseconds t0_ns) override;
   const Vec3<double>& step(const SensorFrame& sensors, Nanoseconds now_ns) override;
@@ -29,14 +32,19 @@ class DeltaControlLoop final : public ControlLoop {
   /// Samples the reference at the control rate over [0, duration] and checks
   /// every position with delta::check_position; the first failure (delta::describe), or nothing.
   std::optional<TrajectoryViolation> find_workspace_violation(double duration_s) const;
-  const Vec3<double>& position() const { return controller_.position(); }
+  /// The platform position of the last step's estimate (x, y, z), m.
+  Vec3<double> position() const { return controller_.position().template cast<double>(); }
   /// The controller step this loop runs.
-  const control::DeltaController& controller() const { return controller_; }
+  const control::DeltaControllerTpl<ControllerScalar>& controller() const { return controller_; }
 
  private:
-  delta::Model<double> model_;
+  delta::Model<double> model_;  ///< the pre-run checks' model
   delta::DeltaDynamicsModel dynamics_;
-  control::DeltaController controller_;
+  delta::Model<ControllerScalar> controller_model_;  ///< the same in the controller's scalar
+  control::DeltaControllerTpl<ControllerScalar> controller_;
 };
+using DeltaControlLoop = DeltaControlLoopTpl<double>;
+extern template class DeltaControlLoopTpl<double>;
+extern template class DeltaControlLoopTpl<float>;
 
 }  // namespace pkm::rt

@@ -39,6 +39,10 @@ struct InertiaMismatch {
 };
 
 enum class PlantMethod { kIda, kOde };
+
+/// The scalar the controller step computes in (`controller.scalar`): double,
+/// or float, the arithmetic of a single-precision MCU (docs/firmware.md).
+enum class ControllerScalar : std::uint8_t { kDouble, kFloat };
 enum class Disturbance { kNone, kMinh2020 };
 
 struct PlantSection {
@@ -72,6 +76,7 @@ struct RunConfig {
   std::string trajectory_type;     ///< as written
   rt::LoopConfig loop{};
   bool delta_model2{false};        ///< linear delta: controller on Model 2 (default Model 1)
+  ControllerScalar controller_scalar{ControllerScalar::kDouble};  ///< controller.scalar
   PlantSection plant{};
   rt::ScheduleConfig schedule{};
   rt::RealtimeOptions realtime{};
