@@ -51,6 +51,25 @@ void BM_Prs3DynamicsTerms(benchmark::State& state) {
 }
 BENCHMARK(BM_Prs3DynamicsTerms);
 
+// The same in float (the single-precision MCU path, docs/firmware.md); the
+// state is rounded to float outside the timed call's arithmetic.
+void BM_Prs3DynamicsTermsFloat(benchmark::State& state) {
+  const Model<float> model(huang2025_parameters().cast<float>());
+  DynamicsData<float> data;
+  double t = 0;
+  for (auto _ : state) {
+    t += 1e-3;
+    const State s = state_at(t);
+    const Vec3<float> q = s.q.cast<float>(), qd = s.qd.cast<float>();
+    const KinematicsStatus st = compute_dynamics_terms(model, q, qd, data);
+    benchmark::DoNotOptimize(st);
+    benchmark::DoNotOptimize(data.M.data());
+    benchmark::DoNotOptimize(data.C_qd.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Prs3DynamicsTermsFloat);
+
 void BM_Prs3InverseDynamics(benchmark::State& state) {
   const Model<double> model(huang2025_parameters());
   DynamicsData<double> data;

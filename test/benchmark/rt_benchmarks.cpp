@@ -48,6 +48,17 @@ void BM_FlIsmcUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_FlIsmcUpdate);
 
+// The same cycle with the controller step in float (controller.scalar: float,
+// the arithmetic of a single-precision MCU; the loop's record stays double).
+void BM_FlIsmcUpdateFloat(benchmark::State& state) {
+  const prs3::Model<double> model(huang());
+  rt::Prs3ControlLoopTpl<float> loop(model, smc_config());
+  const rt::SensorFrame a = counts_at(model, Vec3<double>(0.01, 0.05, 0.3));
+  const rt::SensorFrame b = counts_at(model, Vec3<double>(0.0101, 0.0501, 0.3002));
+  bench::step_alternating(state, loop, a, b);
+}
+BENCHMARK(BM_FlIsmcUpdateFloat);
+
 // The same cycle with the model observer (estimator.type: model_observer): the
 // estimate from the observer, and after the command the model's acceleration
 // M⁻¹(Jᵀ F − C q̇ − G) handed to it for the next prediction.

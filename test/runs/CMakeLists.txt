@@ -3,4 +3,5 @@ pkm_add_test(pkm_runs_tests SOURCES
   run_config_test.cpp
   run_assembly_test.cpp
   sim_plant_adapter_test.cpp
+  float_run_test.cpp
   LIBS pkm_runs)
