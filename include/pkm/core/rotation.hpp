@@ -60,11 +60,11 @@ EulerTrig<Scalar> euler_trig(const Scalar& alpha, const Scalar& beta, const Scal
   return {cos(alpha), sin(alpha), cos(beta), sin(beta), cos(gamma), sin(gamma)};
 }
 
-/// R_WP from the sines and cosines of the chart's angles.
+/// Writes R_WP from the sines and cosines of the chart's angles into `r`
+/// (in place: inverse kinematics fills its configuration without a copy).
 template <class Scalar>
-Mat3<Scalar> rotation_from_trig(RotationChart chart, const EulerTrig<Scalar>& t) {
+void set_rotation_from_trig(RotationChart chart, const EulerTrig<Scalar>& t, Mat3<Scalar>& r) {
   const Scalar &ca = t.ca, &sa = t.sa, &cb = t.cb, &sb = t.sb, &cg = t.cg, &sg = t.sg;
-  Mat3<Scalar> r;
   if (chart == RotationChart::kZyx) {
     // Huang 2025 eq. (3).
     r << cg * cb, cg * sb * sa - sg * ca, cg * sb * ca + sg * sa,  //
@@ -76,6 +76,13 @@ Mat3<Scalar> rotation_from_trig(RotationChart chart, const EulerTrig<Scalar>& t)
         ca * sg + sa * sb * cg, ca * cg - sa * sb * sg, -sa * cb,  //
         sa * sg - ca * sb * cg, sa * cg + ca * sb * sg, ca * cb;
   }
+}
+
+/// R_WP from the sines and cosines of the chart's angles.
+template <class Scalar>
+Mat3<Scalar> rotation_from_trig(RotationChart chart, const EulerTrig<Scalar>& t) {
+  Mat3<Scalar> r;
+  set_rotation_from_trig(chart, t, r);
   return r;
 }
 

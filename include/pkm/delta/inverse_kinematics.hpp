@@ -39,7 +39,7 @@ KinematicsStatus compute_inverse_kinematics(const Model<Scalar>& model, const Ve
     const Scalar dx = p_WP[0] - c[0];
     const Scalar dy = p_WP[1] - c[1];
     const Scalar discriminant = l2 - dx * dx - dy * dy;
-    if (!(value_of(discriminant) > 0.0)) {
+    if (!(real_value(discriminant) > Real<Scalar>(0))) {
       status = KinematicsStatus::kRodTooShort;
       continue;
     }

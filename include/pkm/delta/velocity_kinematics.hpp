@@ -23,10 +23,17 @@
 
 namespace pkm::delta {
 
-/// A leg counts as horizontal (actuation singular) when |n_iz| ≤ this × l,
-/// i.e. within 1e-6 rad of horizontal: J_h_p entries then exceed 1e6.
-/// (A tighter bound could never fire: l² − ρ² is resolved to ≈ 1e-16 l².)
-inline constexpr double kLegHorizontalTolerance = 1e-6;
+/// A leg counts as horizontal (actuation singular) when |n_iz| ≤ this × l in
+/// the precision of Real: 64 √ε. n_iz = √(l² − ρ²) is resolved to about √ε l
+/// near zero (l² − ρ² to ε l²), so below 64 of those units the rows of J_h_p
+/// (∝ 1/n_iz) carry more than ~2 % rounding error. double: 9.5e-7 (within
+/// 1e-6 rad of horizontal, J_h_p entries above 10⁶); float: 0.022 (1.3°).
+template <class Real>
+constexpr Real leg_horizontal_tolerance() {
+  return Real(64) * sqrt_epsilon_of<Real>();
+}
+/// The double value of leg_horizontal_tolerance (9.5e-7).
+inline constexpr double kLegHorizontalTolerance = leg_horizontal_tolerance<double>();
 
 template <class Scalar> using Mat912 = Eigen::Matrix<Scalar, 9, 12>;
 template <class Scalar> using Mat123 = Eigen::Matrix<Scalar, 12, 3>;
@@ -69,22 +76,25 @@ struct VelocityKinematics {
 
 /// Fills `vel` at `config` (from compute_inverse_kinematics or
 /// compute_forward_kinematics). Returns kActuationSingular when a leg is
-/// (nearly) horizontal, |n_iz| ≤ kLegHorizontalTolerance l, or at Model-1 gimbal
-/// lock cos γᵢ ≤ kLegHorizontalTolerance
+/// (nearly) horizontal, |n_iz| ≤ leg_horizontal_tolerance l, or at Model-1 gimbal
+/// lock cos γᵢ ≤ leg_horizontal_tolerance
 /// (that needs a horizontal leg too); outputs are then incomplete.
 template <class Scalar>
 KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
                                              const Configuration<Scalar>& config,
                                              VelocityKinematics<Scalar>& vel) {
+  using std::abs;
   using std::cos;
+  using R_t = Real<Scalar>;
   const Scalar l = model.parameters().rod_length_m;
-  const double l_value = value_of(l);
+  const R_t horizontal = leg_horizontal_tolerance<R_t>();
+  const R_t horizontal_l = horizontal * real_value(l);
   const Vec3<Scalar> e_z(Scalar(0), Scalar(0), Scalar(1));
   Mat3<Scalar> N;          // rows nᵢᵀ
   Vec3<Scalar> n_z;        // n_iz
   for (int i = 0; i < 3; ++i) {
     const Vec3<Scalar>& n = config.n_BD_W[i];
-    if (!(std::abs(value_of(n[2])) > kLegHorizontalTolerance * l_value)) return KinematicsStatus::kActuationSingular;
+    if (!(abs(real_value(n[2])) > horizontal_l)) return KinematicsStatus::kActuationSingular;
     N.row(i) = n.transpose();
     n_z[i] = n[2];
     // Minh 2020 eq. (4) differentiated: nᵢ·(ṗ − ḣᵢ e_z) = 0.
@@ -117,7 +127,7 @@ KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
     LegDirection<Scalar>& d = vel.leg_direction[i];
     compute_leg_direction(model.column_direction(i), config.theta_rad[i], config.gamma_rad[i], d);
     const Scalar cg = cos(config.gamma_rad[i]);
-    if (!(value_of(cg) > kLegHorizontalTolerance)) return KinematicsStatus::kActuationSingular;
+    if (!(real_value(cg) > horizontal)) return KinematicsStatus::kActuationSingular;
     // ṅ = l (e_θ θ̇ + e_γ γ̇), project on the orthogonal pair (e_θ, e_γ).
     vel.J_theta_p.row(i) = (d.e_theta.transpose() * vel.J_n_p[i]) * (inv_l / (cg * cg));
     vel.J_gamma_p.row(i) = (d.e_gamma.transpose() * vel.J_n_p[i]) * inv_l;

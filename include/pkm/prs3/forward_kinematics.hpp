@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pkm/core/scalar.hpp"
 #include "pkm/core/status.hpp"
@@ -19,18 +20,46 @@
 
 namespace pkm::prs3 {
 
-struct ForwardKinematicsOptions {
+/// Forward-kinematics settings in the precision of the solve (Real<Scalar>:
+/// float for the firmware build, double otherwise).
+template <class Real>
+struct BasicForwardKinematicsOptions {
   int max_iterations{25};
-  double tolerance_m{1e-14};  ///< on max |h(q) − h_measured|
-  double max_step_rad{0.2};   ///< step limit on α, β per iteration (z step scaled by l)
+  /// On max |h(q) − h_measured|; 0 (the default) means kForwardKinematicsToleranceUlps · ε ·
+  /// (l + r + max|h_measured|), a few rounding units of the heights (double: 1.3e-15 m,
+  /// float: 7e-7 m for huang2025).
+  Real tolerance_m{0};
+  Real max_step_rad{Real(0.2)};  ///< step limit on α, β per iteration (z step scaled by l)
 };
+using ForwardKinematicsOptions = BasicForwardKinematicsOptions<double>;
 
-struct [[nodiscard]] ForwardKinematicsReport {
+template <class Real>
+struct [[nodiscard]] BasicForwardKinematicsReport {
   KinematicsStatus status{KinematicsStatus::kNotConverged};
   int iterations{0};
-  double residual_m{0};        ///< max |h(q) − h_measured| at the returned pose
+  Real residual_m{0};           ///< max |h(q) − h_measured| at the returned pose
   bool platform_upright{true};  ///< the assembly mode found: platform normal has +Z component
+
+  BasicForwardKinematicsReport() = default;
+  /// A report of another precision (a float solve kept in a double report).
+  template <class Other>
+  BasicForwardKinematicsReport(const BasicForwardKinematicsReport<Other>& other)  // NOLINT: implicit
+      : status(other.status),
+        iterations(other.iterations),
+        residual_m(static_cast<Real>(other.residual_m)),
+        platform_upright(other.platform_upright) {}
 };
+using ForwardKinematicsReport = BasicForwardKinematicsReport<double>;
+
+/// The default residual tolerance in rounding units of the length scale
+/// l + r + max|h| (see BasicForwardKinematicsOptions::tolerance_m). A height
+/// sums terms of that size, each rounded to about an ulp; Newton's residual
+/// settles a few ulps from zero, and 8 lies above that floor.
+inline constexpr int kForwardKinematicsToleranceUlps = 8;
+/// Newton stops too when the residual no longer decreases and is within this
+/// many rounding units of the length scale: it has reached the floor of the
+/// scalar's precision, and another step only moves it around in the noise.
+inline constexpr int kForwardKinematicsFloorUlps = 64;
 
 /// A pose guess from the slider heights alone: level platform at the mean height.
 template <class Scalar>
@@ -46,22 +75,33 @@ Vec3<Scalar> forward_kinematics_cold_start(const Model<Scalar>& model, const Vec
 /// Solves h(q) = h_measured for q, starting from `q_guess`. On success `config`
 /// holds the solution and `J_h_q` the slider Jacobian there (so a state
 /// estimator gets q̇ = J_h_q⁻¹ ḣ without another evaluation). On failure
-/// `config` holds the last iterate.
+/// `config` holds the last iterate. Converged: max |residual| ≤ the tolerance,
+/// or a residual that stopped decreasing within kForwardKinematicsFloorUlps · ε ·
+/// (l + r + max|h|) (the rounding floor; float reaches it before the tolerance
+/// on some poses).
 template <class Scalar>
-ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
-                                                   const Vec3<Scalar>& h_measured,
-                                                   const Vec3<Scalar>& q_guess,
-                                                   Configuration<Scalar>& config,
-                                                   Mat3<Scalar>& J_h_q,
-                                                   const ForwardKinematicsOptions& options = {}) {
+BasicForwardKinematicsReport<Real<Scalar>> compute_forward_kinematics(
+    const Model<Scalar>& model, const Vec3<Scalar>& h_measured, const Vec3<Scalar>& q_guess,
+    Configuration<Scalar>& config, Mat3<Scalar>& J_h_q,
+    const BasicForwardKinematicsOptions<Real<Scalar>>& options = {}) {
   using std::abs;
-  ForwardKinematicsReport report;
+  using R_t = Real<Scalar>;
+  BasicForwardKinematicsReport<R_t> report;
   if (!is_finite(h_measured[0]) || !is_finite(h_measured[1]) || !is_finite(h_measured[2]) ||
       !is_finite(q_guess[0]) || !is_finite(q_guess[1]) || !is_finite(q_guess[2])) {
     report.status = KinematicsStatus::kNonFiniteInput;
     return report;
   }
-  const double l = value_of(model.parameters().rod_length_m);
+  const Parameters<Scalar>& p = model.parameters();
+  const R_t l = real_value(p.rod_length_m);
+  R_t length_scale = l + real_value(p.platform_radius_m);
+  R_t h_largest(0);
+  for (int i = 0; i < 3; ++i) h_largest = std::max(h_largest, abs(real_value(h_measured[i])));
+  length_scale += h_largest;
+  const R_t tolerance = options.tolerance_m > R_t(0)
+                            ? options.tolerance_m
+                            : R_t(kForwardKinematicsToleranceUlps) * epsilon_of<Scalar>() * length_scale;
+  const R_t floor = R_t(kForwardKinematicsFloorUlps) * epsilon_of<Scalar>() * length_scale;
   Vec3<Scalar> q = q_guess;
   KinematicsStatus status = compute_inverse_kinematics(model, q, config);
   for (int halving = 0; status == KinematicsStatus::kRodTooShort && halving < 8; ++halving) {
@@ -73,18 +113,20 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
     report.status = status;
     return report;
   }
+  R_t previous_residual = std::numeric_limits<R_t>::infinity();
   for (int iteration = 0; iteration <= options.max_iterations; ++iteration) {
     const Vec3<Scalar> residual = config.h_m - h_measured;
-    double max_residual = 0;
-    for (int i = 0; i < 3; ++i) max_residual = std::max(max_residual, std::abs(value_of(residual[i])));
+    R_t max_residual(0);
+    for (int i = 0; i < 3; ++i) max_residual = std::max(max_residual, abs(real_value(residual[i])));
     report.iterations = iteration;
     report.residual_m = max_residual;
     const KinematicsStatus vel_status = compute_slider_jacobian(model, config, J_h_q);
-    if (max_residual <= options.tolerance_m) {
+    if (max_residual <= tolerance || (max_residual >= previous_residual && max_residual <= floor)) {
       report.status = vel_status;
-      report.platform_upright = value_of(config.R_WP(2, 2)) > 0.0;
+      report.platform_upright = real_value(config.R_WP(2, 2)) > R_t(0);
       return report;
     }
+    previous_residual = max_residual;
     if (vel_status != KinematicsStatus::kOk) {
       report.status = vel_status;
       return report;
@@ -92,10 +134,10 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
     if (iteration == options.max_iterations) break;
     const Vec3<Scalar> step = J_h_q.inverse() * residual;
     // Limit the step so a far guess cannot jump to another assembly mode.
-    double scale = 1.0;
-    const double step_z = std::abs(value_of(step[0])) / l;
-    const double step_tilt = std::max(std::abs(value_of(step[1])), std::abs(value_of(step[2])));
-    const double largest = std::max(step_z, step_tilt);
+    R_t scale(1);
+    const R_t step_z = abs(real_value(step[0])) / l;
+    const R_t step_tilt = std::max(abs(real_value(step[1])), abs(real_value(step[2])));
+    const R_t largest = std::max(step_z, step_tilt);
     if (largest > options.max_step_rad) scale = options.max_step_rad / largest;
     // Backtrack into the reachable set if the full step leaves it.
     for (int halving = 0; halving < 30; ++halving) {
@@ -105,7 +147,7 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
         q = trial;
         break;
       }
-      scale *= 0.5;
+      scale *= R_t(0.5);
     }
     if (status != KinematicsStatus::kOk) {
       report.status = status;
@@ -113,7 +155,7 @@ ForwardKinematicsReport compute_forward_kinematics(const Model<Scalar>& model,
     }
   }
   report.status = KinematicsStatus::kNotConverged;
-  report.platform_upright = value_of(config.R_WP(2, 2)) > 0.0;
+  report.platform_upright = real_value(config.R_WP(2, 2)) > R_t(0);
   return report;
 }
 

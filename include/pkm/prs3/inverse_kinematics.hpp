@@ -14,8 +14,9 @@
 
 namespace pkm::prs3 {
 
-/// Fills `config` for the pose q = (z, α, β). Costs two sin/cos pairs, one atan2
-/// and four square roots.
+/// Fills `config` for the pose q = (z, α, β). For equally spaced columns it
+/// costs two sin/cos pairs, one atan2 and four square roots, and writes every
+/// field of the configuration once.
 ///
 /// Huang 2025 eq. (9) / Wang 2016 eq. (5): with B_i = p + R bᵢ and the
 /// horizontal distance ρᵢ from column i to B_i,
@@ -25,42 +26,52 @@ namespace pkm::prs3 {
 template <class Scalar>
 KinematicsStatus compute_inverse_kinematics(const Model<Scalar>& model, const Vec3<Scalar>& q,
                                             Configuration<Scalar>& config) {
-  using std::atan2;
   using std::sqrt;
   if (!is_finite(q[0]) || !is_finite(q[1]) || !is_finite(q[2])) {
     return KinematicsStatus::kNonFiniteInput;
   }
   const Parameters<Scalar>& p = model.parameters();
-  ParasiticMotion<Scalar> parasitic;
-  const KinematicsStatus parasitic_status = compute_parasitic_motion(model, q[1], q[2], parasitic);
-  if (parasitic_status != KinematicsStatus::kOk) return parasitic_status;
-
+  if (model.equally_spaced()) {
+    detail::set_parasitic_motion_closed_form(model, q[1], q[2], config.trig, config.R_WP,
+                                             config.x_m, config.y_m, config.gamma_rad);
+  } else {
+    ParasiticMotion<Scalar> parasitic;
+    const KinematicsStatus parasitic_status =
+        solve_parasitic_motion_numerically(model, q[1], q[2], parasitic);
+    if (parasitic_status != KinematicsStatus::kOk) return parasitic_status;
+    config.x_m = parasitic.x_m;
+    config.y_m = parasitic.y_m;
+    config.gamma_rad = parasitic.gamma_rad;
+    config.trig = parasitic.trig;
+    set_rotation_from_trig(p.rotation_chart, parasitic.trig, config.R_WP);
+  }
   config.q = q;
-  config.x_m = parasitic.x_m;
-  config.y_m = parasitic.y_m;
-  config.gamma_rad = parasitic.gamma_rad;
-  config.trig = parasitic.trig;
-  config.R_WP = rotation_from_trig(p.rotation_chart, parasitic.trig);
-  config.p_WP << parasitic.x_m, parasitic.y_m, q[0];
+  config.p_WP << config.x_m, config.y_m, q[0];
 
   const Scalar l2 = p.rod_length_m * p.rod_length_m;
   const Scalar s = model.branch_sign();
+  const Mat3<Scalar>& R = config.R_WP;
   KinematicsStatus status = KinematicsStatus::kOk;
   for (int i = 0; i < 3; ++i) {
-    config.r_PB_W[i] = config.R_WP * model.platform_joint(i);
-    config.p_WB[i] = config.p_WP + config.r_PB_W[i];
+    // bᵢ lies in the platform plane (b_z = 0, model.hpp): R bᵢ uses two columns of R.
+    const Vec3<Scalar>& b = model.platform_joint(i);
+    const Vec3<Scalar> r_PB = R.col(0) * b[0] + R.col(1) * b[1];
+    const Vec3<Scalar> p_B = config.p_WP + r_PB;
+    config.r_PB_W[i] = r_PB;
+    config.p_WB[i] = p_B;
     const Vec3<Scalar>& foot = model.column_foot(i);
-    const Scalar dx = foot[0] - config.p_WB[i][0];
-    const Scalar dy = foot[1] - config.p_WB[i][1];
+    const Scalar dx = p_B[0] - foot[0];
+    const Scalar dy = p_B[1] - foot[1];
     const Scalar discriminant = l2 - dx * dx - dy * dy;
-    if (!(value_of(discriminant) > 0.0)) {
+    if (!(real_value(discriminant) > Real<Scalar>(0))) {
       status = KinematicsStatus::kRodTooShort;
       continue;
     }
-    const Scalar vertical = sqrt(discriminant);
-    config.h_m[i] = config.p_WB[i][2] + s * vertical;
-    config.p_WA[i] << foot[0], foot[1], config.h_m[i];
-    config.d_AB_W[i] = config.p_WB[i] - config.p_WA[i];
+    const Scalar vertical = s * sqrt(discriminant);  // A_iz − B_iz
+    const Scalar h = p_B[2] + vertical;
+    config.h_m[i] = h;
+    config.p_WA[i] << foot[0], foot[1], h;
+    config.d_AB_W[i] << dx, dy, -vertical;
   }
   return status;
 }

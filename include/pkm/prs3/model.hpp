@@ -124,17 +124,21 @@ class Model {
       b_P_[i] << p.platform_radius_m * cos(psi), p.platform_radius_m * sin(psi), Scalar(0);
     }
     // The closed-form parasitic motion (docs/kinematics.md §3) needs columns
-    // 120° apart with the platform joints at the same azimuths.
+    // 120° apart with the platform joints at the same azimuths, to within the
+    // rounding of the azimuths in the scalar's precision: 64 ε · 2π (double
+    // 9e-14 rad, float 5e-5 rad; 2π/3 rounds to float with an error of 6e-8).
+    using R_t = Real<Scalar>;
     equally_spaced_ = true;
-    const double two_pi_3 = 2.0 * std::numbers::pi / 3.0;
+    const R_t two_pi = R_t(2 * std::numbers::pi);
+    const R_t two_pi_3 = R_t(2 * std::numbers::pi / 3);
+    const R_t spacing_tolerance = R_t(64) * epsilon_of<Scalar>() * two_pi;
     for (int i = 0; i < 3; ++i) {
-      const double d = std::remainder(
-          value_of(p.column_azimuth_rad[i]) - value_of(p.column_azimuth_rad[0]) - i * two_pi_3,
-          2.0 * std::numbers::pi);
-      const double dj = std::remainder(
-          value_of(p.platform_joint_azimuth_rad[i]) - value_of(p.column_azimuth_rad[i]),
-          2.0 * std::numbers::pi);
-      if (std::abs(d) > 1e-12 || std::abs(dj) > 1e-12) equally_spaced_ = false;
+      const R_t d = std::remainder(real_value(p.column_azimuth_rad[i]) - real_value(p.column_azimuth_rad[0]) -
+                                       R_t(i) * two_pi_3,
+                                   two_pi);
+      const R_t dj =
+          std::remainder(real_value(p.platform_joint_azimuth_rad[i]) - real_value(p.column_azimuth_rad[i]), two_pi);
+      if (std::abs(d) > spacing_tolerance || std::abs(dj) > spacing_tolerance) equally_spaced_ = false;
     }
     const Scalar phi0 = p.column_azimuth_rad[0];
     cos_3phi0_ = cos(Scalar(3) * phi0);
@@ -145,7 +149,7 @@ class Model {
     // combined COM, platform frame).
     const Scalar m = p.platform.mass_kg + p.payload.mass_kg;
     const Vec3<Scalar> com =
-        value_of(m) > 0 ? Vec3<Scalar>((p.platform.mass_kg * p.platform.com_B_m + p.payload.mass_kg * p.payload.com_B_m) / m)
+        real_value(m) > Real<Scalar>(0) ? Vec3<Scalar>((p.platform.mass_kg * p.platform.com_B_m + p.payload.mass_kg * p.payload.com_B_m) / m)
                         : Vec3<Scalar>(p.platform.com_B_m);
     auto shifted = [&](const RigidBodyInertia<Scalar>& b) {
       const Vec3<Scalar> c = b.com_B_m - com;

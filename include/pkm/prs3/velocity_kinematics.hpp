@@ -46,6 +46,16 @@ struct VelocityKinematics {
   Mat3<Scalar> plane_dependent_inverse{Mat3<Scalar>::Identity()};
 };
 
+/// A rod counts as perpendicular to its column (actuation singular) when
+/// |d_iz| ≤ kActuationSingularSqrtEps · √ε · l. d_iz = √(l² − ρᵢ²) is resolved
+/// to about √ε · l near zero, so below 64 of those units the rows of J_a (∝ 1/d_iz)
+/// carry more than ~2 % rounding error: double 9.5e-7 l (∂h/∂q entries above
+/// 10⁶), float 0.022 l (a rod within 1.3° of horizontal).
+inline constexpr int kActuationSingularSqrtEps = 64;
+/// The plane constraints do not fix (x, y, γ) when the determinant of their
+/// dependent block (of size r) is within kConstraintSingularUlps · ε · r of zero.
+inline constexpr int kConstraintSingularUlps = 64;
+
 namespace detail {
 inline constexpr int kDependent[3] = {0, 1, 5};   // x, y, γ in ξ
 inline constexpr int kIndependent[3] = {2, 3, 4};  // z, α, β in ξ
@@ -57,8 +67,10 @@ KinematicsStatus solve_platform_twist(const Model<Scalar>& model, const Configur
                                       Mat36<Scalar>& J_c, Mat36<Scalar>& J_a, Mat3<Scalar>& E,
                                       Mat3<Scalar>& plane_dependent_inverse, Mat63<Scalar>& J_xi_q,
                                       Mat63<Scalar>& J_V_q) {
+  using std::abs;
+  using R_t = Real<Scalar>;
   const Parameters<Scalar>& p = model.parameters();
-  const double l = value_of(p.rod_length_m);
+  const R_t actuation_singular = R_t(kActuationSingularSqrtEps) * sqrt_epsilon_of<Scalar>() * real_value(p.rod_length_m);
   E = angular_velocity_map_from_trig(p.rotation_chart, config.trig);
   // Plane constraints in pose-rate coordinates: K ξ̇ = J_c T ξ̇ = 0, T = blkdiag(I, E)
   // (Wang 2016 eq. (7)); actuation rows ḣᵢ = [dᵢ; rᵢ × dᵢ]ᵀ V / d_iz (eq. (6)).
@@ -69,7 +81,7 @@ KinematicsStatus solve_platform_twist(const Model<Scalar>& model, const Configur
     const Vec3<Scalar>& d = config.d_AB_W[i];
     const Vec3<Scalar> r_x_t = r.cross(t);
     J_c.row(i) << t.transpose(), r_x_t.transpose();
-    if (!(std::abs(value_of(d[2])) > 1e-6 * l)) return KinematicsStatus::kActuationSingular;
+    if (!(abs(real_value(d[2])) > actuation_singular)) return KinematicsStatus::kActuationSingular;
     const Scalar inv_dz = Scalar(1) / d[2];
     const Vec3<Scalar> r_x_d = r.cross(d);
     J_a.row(i) << inv_dz * d.transpose(), inv_dz * r_x_d.transpose();
@@ -77,8 +89,8 @@ KinematicsStatus solve_platform_twist(const Model<Scalar>& model, const Configur
     K_dependent.row(i) << t[0], t[1], rot[2];
     K_independent.row(i) << t[2], rot[0], rot[1];
   }
-  const double r2 = value_of(p.platform_radius_m) * value_of(p.platform_radius_m);
-  if (!(std::abs(value_of(K_dependent.determinant())) > 1e-12 * r2)) {
+  const R_t constraint_singular = R_t(kConstraintSingularUlps) * epsilon_of<Scalar>() * real_value(p.platform_radius_m);
+  if (!(abs(real_value(K_dependent.determinant())) > constraint_singular)) {
     return KinematicsStatus::kConstraintSingular;
   }
   plane_dependent_inverse = K_dependent.inverse();
@@ -97,8 +109,9 @@ KinematicsStatus solve_platform_twist(const Model<Scalar>& model, const Configur
 
 /// Fills `vel` at `config` (from compute_inverse_kinematics).
 /// Returns kActuationSingular when a rod is perpendicular to its column
-/// (|d_iz| ≤ 1e-6 l, where ∂h/∂q exceeds 10⁶) and kConstraintSingular when the
-/// plane constraints do not fix (x, y, γ); outputs are then incomplete.
+/// (|d_iz| ≤ kActuationSingularSqrtEps · √ε · l: double 9.5e-7 l, where ∂h/∂q
+/// exceeds 10⁶) and kConstraintSingular when the plane constraints do not fix
+/// (x, y, γ); outputs are then incomplete.
 template <class Scalar>
 KinematicsStatus compute_velocity_kinematics(const Model<Scalar>& model,
                                              const Configuration<Scalar>& config,
