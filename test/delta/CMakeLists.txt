@@ -14,3 +14,8 @@ pkm_add_test(pkm_delta_tests SOURCES
   projected_dynamics_test.cpp)
 find_package(Ceres REQUIRED)
 target_link_libraries(pkm_delta_tests PRIVATE Ceres::ceres)
+# Float against double on every shipped delta: reads config/robots through pkm::io.
+if(TARGET pkm_io)
+  target_sources(pkm_delta_tests PRIVATE float_accuracy_test.cpp)
+  target_link_libraries(pkm_delta_tests PRIVATE pkm_io)
+endif()

@@ -45,5 +45,30 @@ TEST(DeltaAllocation, HotPathDoesNotAllocate) {
   }
 }
 
+TEST(DeltaAllocation, FloatHotPathDoesNotAllocate) {
+  // The firmware build (Scalar = float, docs/firmware.md).
+  std::mt19937_64 rng(0);
+  std::vector<Vec3<float>> positions;
+  for (double z : test::kHeights_m) {
+    for (int k = 0; k < 20; ++k) positions.push_back(test::random_position(rng, z).cast<float>());
+  }
+  for (SliderBranch branch : {SliderBranch::kAbove, SliderBranch::kBelow}) {
+    const Model<float> model(test::minh2020_parameters(branch).cast<float>());
+    Configuration<float> c, f;
+    VelocityKinematics<float> v;
+    MotionRates<float> r;
+    int ok = 0;
+    pkm::test::AllocationCounter counter;
+    for (const Vec3<float>& p : positions) {
+      ok += compute_inverse_kinematics(model, p, c) == KinematicsStatus::kOk;
+      ok += compute_forward_kinematics(model, c.h_m, f).status == KinematicsStatus::kOk;
+      ok += compute_velocity_kinematics(model, f, v) == KinematicsStatus::kOk;
+      compute_motion_rates(model, f, v, Vec3<float>(0.1f, 0.2f, -0.1f), r);
+    }
+    EXPECT_EQ(counter.allocations(), 0u);
+    EXPECT_EQ(ok, 3 * static_cast<int>(positions.size()));
+  }
+}
+
 }  // namespace
 }  // namespace pkm::delta

@@ -47,6 +47,35 @@ TEST(Allocation, KinematicsHotPathAllocatesNothing) {
   EXPECT_EQ(counter.allocations(), 0u);
 }
 
+TEST(Allocation, FloatKinematicsHotPathAllocatesNothing) {
+  // The firmware build (Scalar = float, docs/firmware.md): IK, FK warm and
+  // cold, velocity and acceleration kinematics, on the closed-form and the
+  // numerical parasitic-motion routes.
+  std::mt19937_64 rng(1);
+  const Model<float> regular(test::huang2025_reference_parameters().cast<float>());
+  const Model<float> irregular(test::random_parameters(rng, true).cast<float>());
+  Configuration<float> c, fk;
+  VelocityKinematics<float> v;
+  Mat3<float> fv;
+  MotionRates<float> r;
+  test::AllocationCounter counter;
+  for (const Model<float>* model : {&regular, &irregular}) {
+    for (int k = 0; k < 1000; ++k) {
+      const float t = 1e-3f * static_cast<float>(k);
+      const Vec3<float> q(0.01f * std::sin(t), 0.1f * std::sin(2 * t), 0.1f * std::cos(t) - 0.1f);
+      ASSERT_EQ(compute_inverse_kinematics(*model, q, c), KinematicsStatus::kOk);
+      ASSERT_EQ(compute_velocity_kinematics(*model, c, v), KinematicsStatus::kOk);
+      compute_motion_rates(*model, c, v, Vec3<float>(0.1f, 0.2f, 0.3f), r);
+      ASSERT_EQ(compute_forward_kinematics(*model, c.h_m, q, fk, fv).status, KinematicsStatus::kOk);
+      ASSERT_EQ(compute_forward_kinematics(*model, c.h_m, forward_kinematics_cold_start(*model, c.h_m), fk, fv).status,
+                KinematicsStatus::kOk);
+      (void)compute_inverse_kinematics(*model, Vec3<float>(0, 1.5f, 0), c);
+      (void)compute_inverse_kinematics(*model, Vec3<float>(NAN, 0, 0), c);
+    }
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+}
+
 TEST(Allocation, DynamicsHotPathAllocatesNothing) {
   std::mt19937_64 rng(2);
   Parameters<double> p = test::huang2025_reference_parameters();
