@@ -53,7 +53,7 @@ class Prs3StateEstimatorTpl {
     // the measured heights are a period old).
     const Vec3<Scalar>& h_pose = joints_.uses_model() ? joints_.h() : h_measured;
     if (!h_pose.allFinite()) return KinematicsStatus::kNonFiniteInput;
-    const prs3::ForwardKinematicsReport rep =
+    const prs3::BasicForwardKinematicsReport<Real<Scalar>> rep =
         prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_);
     last_fk_ = rep;
     if (rep.status != KinematicsStatus::kOk) return rep.status;
@@ -72,13 +72,14 @@ class Prs3StateEstimatorTpl {
   bool uses_model() const { return joints_.uses_model(); }
   const JointStateEstimatorTpl<Scalar>& joints() const { return joints_; }
   const prs3::Configuration<Scalar>& configuration() const { return config_fk_; }
-  const prs3::ForwardKinematicsReport& last_fk() const { return last_fk_; }
+  /// The last FK's report, in the scalar's precision (a float step stores no double).
+  const prs3::BasicForwardKinematicsReport<Real<Scalar>>& last_fk() const { return last_fk_; }
 
  private:
   const prs3::Model<Scalar>* model_{nullptr};
   prs3::Configuration<Scalar> config_fk_{};
   Mat3<Scalar> J_h_q_{Mat3<Scalar>::Identity()};
-  prs3::ForwardKinematicsReport last_fk_{};
+  prs3::BasicForwardKinematicsReport<Real<Scalar>> last_fk_{};
   JointStateEstimatorTpl<Scalar> joints_{};
   Vec3<Scalar> q_{Vec3<Scalar>::Zero()}, qd_{Vec3<Scalar>::Zero()};
   bool initialised_{false};
