@@ -28,7 +28,8 @@
 # PKM_JOBS (default 2), PKM_FW_PKM (the host pkm, default <prefix>ci/apps/pkm),
 # PKM_FW_RUN (default config/runs/huang2025-smc.yaml), PKM_FW_DURATION_S
 # (simulated seconds, default 2), PKM_FW_QEMU_TIMEOUT (s per QEMU run, default 120),
-# PKM_FW_MSP_BOUND_BYTES (default 4096), PKM_FW_TARGETS (default "m7-double m7-float m4f-float"),
+# PKM_FW_MSP_BOUND_BYTES (default 4096), PKM_FW_TARGETS (default "m7-double m7-float m4f-float";
+# also m4f-double: the double controller in software double on the Cortex-M4F),
 # PKM_FW_PKMCORE_DIR (the pkmcore tree whose headers the images compile, default this one).
 set -euo pipefail
 
@@ -81,6 +82,9 @@ declare -A dir toolchain board cpu scalar
 dir[m7-double]=${prefix}fw-m7;       toolchain[m7-double]=cortex-m7;  board[m7-double]=mps2-an500; cpu[m7-double]=cortex-m7; scalar[m7-double]=double
 dir[m7-float]=${prefix}fw-m7-float;  toolchain[m7-float]=cortex-m7;   board[m7-float]=mps2-an500;  cpu[m7-float]=cortex-m7;  scalar[m7-float]=float
 dir[m4f-float]=${prefix}fw-m4f;      toolchain[m4f-float]=cortex-m4f; board[m4f-float]=mps2-an386; cpu[m4f-float]=cortex-m4; scalar[m4f-float]=float
+# Not in the default list: the double controller on the single-precision FPU
+# (software double, __aeabi_d*), for the instruction-count table.
+dir[m4f-double]=${prefix}fw-m4f-double; toolchain[m4f-double]=cortex-m4f; board[m4f-double]=mps2-an386; cpu[m4f-double]=cortex-m4; scalar[m4f-double]=double
 
 # key=value of the first "PKM-FW <topic>" line of a log.
 field() { sed -n "/^PKM-FW $2 /{s/.*\\b$3=\\([^ ]*\\).*/\\1/p;q}" "$1"; }
