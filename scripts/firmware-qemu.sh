@@ -89,6 +89,18 @@ dir[m4f-double]=${prefix}fw-m4f-double; toolchain[m4f-double]=cortex-m4f; board[
 # key=value of the first "PKM-FW <topic>" line of a log.
 field() { sed -n "/^PKM-FW $2 /{s/.*\\b$3=\\([^ ]*\\).*/\\1/p;q}" "$1"; }
 
+# "<symbol> in <file>" for every allocator symbol a file other than
+# src/no_heap.cpp mentions in a link map's cross-reference table (-Wl,--cref,
+# --no-demangle: operator new/delete as _Znwj…, _Zdl…).
+heap_references() {
+  awk '
+    /^Cross Reference Table/ { in_table = 1; next }
+    !in_table { next }
+    /^[^ ]/ { sym = $1; file = $2; watch = (sym ~ /^(malloc|free|calloc|realloc|_malloc_r|_free_r|_calloc_r|_realloc_r|_sbrk|_Zn[wa]j.*|_Zd[la]Pv.*)$/) }
+    /^ / { file = $1 }
+    watch && file !~ /no_heap\.cpp/ { print sym " in " file }' "$1"
+}
+
 run_qemu() {  # board cpu elf log [extra qemu args...]
   local b=$1 c=$2 elf=$3 log=$4
   shift 4
@@ -110,23 +122,27 @@ for t in $targets; do
     -DPKM_FW_BOARD="${board[$t]}" -DPKM_FW_SCALAR="${scalar[$t]}" -DPKM_FW_DURATION_S="$duration" \
     -DPKM_FW_RUN_HEADER="$repo/$header" -DPKM_FW_EXTRAS=$extras -DPKMCORE_SOURCE_DIR="$pkmcore_dir" >"$d.configure.log" 2>&1 ||
     { cat "$d.configure.log"; exit 1; }
-  targets_to_build=(pkm_fw_app)
+  targets_to_build=(pkm_fw_app pkm_fw_heap_probe)
   [[ $bench -eq 1 ]] && targets_to_build+=(pkm_fw_bench pkm_fw_size_kin pkm_fw_size_dyn pkm_fw_size_step)
   cmake --build "$d" -j"$jobs" --target "${targets_to_build[@]}"
   elf=$d/pkm_fw_app.elf
 
   # No heap: in the cross-reference table a symbol's first file defines it, the
   # rest reference it; the allocator symbols may appear only as no_heap.cpp's.
-  heap_refs=$(awk '
-    /^Cross Reference Table/ { in_table = 1; next }
-    !in_table { next }
-    /^[^ ]/ { sym = $1; file = $2; watch = (sym ~ /^(malloc|free|calloc|realloc|_malloc_r|_free_r|_calloc_r|_realloc_r|_sbrk|_Zn[wa]j.*|_Zd[la]Pv.*)$/) }
-    /^ / { file = $1 }
-    watch && file !~ /no_heap\.cpp/ { print sym " in " file }' "$d/pkm_fw_app.map")
+  # The guard's own test first: the probe image that calls malloc must show
+  # the reference, and end in the trap (exit status 3).
+  probe_refs=$(heap_references "$d/pkm_fw_heap_probe.map")
+  [[ $probe_refs == *"malloc in "*heap_probe* ]] ||
+    failed "$t: the link-map check does not see the probe's malloc (got: ${probe_refs:-nothing})"
+  rc=0
+  run_qemu "${board[$t]}" "${cpu[$t]}" "$d/pkm_fw_heap_probe.elf" "$d/pkm_fw_heap_probe.log" || rc=$?
+  [[ $rc -eq 3 ]] && grep -q '^PKM-FW trap heap malloc' "$d/pkm_fw_heap_probe.log" ||
+    failed "$t: the heap probe did not end in the malloc trap (exit $rc; $d/pkm_fw_heap_probe.log)"
+  heap_refs=$(heap_references "$d/pkm_fw_app.map")
   if [[ -n $heap_refs ]]; then
     failed "$t: the link map has allocator references outside src/no_heap.cpp:"$'\n'"$heap_refs"
   else
-    echo "firmware-qemu: $t: no allocator referenced (link map --cref: only src/no_heap.cpp's traps)"
+    echo "firmware-qemu: $t: no allocator referenced (link map --cref: only src/no_heap.cpp's traps; the probe's malloc is seen and traps)"
   fi
 
   # Float images: no double arithmetic in the controller step's object code.

@@ -5,7 +5,8 @@
 #     -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/arm-none-eabi-cortex-m7.cmake \
 #     -DPKM_FW_BOARD=mps2-an500 -DPKM_FW_SCALAR=double
 #
-# Targets: pkm_fw_app (the closed loop: controller tick + plant), and with
+# Targets: pkm_fw_app (the closed loop: controller tick + plant), pkm_fw_heap_probe
+# (an image that allocates: the no-heap check's own test), and with
 # PKM_FW_EXTRAS=ON pkm_fw_bench (instruction counts) and the code-size images
 # pkm_fw_size_kin, pkm_fw_size_dyn, pkm_fw_size_step.
 cmake_minimum_required(VERSION 3.25)
@@ -88,6 +89,10 @@ add_library(pkm_fw_controller_step OBJECT src/controller.cpp)
 pkm_fw_setup(pkm_fw_controller_step)
 pkm_fw_image(pkm_fw_app src/main.cpp src/plant.cpp src/controller_setup.cpp
              $<TARGET_OBJECTS:pkm_fw_controller_step>)
+
+# The no-heap guard's own test: an image that calls malloc (scripts/firmware-qemu.sh
+# expects its link map to show the reference and its run to end in the trap).
+pkm_fw_image(pkm_fw_heap_probe src/heap_probe.cpp)
 
 if(PKM_FW_EXTRAS)
   pkm_fw_image(pkm_fw_bench src/bench.cpp src/controller_setup.cpp $<TARGET_OBJECTS:pkm_fw_controller_step>)
