@@ -3,7 +3,7 @@
 # missing first (Debian 12, apt). Stages, each timed:
 #   1. ci        Release, warnings as errors, everything; every public header of
 #                the compiled libraries alone; ctest runs every test (unit,
-#                timing, …; the `package` test is stage 5)
+#                timing, …; the `package` test is stage 6)
 #   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build of the areas
 #                that handle raw memory, threads, sockets, C libraries; unit tests
 #   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
@@ -88,7 +88,7 @@ if wanted ci; then
     fi
   done
   cmake --build "$ci_dir" -j"$jobs" --target "${verify_targets[@]}"
-  # Everything but the `package` label (stage 4 runs that check itself) and the
+  # Everything but the `package` label (the package stage runs that check itself) and the
   # long fault soak (`soak`: ctest -L soak; its short variant is a unit test), one
   # test at a time (some tests use fixed scratch paths); then the timing tests,
   # alone.
