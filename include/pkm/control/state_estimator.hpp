@@ -16,9 +16,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "pkm/control/joint_state_estimator.hpp"
 #include "pkm/core/actuator.hpp"
+#include "pkm/core/scalar.hpp"
 #include "pkm/core/status.hpp"
 #include "pkm/core/types.hpp"
 #include "pkm/prs3/forward_kinematics.hpp"
@@ -53,8 +55,7 @@ class Prs3StateEstimatorTpl {
     // the measured heights are a period old).
     const Vec3<Scalar>& h_pose = joints_.uses_model() ? joints_.h() : h_measured;
     if (!h_pose.allFinite()) return KinematicsStatus::kNonFiniteInput;
-    const prs3::ForwardKinematicsReport rep =
-        prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_);
+    const FkReport rep = prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_, fk_options(h_pose));
     last_fk_ = rep;
     if (rep.status != KinematicsStatus::kOk) return rep.status;
     q_ = config_fk_.q;
@@ -72,13 +73,32 @@ class Prs3StateEstimatorTpl {
   bool uses_model() const { return joints_.uses_model(); }
   const JointStateEstimatorTpl<Scalar>& joints() const { return joints_; }
   const prs3::Configuration<Scalar>& configuration() const { return config_fk_; }
-  const prs3::ForwardKinematicsReport& last_fk() const { return last_fk_; }
+  const prs3::BasicForwardKinematicsReport<Real<Scalar>>& last_fk() const { return last_fk_; }
 
  private:
+  using FkReport = prs3::BasicForwardKinematicsReport<Real<Scalar>>;
+  /// The estimator's FK settings: the library's defaults in double; in a
+  /// lower precision a tolerance of one rounding unit of the length scale, so
+  /// Newton runs to the precision's floor (its floor rule stops it there):
+  /// FK's default tolerance (8 ulps) lets a float pose settle up to 0.8 µm
+  /// from the double one, and a sliding surface with a sign function turns
+  /// that into different switching (docs/firmware.md, "Closed loop").
+  prs3::BasicForwardKinematicsOptions<Real<Scalar>> fk_options(const Vec3<Scalar>& h) const {
+    prs3::BasicForwardKinematicsOptions<Real<Scalar>> options;
+    if constexpr (!std::is_same_v<Real<Scalar>, double>) {
+      using R = Real<Scalar>;
+      const prs3::Parameters<Scalar>& p = model_->parameters();
+      R h_largest(0);
+      for (int i = 0; i < 3; ++i) h_largest = std::max(h_largest, std::abs(real_value(h[i])));
+      options.tolerance_m = epsilon_of<Scalar>() * (real_value(p.rod_length_m) + real_value(p.platform_radius_m) + h_largest);
+    }
+    return options;
+  }
+
   const prs3::Model<Scalar>* model_{nullptr};
   prs3::Configuration<Scalar> config_fk_{};
   Mat3<Scalar> J_h_q_{Mat3<Scalar>::Identity()};
-  prs3::ForwardKinematicsReport last_fk_{};
+  FkReport last_fk_{};
   JointStateEstimatorTpl<Scalar> joints_{};
   Vec3<Scalar> q_{Vec3<Scalar>::Zero()}, qd_{Vec3<Scalar>::Zero()};
   bool initialised_{false};
