@@ -205,7 +205,10 @@ void check_firmware_plant(const RunConfig& cfg) {
     throw RunSetupError(cfg.source_path + ": " + key + ": " + why +
                         " (the firmware image's plant is the minimal-coordinate RK4 ODE without it)");
   };
-  if (cfg.robot.mechanism != io::Mechanism::kPrs3) refuse("robot", "the firmware image runs the 3-PRS");
+  if (cfg.robot.mechanism != io::Mechanism::kPrs3) {
+    throw RunSetupError(cfg.source_path + ": robot: " + cfg.robot.name +
+                        " is not a 3-PRS (the firmware image runs the 3-PRS controller and plant)");
+  }
   if (cfg.plant.friction) refuse("plant.friction", "slider friction");
   if (cfg.plant.disturbance != Disturbance::kNone) refuse("plant.disturbance", "a disturbance");
   if (cfg.plant.permille_torque || cfg.plant.feedback_latency) refuse("plant.drive_path", "the CAN path");
