@@ -29,4 +29,11 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-benchmark-targets.py
                    $<TARGET_FILE:pkm_benchmarks> ${CMAKE_CURRENT_SOURCE_DIR}/targets.csv --margin 2.5)
   set_tests_properties(benchmark_targets PROPERTIES LABELS timing TIMEOUT 300)
+  # Relative targets (ratios.csv, issue #19): a benchmark against a reference run
+  # side by side, minimum CPU time of 5 interleaved repetitions each
+  # (scripts/check-benchmark-ratios.py) — a ratio needs no day-to-day margin.
+  add_test(NAME benchmark_ratios
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-benchmark-ratios.py
+                   $<TARGET_FILE:pkm_benchmarks> ${CMAKE_CURRENT_SOURCE_DIR}/ratios.csv)
+  set_tests_properties(benchmark_ratios PROPERTIES LABELS timing TIMEOUT 300)
 endif()

@@ -8,19 +8,21 @@
 
 namespace {
 
-pkm::delta::Model<double> minh2020_model() {
+pkm::delta::Parameters<double> minh2020_parameters() {
   pkm::delta::Parameters<double> p;
   p.base_radius_m = 0.16;
   p.platform_radius_m = 0.029;
   p.rod_length_m = 0.242;
-  return pkm::delta::Model<double>(p);
+  return p;
 }
+pkm::delta::Model<double> minh2020_model() { return pkm::delta::Model<double>(minh2020_parameters()); }
 
-void BM_DeltaInverseKinematics(benchmark::State& state) {
-  const pkm::delta::Model<double> model = minh2020_model();
-  pkm::delta::Configuration<double> config;
-  pkm::Vec3<double> p(0.02, -0.03, -0.2);
-  double wiggle = 1e-6;
+template <class Scalar>
+void delta_inverse_kinematics_benchmark(benchmark::State& state) {
+  const pkm::delta::Model<Scalar> model(minh2020_parameters().cast<Scalar>());
+  pkm::delta::Configuration<Scalar> config;
+  pkm::Vec3<Scalar> p(Scalar(0.02), Scalar(-0.03), Scalar(-0.2));
+  Scalar wiggle(1e-6);
   for (auto _ : state) {
     p[0] += wiggle;
     wiggle = -wiggle;
@@ -30,25 +32,37 @@ void BM_DeltaInverseKinematics(benchmark::State& state) {
     benchmark::DoNotOptimize(config.h_m);
   }
 }
+
+void BM_DeltaInverseKinematics(benchmark::State& state) { delta_inverse_kinematics_benchmark<double>(state); }
 BENCHMARK(BM_DeltaInverseKinematics);
 
-void BM_DeltaForwardKinematics(benchmark::State& state) {
-  const pkm::delta::Model<double> model = minh2020_model();
-  pkm::delta::Configuration<double> config;
-  pkm::bench::require_ok(pkm::delta::compute_inverse_kinematics(model, pkm::Vec3<double>(0.02, -0.03, -0.2), config),
-                         "delta IK");
-  pkm::Vec3<double> h = config.h_m;
-  double wiggle = 1e-6;
+void BM_DeltaInverseKinematicsFloat(benchmark::State& state) { delta_inverse_kinematics_benchmark<float>(state); }
+BENCHMARK(BM_DeltaInverseKinematicsFloat);
+
+template <class Scalar>
+void delta_forward_kinematics_benchmark(benchmark::State& state) {
+  const pkm::delta::Model<Scalar> model(minh2020_parameters().cast<Scalar>());
+  pkm::delta::Configuration<Scalar> config;
+  pkm::bench::require_ok(
+      pkm::delta::compute_inverse_kinematics(model, pkm::Vec3<Scalar>(Scalar(0.02), Scalar(-0.03), Scalar(-0.2)), config),
+      "delta IK");
+  pkm::Vec3<Scalar> h = config.h_m;
+  Scalar wiggle(1e-6);
   for (auto _ : state) {
     h[1] += wiggle;
     wiggle = -wiggle;
     benchmark::DoNotOptimize(h);
-    const pkm::delta::ForwardKinematicsReport r = pkm::delta::compute_forward_kinematics(model, h, config);
+    const auto r = pkm::delta::compute_forward_kinematics(model, h, config);
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(config.p_WP);
   }
 }
+
+void BM_DeltaForwardKinematics(benchmark::State& state) { delta_forward_kinematics_benchmark<double>(state); }
 BENCHMARK(BM_DeltaForwardKinematics);
+
+void BM_DeltaForwardKinematicsFloat(benchmark::State& state) { delta_forward_kinematics_benchmark<float>(state); }
+BENCHMARK(BM_DeltaForwardKinematicsFloat);
 
 void BM_DeltaJacobians(benchmark::State& state) {
   const pkm::delta::Model<double> model = minh2020_model();

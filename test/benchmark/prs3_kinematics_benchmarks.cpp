@@ -15,7 +15,7 @@ using namespace pkm;
 using namespace pkm::prs3;
 
 /// huang2025 (Huang 2025 Table 1), as in config/robots/huang2025.yaml.
-Model<double> huang2025() {
+Parameters<double> huang2025_parameters() {
   Parameters<double> p;
   p.base_radius_m = 0.31;
   p.platform_radius_m = 0.15;
@@ -26,50 +26,117 @@ Model<double> huang2025() {
   p.rod.com_from_slider_m = 0.15;
   p.rod.inertia_com_L = Vec3<double>(1e-6, 0.004295, 0.004295).asDiagonal();
   p.slider_mass_kg = 0.646;
-  return Model<double>(p);
+  return p;
 }
+Model<double> huang2025() { return Model<double>(huang2025_parameters()); }
 
 Vec3<double> pose_at(double t) {
   return {0.02 * std::sin(3.1 * t), 0.2 * std::sin(2.0 * t), 0.2 * std::cos(1.7 * t) - 0.2};
 }
 
-void BM_Prs3InverseKinematics(benchmark::State& state) {
-  const Model<double> model = huang2025();
-  Configuration<double> c;
-  double t = 0;
+/// The poses of the IK benchmarks, precomputed so that the figures are the
+/// kinematics alone (the three sin/cos of pose_at would be a third of them).
+template <class Scalar>
+const std::vector<Vec3<Scalar>>& ik_poses() {
+  static const std::vector<Vec3<Scalar>> poses = [] {
+    std::vector<Vec3<Scalar>> v(1024);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = pose_at(1e-3 * double(k + 1)).cast<Scalar>();
+    return v;
+  }();
+  return poses;
+}
+
+template <class Scalar>
+void inverse_kinematics_benchmark(benchmark::State& state) {
+  const Model<Scalar> model(huang2025_parameters().cast<Scalar>());
+  const std::vector<Vec3<Scalar>>& poses = ik_poses<Scalar>();
+  Configuration<Scalar> c;
+  std::size_t k = 0;
   for (auto _ : state) {
-    t += 1e-3;
-    const KinematicsStatus s = compute_inverse_kinematics(model, pose_at(t), c);
+    const KinematicsStatus s = compute_inverse_kinematics(model, poses[k], c);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(c.h_m.data());
     benchmark::ClobberMemory();
+    k = (k + 1) % poses.size();
   }
 }
+
+void BM_Prs3InverseKinematics(benchmark::State& state) { inverse_kinematics_benchmark<double>(state); }
 BENCHMARK(BM_Prs3InverseKinematics);
 
-void BM_Prs3ForwardKinematics(benchmark::State& state) {
+void BM_Prs3InverseKinematicsFloat(benchmark::State& state) { inverse_kinematics_benchmark<float>(state); }
+BENCHMARK(BM_Prs3InverseKinematicsFloat);
+
+/// The yardstick of BM_Prs3InverseKinematics: the textbook closed form for the
+/// huang2025 machine (zyx chart, columns at 0°, 120°, 240°, sliders above),
+/// computing the three slider heights and nothing else. Three sin/cos pairs
+/// (α, β, γ), one atan2 (γ, Huang 2025 eq. (8)), the parasitic x, y
+/// (Huang 2025 eq. (8)), R (Huang 2025 eq. (3)) and three square roots for h
+/// (Huang 2025 eq. (9)).
+void BM_NaiveClosedFormIk(benchmark::State& state) {
+  const Parameters<double> p = huang2025_parameters();
+  const double R = p.base_radius_m, r = p.platform_radius_m, l2 = p.rod_length_m * p.rod_length_m;
+  double c_phi[3], s_phi[3];
+  for (int i = 0; i < 3; ++i) {
+    c_phi[i] = std::cos(p.column_azimuth_rad[i]);
+    s_phi[i] = std::sin(p.column_azimuth_rad[i]);
+  }
+  const std::vector<Vec3<double>>& poses = ik_poses<double>();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const double z = poses[k][0], alpha = poses[k][1], beta = poses[k][2];
+    const double sa = std::sin(alpha), ca = std::cos(alpha);
+    const double sb = std::sin(beta), cb = std::cos(beta);
+    const double gamma = std::atan2(sa * sb, ca + cb);
+    const double sg = std::sin(gamma), cg = std::cos(gamma);
+    const double R00 = cg * cb, R01 = cg * sb * sa - sg * ca;
+    const double R10 = sg * cb, R11 = sg * sb * sa + cg * ca;
+    const double R20 = -sb, R21 = cb * sa;
+    const double x = -r * (R11 - R00) / 2, y = -r * R01;
+    double h[3];
+    for (int i = 0; i < 3; ++i) {
+      const double bx = r * c_phi[i], by = r * s_phi[i];
+      const double Bx = x + R00 * bx + R01 * by, By = y + R10 * bx + R11 * by;
+      const double Bz = z + R20 * bx + R21 * by;
+      const double dx = R * c_phi[i] - Bx, dy = R * s_phi[i] - By;
+      h[i] = Bz + std::sqrt(l2 - dx * dx - dy * dy);
+    }
+    benchmark::DoNotOptimize(h);
+    benchmark::ClobberMemory();
+    k = (k + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_NaiveClosedFormIk);
+
+template <class Scalar>
+void forward_kinematics_benchmark(benchmark::State& state) {
   // Warm start, as a 1 kHz state estimator runs it: slider heights of the next
   // millisecond, initial guess the previous solution.
-  const Model<double> model = huang2025();
+  const Model<Scalar> model(huang2025_parameters().cast<Scalar>());
   constexpr int kSamples = 4096;
-  std::vector<Vec3<double>> heights(kSamples), poses(kSamples);
+  std::vector<Vec3<Scalar>> heights(kSamples), poses(kSamples);
   for (int k = 0; k < kSamples; ++k) {
-    Configuration<double> c;
-    poses[k] = pose_at(1e-3 * k);
+    Configuration<Scalar> c;
+    poses[k] = pose_at(1e-3 * k).cast<Scalar>();
     pkm::bench::require_ok(compute_inverse_kinematics(model, poses[k], c), "IK");
     heights[k] = c.h_m;
   }
-  Configuration<double> c;
-  Mat3<double> J_h_q;
+  Configuration<Scalar> c;
+  Mat3<Scalar> J_h_q;
   int k = 1;
   for (auto _ : state) {
-    const ForwardKinematicsReport r = compute_forward_kinematics(model, heights[k], poses[k - 1], c, J_h_q);
+    const auto r = compute_forward_kinematics(model, heights[k], poses[k - 1], c, J_h_q);
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(c.q.data());
     k = k + 1 == kSamples ? 1 : k + 1;
   }
 }
+
+void BM_Prs3ForwardKinematics(benchmark::State& state) { forward_kinematics_benchmark<double>(state); }
 BENCHMARK(BM_Prs3ForwardKinematics);
+
+void BM_Prs3ForwardKinematicsFloat(benchmark::State& state) { forward_kinematics_benchmark<float>(state); }
+BENCHMARK(BM_Prs3ForwardKinematicsFloat);
 
 /// Configurations along a smooth trajectory, so the Jacobian benchmarks see
 /// changing inputs without pausing the timer.
