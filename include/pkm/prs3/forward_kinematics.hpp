@@ -77,8 +77,8 @@ Vec3<Scalar> forward_kinematics_cold_start(const Model<Scalar>& model, const Vec
 /// estimator gets q̇ = J_h_q⁻¹ ḣ without another evaluation). On failure
 /// `config` holds the last iterate. Converged: max |residual| ≤ the tolerance,
 /// or a residual that stopped decreasing within kForwardKinematicsFloorUlps · ε ·
-/// (l + r + max|h|) (the rounding floor; float reaches it before the tolerance
-/// on some poses).
+/// (l + r + max|h|) (the rounding floor: a guard; every float solve on the
+/// shipped robots' grids met the tolerance itself, docs/firmware.md).
 template <class Scalar>
 BasicForwardKinematicsReport<Real<Scalar>> compute_forward_kinematics(
     const Model<Scalar>& model, const Vec3<Scalar>& h_measured, const Vec3<Scalar>& q_guess,
