@@ -26,8 +26,8 @@ template <class Real>
 struct BasicForwardKinematicsOptions {
   int max_iterations{25};
   /// On max |h(q) − h_measured|; 0 (the default) means kForwardKinematicsToleranceUlps · ε ·
-  /// (l + r + max|h_measured|), a few rounding units of the heights (double: 1.3e-15 m,
-  /// float: 7e-7 m for huang2025).
+  /// (l + r + max|h_measured|), a few rounding units of the heights (huang2025 with
+  /// h = 0.3 m: double 1.3e-15 m, float 7e-7 m; float 1.3e-6 m at h = 0.95 m).
   Real tolerance_m{0};
   Real max_step_rad{Real(0.2)};  ///< step limit on α, β per iteration (z step scaled by l)
 };

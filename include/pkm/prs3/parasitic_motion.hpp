@@ -80,7 +80,7 @@ ParasiticMotion<Scalar> compute_parasitic_motion_closed_form(const Model<Scalar>
 /// Residual tolerance of the numerical plane solve: kParasiticToleranceUlps · ε · r
 /// on max |tᵢ·B_i| (ε of the scalar's real part). The residual sums terms of
 /// size r, each rounded to about an ulp, so Newton's iterates settle a few
-/// ulps · r from zero; 16 leaves room above that floor (double: 5e-17 m for
+/// ulps · r from zero; 16 leaves room above that floor (double: 5e-16 m for
 /// r = 0.15 m, float: 3e-7 m).
 inline constexpr int kParasiticToleranceUlps = 16;
 
