@@ -71,7 +71,7 @@ KinematicsStatus compute_inverse_kinematics(const Model<Scalar>& model, const Ve
     const Scalar h = p_B[2] + vertical;
     config.h_m[i] = h;
     config.p_WA[i] << foot[0], foot[1], h;
-    config.d_AB_W[i] << dx, dy, -vertical;
+    config.d_AB_W[i] << dx, dy, p_B[2] - h;  // B_i − A_i from registers, rounded as p_WB − p_WA
   }
   return status;
 }
