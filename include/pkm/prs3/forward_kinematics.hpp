@@ -26,8 +26,8 @@ template <class Real>
 struct BasicForwardKinematicsOptions {
   int max_iterations{25};
   /// On max |h(q) − h_measured|; 0 (the default) means kForwardKinematicsToleranceUlps · ε ·
-  /// (l + r + max|h_measured|), a few rounding units of the heights (double: 1.3e-15 m,
-  /// float: 7e-7 m for huang2025).
+  /// (l + r + max|h_measured|), a few rounding units of the heights (huang2025 with
+  /// h = 0.3 m: double 1.3e-15 m, float 7e-7 m; float 1.3e-6 m at h = 0.95 m).
   Real tolerance_m{0};
   Real max_step_rad{Real(0.2)};  ///< step limit on α, β per iteration (z step scaled by l)
 };
@@ -77,8 +77,8 @@ Vec3<Scalar> forward_kinematics_cold_start(const Model<Scalar>& model, const Vec
 /// estimator gets q̇ = J_h_q⁻¹ ḣ without another evaluation). On failure
 /// `config` holds the last iterate. Converged: max |residual| ≤ the tolerance,
 /// or a residual that stopped decreasing within kForwardKinematicsFloorUlps · ε ·
-/// (l + r + max|h|) (the rounding floor; float reaches it before the tolerance
-/// on some poses).
+/// (l + r + max|h|) (the rounding floor: a guard; every float solve on the
+/// shipped robots' grids met the tolerance itself, docs/firmware.md).
 template <class Scalar>
 BasicForwardKinematicsReport<Real<Scalar>> compute_forward_kinematics(
     const Model<Scalar>& model, const Vec3<Scalar>& h_measured, const Vec3<Scalar>& q_guess,
