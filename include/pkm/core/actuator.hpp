@@ -41,7 +41,7 @@ Scalar branch_sign(SliderBranch branch) {
 /// One ball-screw axis: screw, motor, encoder (the same in all three legs).
 template <class Scalar>
 struct ActuatorParameters {
-  Scalar screw_lead_m{0.005};             ///< P, slider travel per motor revolution, m
+  Scalar screw_lead_m{Scalar(0.005)};           ///< P, slider travel per motor revolution, m
   Scalar efficiency{1};                   ///< screw efficiency η (Huang 2025 eq. (56))
   Scalar rotor_inertia_kgm2{0};           ///< motor + screw inertia about the screw axis
   Scalar rated_torque_Nm{1};              ///< for per-mille torque units (CiA 402 0x6076)
@@ -61,9 +61,9 @@ template <class Scalar>
 struct Limits {
   Scalar slider_min_m{-INFINITY};
   Scalar slider_max_m{INFINITY};
-  Scalar rod_angle_max_rad{std::numbers::pi / 2};  ///< |rod angle from the column|
+  Scalar rod_angle_max_rad{Scalar(std::numbers::pi / 2)};  ///< |rod angle from the column|
   Scalar force_max_N{INFINITY};                    ///< |Fᵢ| saturation
-  Scalar min_jacobian_rcond{1e-6};                 ///< below: reported as near-singular
+  Scalar min_jacobian_rcond{Scalar(1e-6)};               ///< below: reported as near-singular
   Scalar slider_speed_max_m_s{INFINITY};           ///< |ḣᵢ| above it: a run's safety stop (docs/robustness.md)
 
   template <class NewScalar>

@@ -27,10 +27,10 @@ struct JointFriction {
   Scalar coulomb_N{0};          ///< load-independent Coulomb level (e.g. seals, preload), N
   Scalar viscous_Ns_per_m{0};   ///< f_v, on the sliding speed at the joint surface
   Scalar mu_static{0};          ///< μ_s, breakaway level μ_s|f_n| (kCoulombViscousStatic)
-  Scalar stribeck_velocity_m_s{0.01};  ///< v_s of exp(−(v/v_s)²)
+  Scalar stribeck_velocity_m_s{Scalar(0.01)};  ///< v_s of exp(−(v/v_s)²)
   Scalar radius_m{0};           ///< joint radius r (R and S joints, Chen 2021 eq. (51)–(52))
   bool smooth{true};            ///< sgn(v) → tanh(v / smoothing_velocity)
-  Scalar smoothing_velocity_m_s{1e-4};
+  Scalar smoothing_velocity_m_s{Scalar(1e-4)};
 
   template <class NewScalar>
   JointFriction<NewScalar> cast() const {

@@ -66,7 +66,7 @@ KinematicsStatus compute_motion_state_at_position(const Model<Scalar>& model, co
 template <class Scalar>
 KinematicsStatus compute_motion_state_at_joints(const Model<Scalar>& model, const Vec3<Scalar>& h_m,
                                                 const Vec3<Scalar>& hd, MotionState<Scalar>& state) {
-  const ForwardKinematicsReport report = compute_forward_kinematics(model, h_m, state.config);
+  const auto report = compute_forward_kinematics(model, h_m, state.config);
   if (report.status != KinematicsStatus::kOk) return report.status;
   const KinematicsStatus status = compute_velocity_kinematics(model, state.config, state.vel);
   if (status != KinematicsStatus::kOk) return status;

@@ -31,8 +31,7 @@ template <class Scalar>
                                                      Vec3<Scalar>& F_N) {
   Configuration<Scalar> config;
   Mat3<Scalar> J_h_q;
-  const ForwardKinematicsReport fk =
-      compute_forward_kinematics(model, h_m, forward_kinematics_cold_start(model, h_m), config, J_h_q);
+  const auto fk = compute_forward_kinematics(model, h_m, forward_kinematics_cold_start(model, h_m), config, J_h_q);
   if (fk.status != KinematicsStatus::kOk) return fk.status;
   DynamicsData<Scalar> data;
   return compute_holding_forces_at_pose(model, config.q, data, F_N);

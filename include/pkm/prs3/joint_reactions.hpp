@@ -63,15 +63,6 @@ Scalar safe_norm(const Vec3<Scalar>& v) {
   using std::sqrt;
   return sqrt(v.squaredNorm() + squared_norm_floor<Scalar>());
 }
-/// The plain value of a scalar in its own precision (float stays float).
-template <class Scalar>
-auto plain_value(const Scalar& s) {
-  if constexpr (std::is_arithmetic_v<Scalar>) {
-    return s;
-  } else {
-    return value_of(s);
-  }
-}
 }  // namespace detail
 
 /// Reactions and drive forces for the motion (q, q̇, q̈) under `wrench`.
@@ -149,12 +140,12 @@ KinematicsStatus compute_joint_reactions(const Model<Scalar>& model, const Vec3<
       b[6 + i] = t.dot(rod_moment[i] + out.friction_S_W[i]) - out.friction_R_Nm[i];
     }
     const Vec9 f_S_new = lu.solve(b);
-    const auto change = detail::plain_value(Scalar((f_S_new - f_S).cwiseAbs().maxCoeff()));
+    const auto change = real_value(Scalar((f_S_new - f_S).cwiseAbs().maxCoeff()));
     // The fixed point's tolerance: options.tolerance_N, or a few rounding
     // units of the largest reaction where the scalar cannot resolve that
     // (float: 4 ε · 100 N ≈ 5e-5 N; in double the option always rules).
     using Real = std::decay_t<decltype(change)>;
-    const Real scale = detail::plain_value(Scalar(f_S_new.cwiseAbs().maxCoeff()));
+    const Real scale = real_value(Scalar(f_S_new.cwiseAbs().maxCoeff()));
     const Real tolerance =
         std::max(static_cast<Real>(options.tolerance_N), Real(4) * std::numeric_limits<Real>::epsilon() * scale);
     f_S = f_S_new;
