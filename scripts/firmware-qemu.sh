@@ -117,11 +117,12 @@ for t in $targets; do
   echo "=== firmware-qemu: $t (${board[$t]}, ${cpu[$t]}, controller in ${scalar[$t]}) in $d"
   extras=OFF
   [[ $bench -eq 1 ]] && extras=ON
+  mkdir -p "$d"
   cmake -S examples/firmware -B "$d" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_TOOLCHAIN_FILE="$repo/cmake/toolchains/arm-none-eabi-${toolchain[$t]}.cmake" \
     -DPKM_FW_BOARD="${board[$t]}" -DPKM_FW_SCALAR="${scalar[$t]}" -DPKM_FW_DURATION_S="$duration" \
-    -DPKM_FW_RUN_HEADER="$repo/$header" -DPKM_FW_EXTRAS=$extras -DPKMCORE_SOURCE_DIR="$pkmcore_dir" >"$d.configure.log" 2>&1 ||
-    { cat "$d.configure.log"; exit 1; }
+    -DPKM_FW_RUN_HEADER="$repo/$header" -DPKM_FW_EXTRAS=$extras -DPKMCORE_SOURCE_DIR="$pkmcore_dir" >"$d/configure.log" 2>&1 ||
+    { cat "$d/configure.log"; exit 1; }
   targets_to_build=(pkm_fw_app pkm_fw_heap_probe)
   [[ $bench -eq 1 ]] && targets_to_build+=(pkm_fw_bench pkm_fw_size_kin pkm_fw_size_dyn pkm_fw_size_step)
   cmake --build "$d" -j"$jobs" --target "${targets_to_build[@]}"
