@@ -84,12 +84,6 @@ Vec3<double> three_cycles(Controller& controller, const ControllerInputTpl<Scala
   return F;
 }
 
-struct Comparison {
-  test::Range range;
-  double error{0};
-  int poses{0};
-};
-
 TEST(FloatController, Prs3StepsAgreeWithDoubleOnEveryShippedRobot) {
   int robots = 0;
   for (const io::RobotDescription& robot : test::shipped_robots()) {
@@ -100,7 +94,8 @@ TEST(FloatController, Prs3StepsAgreeWithDoubleOnEveryShippedRobot) {
     const std::vector<Vec3<double>> grid = test::prs3_grid(model);
     for (const EstimatorKind est : {EstimatorKind::kAlphaBeta, EstimatorKind::kModelObserver}) {
       for (const Law& law : laws(true, est)) {
-        Comparison cmp;
+        test::MaxError cmp;
+        int poses = 0;
         for (const Vec3<double>& q : grid) {
           prs3::Configuration<double> c;
           ASSERT_EQ(prs3::compute_inverse_kinematics(model, q, c), KinematicsStatus::kOk);
@@ -117,13 +112,12 @@ TEST(FloatController, Prs3StepsAgreeWithDoubleOnEveryShippedRobot) {
               three_cycles(f, counts_input<float>(c.h_m, robot.prs3.actuator), ref, stop_f, 1e-3f);
           ASSERT_EQ(stop_d, kStopNone) << robot.name << " " << law.name << " q = " << q.transpose();
           ASSERT_EQ(stop_f, kStopNone) << robot.name << " " << law.name << " (float) q = " << q.transpose();
-          for (int i = 0; i < 3; ++i) cmp.range.add(F_d[i]);
-          cmp.error = std::max(cmp.error, (F_f - F_d).cwiseAbs().maxCoeff());
-          ++cmp.poses;
+          cmp.add(F_d, F_f);
+          ++poses;
         }
-        const double relative = cmp.error / cmp.range.width();
+        const double relative = cmp.relative();
         std::printf("[ float    ] %-20s %-14s %-20s %3d poses  |ΔF| %.2e N  %.1e of range %.1f N\n", robot.name.c_str(),
-                    est == EstimatorKind::kAlphaBeta ? "alpha_beta" : "model_observer", law.name.c_str(), cmp.poses,
+                    est == EstimatorKind::kAlphaBeta ? "alpha_beta" : "model_observer", law.name.c_str(), poses,
                     cmp.error, relative, cmp.range.width());
         EXPECT_LE(relative, 1e-3) << robot.name << " " << law.name;
       }
@@ -142,7 +136,8 @@ TEST(FloatController, DeltaStepsAgreeWithDoubleOnEveryShippedRobot) {
     const std::vector<Vec3<double>> grid = test::delta_grid(model);
     for (const EstimatorKind est : {EstimatorKind::kAlphaBeta, EstimatorKind::kModelObserver}) {
       for (const Law& law : laws(false, est)) {
-        Comparison cmp;
+        test::MaxError cmp;
+        int poses = 0;
         for (const Vec3<double>& p : grid) {
           delta::Configuration<double> c;
           ASSERT_EQ(delta::compute_inverse_kinematics(model, p, c), KinematicsStatus::kOk);
@@ -168,13 +163,12 @@ TEST(FloatController, DeltaStepsAgreeWithDoubleOnEveryShippedRobot) {
           const Vec3<double> F_f = run(f, counts_input<float>(c.h_m, robot.delta.actuator), 1e-3f, stop_f);
           ASSERT_EQ(stop_d, kStopNone) << robot.name << " " << law.name << " p = " << p.transpose();
           ASSERT_EQ(stop_f, kStopNone) << robot.name << " " << law.name << " (float) p = " << p.transpose();
-          for (int i = 0; i < 3; ++i) cmp.range.add(F_d[i]);
-          cmp.error = std::max(cmp.error, (F_f - F_d).cwiseAbs().maxCoeff());
-          ++cmp.poses;
+          cmp.add(F_d, F_f);
+          ++poses;
         }
-        const double relative = cmp.error / cmp.range.width();
+        const double relative = cmp.relative();
         std::printf("[ float    ] %-20s %-14s %-20s %3d points |ΔF| %.2e N  %.1e of range %.1f N\n", robot.name.c_str(),
-                    est == EstimatorKind::kAlphaBeta ? "alpha_beta" : "model_observer", law.name.c_str(), cmp.poses,
+                    est == EstimatorKind::kAlphaBeta ? "alpha_beta" : "model_observer", law.name.c_str(), poses,
                     cmp.error, relative, cmp.range.width());
         EXPECT_LE(relative, 1e-3) << robot.name << " " << law.name;
       }

@@ -24,16 +24,6 @@ namespace {
 const Vec3<double> kQd(0.05, 0.3, -0.2);
 const Vec3<double> kQdd(0.5, 2.0, -1.5);
 
-struct Worst {
-  double error{0};
-  test::Range range;
-  void add(const Vec3<double>& reference, const Vec3<double>& value) {
-    for (int i = 0; i < 3; ++i) range.add(reference[i]);
-    error = std::max(error, (value - reference).cwiseAbs().maxCoeff());
-  }
-  double relative() const { return error / range.width(); }
-};
-
 TEST(FloatDynamics, Prs3InverseDynamicsReactionsAndForwardDynamicsOnEveryShippedRobot) {
   int robots = 0;
   for (const io::RobotDescription& robot : test::shipped_robots()) {
@@ -43,7 +33,7 @@ TEST(FloatDynamics, Prs3InverseDynamicsReactionsAndForwardDynamicsOnEveryShipped
     const prs3::Model<float> model_f(robot.prs3.cast<float>());
     const std::vector<Vec3<double>> grid = test::prs3_grid(model);
     ASSERT_GE(grid.size(), 100u) << robot.name;
-    Worst inverse, reactions, forward;
+    test::MaxError inverse, reactions, forward;
     int reaction_iterations_f = 0, reaction_iterations_d = 0;
     for (const Vec3<double>& q : grid) {
       prs3::DynamicsData<double> data;
@@ -102,7 +92,7 @@ TEST(FloatDynamics, DeltaProjectedDynamicsOnBothLegModels) {
     const Vec3<double> pd(0.3, -0.2, 0.1), pdd(2.0, 1.0, -1.5);
     for (const delta::DeltaDynamicsModel which :
          {delta::DeltaDynamicsModel::kModel1RigidBars, delta::DeltaDynamicsModel::kModel2PointMasses}) {
-      Worst inverse;
+      test::MaxError inverse;
       for (const Vec3<double>& p : grid) {
         delta::DeltaDynamicsData<double> data;
         delta::DeltaDynamicsData<float> data_f;

@@ -49,24 +49,33 @@ std::pair<double, double> reachable_interval(double lo, double hi, const Reachab
   return {first, last};
 }
 
-inline std::vector<Vec3<double>> prs3_grid(const prs3::Model<double>& model) {
-  prs3::Configuration<double> cfg;
-  prs3::VelocityKinematics<double> vel;
-  const double l = model.parameters().rod_length_m;
-  const auto reachable = [&](const Vec3<double>& q) { return prs3::check_pose(model, q, cfg, vel).reachable(); };
-  const auto [z0, z1] = reachable_interval(-3 * l, 3 * l, [&](double z) { return reachable(Vec3<double>(z, 0, 0)); });
+/// The grid: 5 heights at 10, 30, 50, 70, 90 % of [z0, z1] × 9 × 9 points
+/// `point(z, a, b)` (a, b = 0…8), those `reachable` accepts.
+template <class Point, class Reachable>
+std::vector<Vec3<double>> grid_of(double z0, double z1, const Point& point, const Reachable& reachable) {
   std::vector<Vec3<double>> grid;
   if (std::isnan(z0)) return grid;
   for (int i = 0; i < 5; ++i) {
     const double z = z0 + (z1 - z0) * (0.1 + 0.2 * i);
     for (int a = 0; a < 9; ++a) {
       for (int b = 0; b < 9; ++b) {
-        const Vec3<double> q(z, -0.35 + 0.0875 * a, -0.35 + 0.0875 * b);
-        if (reachable(q)) grid.push_back(q);
+        const Vec3<double> x = point(z, a, b);
+        if (reachable(x)) grid.push_back(x);
       }
     }
   }
   return grid;
+}
+
+inline std::vector<Vec3<double>> prs3_grid(const prs3::Model<double>& model) {
+  prs3::Configuration<double> cfg;
+  prs3::VelocityKinematics<double> vel;
+  const double l = model.parameters().rod_length_m;
+  const auto reachable = [&](const Vec3<double>& q) { return prs3::check_pose(model, q, cfg, vel).reachable(); };
+  const auto [z0, z1] = reachable_interval(-3 * l, 3 * l, [&](double z) { return reachable(Vec3<double>(z, 0, 0)); });
+  return grid_of(
+      z0, z1, [](double z, int a, int b) { return Vec3<double>(z, -0.35 + 0.0875 * a, -0.35 + 0.0875 * b); },
+      reachable);
 }
 
 inline std::vector<Vec3<double>> delta_grid(const delta::Model<double>& model) {
@@ -79,18 +88,10 @@ inline std::vector<Vec3<double>> delta_grid(const delta::Model<double>& model) {
     return delta::check_position(model, x, cfg, vel).reachable();
   };
   const auto [z0, z1] = reachable_interval(-3 * l, 3 * l, [&](double z) { return reachable(Vec3<double>(0, 0, z)); });
-  std::vector<Vec3<double>> grid;
-  if (std::isnan(z0)) return grid;
-  for (int i = 0; i < 5; ++i) {
-    const double z = z0 + (z1 - z0) * (0.1 + 0.2 * i);
-    for (int a = 0; a < 9; ++a) {
-      for (int b = 0; b < 9; ++b) {
-        const Vec3<double> x(reach * (-0.6 + 0.15 * a), reach * (-0.6 + 0.15 * b), z);
-        if (reachable(x)) grid.push_back(x);
-      }
-    }
-  }
-  return grid;
+  return grid_of(
+      z0, z1,
+      [reach](double z, int a, int b) { return Vec3<double>(reach * (-0.6 + 0.15 * a), reach * (-0.6 + 0.15 * b), z); },
+      reachable);
 }
 
 /// max − min over a set of values (the "range" a relative bound refers to).
@@ -101,6 +102,18 @@ struct Range {
     hi = std::max(hi, v);
   }
   double width() const { return hi - lo; }
+};
+
+/// The largest deviation of float results from double ones, and the range
+/// of the double results it is relative to.
+struct MaxError {
+  double error{0};
+  Range range;
+  void add(const Vec3<double>& reference, const Vec3<double>& value) {
+    for (int i = 0; i < 3; ++i) range.add(reference[i]);
+    error = std::max(error, (value - reference).cwiseAbs().maxCoeff());
+  }
+  double relative() const { return error / range.width(); }
 };
 
 }  // namespace pkm::test

@@ -55,7 +55,7 @@ class Prs3StateEstimatorTpl {
     // the measured heights are a period old).
     const Vec3<Scalar>& h_pose = joints_.uses_model() ? joints_.h() : h_measured;
     if (!h_pose.allFinite()) return KinematicsStatus::kNonFiniteInput;
-    const FkReport rep = prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_, fk_options(h_pose));
+    const FkReport rep = prs3::compute_forward_kinematics(*model_, h_pose, q_, config_fk_, J_h_q_, fk_options());
     last_fk_ = rep;
     if (rep.status != KinematicsStatus::kOk) return rep.status;
     q_ = config_fk_.q;
@@ -78,20 +78,14 @@ class Prs3StateEstimatorTpl {
  private:
   using FkReport = prs3::BasicForwardKinematicsReport<Real<Scalar>>;
   /// The estimator's FK settings: the library's defaults in double; in a
-  /// lower precision a tolerance of one rounding unit of the length scale, so
-  /// Newton runs to the precision's floor (its floor rule stops it there):
-  /// FK's default tolerance (8 ulps) lets a float pose settle up to 0.8 µm
-  /// from the double one, and a sliding surface with a sign function turns
-  /// that into different switching (docs/firmware.md, "Closed loop").
-  prs3::BasicForwardKinematicsOptions<Real<Scalar>> fk_options(const Vec3<Scalar>& h) const {
+  /// lower precision Newton runs to the precision's rounding floor
+  /// (tolerance_ulps = 1; FK's floor rule stops it there): the default
+  /// 8 ulps let a float pose settle up to 0.8 µm from the double one, and a
+  /// sliding surface with a sign function turns that into different
+  /// switching (docs/firmware.md, "Closed loop in float").
+  static constexpr prs3::BasicForwardKinematicsOptions<Real<Scalar>> fk_options() {
     prs3::BasicForwardKinematicsOptions<Real<Scalar>> options;
-    if constexpr (!std::is_same_v<Real<Scalar>, double>) {
-      using R = Real<Scalar>;
-      const prs3::Parameters<Scalar>& p = model_->parameters();
-      R h_largest(0);
-      for (int i = 0; i < 3; ++i) h_largest = std::max(h_largest, std::abs(real_value(h[i])));
-      options.tolerance_m = epsilon_of<Scalar>() * (real_value(p.rod_length_m) + real_value(p.platform_radius_m) + h_largest);
-    }
+    if constexpr (!std::is_same_v<Real<Scalar>, double>) options.tolerance_ulps = 1;
     return options;
   }
 

@@ -20,6 +20,12 @@
 
 namespace pkm::prs3 {
 
+/// The default residual tolerance in rounding units of the length scale
+/// l + r + max|h| (see BasicForwardKinematicsOptions::tolerance_m). A height
+/// sums terms of that size, each rounded to about an ulp; Newton's residual
+/// settles a few ulps from zero, and 8 lies above that floor.
+inline constexpr int kForwardKinematicsToleranceUlps = 8;
+
 /// Forward-kinematics settings in the precision of the solve (Real<Scalar>:
 /// float for the firmware build, double otherwise).
 template <class Real>
@@ -29,6 +35,10 @@ struct BasicForwardKinematicsOptions {
   /// (l + r + max|h_measured|), a few rounding units of the heights (huang2025 with
   /// h = 0.3 m: double 1.3e-15 m, float 7e-7 m; float 1.3e-6 m at h = 0.95 m).
   Real tolerance_m{0};
+  /// The default tolerance's rounding units (used when tolerance_m is 0): 8
+  /// for the library; 1 asks Newton to run to the scalar's rounding floor,
+  /// where the floor rule stops it (the float state estimator does).
+  int tolerance_ulps{kForwardKinematicsToleranceUlps};
   Real max_step_rad{Real(0.2)};  ///< step limit on α, β per iteration (z step scaled by l)
 };
 using ForwardKinematicsOptions = BasicForwardKinematicsOptions<double>;
@@ -51,11 +61,6 @@ struct [[nodiscard]] BasicForwardKinematicsReport {
 };
 using ForwardKinematicsReport = BasicForwardKinematicsReport<double>;
 
-/// The default residual tolerance in rounding units of the length scale
-/// l + r + max|h| (see BasicForwardKinematicsOptions::tolerance_m). A height
-/// sums terms of that size, each rounded to about an ulp; Newton's residual
-/// settles a few ulps from zero, and 8 lies above that floor.
-inline constexpr int kForwardKinematicsToleranceUlps = 8;
 /// Newton stops too when the residual no longer decreases and is within this
 /// many rounding units of the length scale: it has reached the floor of the
 /// scalar's precision, and another step only moves it around in the noise.
@@ -100,7 +105,7 @@ BasicForwardKinematicsReport<Real<Scalar>> compute_forward_kinematics(
   length_scale += h_largest;
   const R_t tolerance = options.tolerance_m > R_t(0)
                             ? options.tolerance_m
-                            : R_t(kForwardKinematicsToleranceUlps) * epsilon_of<Scalar>() * length_scale;
+                            : R_t(options.tolerance_ulps) * epsilon_of<Scalar>() * length_scale;
   const R_t floor = R_t(kForwardKinematicsFloorUlps) * epsilon_of<Scalar>() * length_scale;
   Vec3<Scalar> q = q_guess;
   KinematicsStatus status = compute_inverse_kinematics(model, q, config);

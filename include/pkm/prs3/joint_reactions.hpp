@@ -144,10 +144,9 @@ KinematicsStatus compute_joint_reactions(const Model<Scalar>& model, const Vec3<
     // The fixed point's tolerance: options.tolerance_N, or a few rounding
     // units of the largest reaction where the scalar cannot resolve that
     // (float: 4 ε · 100 N ≈ 5e-5 N; in double the option always rules).
-    using Real = std::decay_t<decltype(change)>;
-    const Real scale = real_value(Scalar(f_S_new.cwiseAbs().maxCoeff()));
-    const Real tolerance =
-        std::max(static_cast<Real>(options.tolerance_N), Real(4) * std::numeric_limits<Real>::epsilon() * scale);
+    using R = Real<Scalar>;
+    const R scale = real_value(Scalar(f_S_new.cwiseAbs().maxCoeff()));
+    const R tolerance = std::max(static_cast<R>(options.tolerance_N), R(4) * epsilon_of<Scalar>() * scale);
     f_S = f_S_new;
     out.iterations = iteration + 1;
     if (!with_friction) break;
