@@ -14,6 +14,8 @@ if(TARGET pkm_can)
     socketcand_transport_test.cpp
     drive_startup_test.cpp
     LIBS pkm_can pkm_io LABELS can)
+  # EDS/DCF import (pkm/can/eds.hpp) against config/eds/ and the master's start-up.
+  pkm_add_test(pkm_can_eds_tests SOURCES eds_test.cpp LIBS pkm_can LABELS can)
   include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/interop.cmake OPTIONAL)
 endif()
 # The CAN fault soak (fault_soak_test.cpp): the master and the 3-PRS loop
