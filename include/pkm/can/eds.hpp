@@ -156,7 +156,7 @@ class EdsFile {
 /// PDO-mappable (PDOMapping=0), its access does not suit the direction (an
 /// RPDO needs wo/rw/rww, a TPDO ro/rw/rwr/const), or its bit size is not
 /// `bits`. nullopt when fine. The message names the object, the EDS file and
-/// its line: "pkm-sim-drive.eds:412: 0x6071:00 'Target torque' is 16 bits, the mapping says 32".
+/// its line: "config/eds/pkm-sim-drive.eds:530: 0x6071:00 'Target torque' is INTEGER16 (16 bits), the mapping entry says 32 bits".
 std::optional<std::string> check_pdo_entry(const EdsFile& eds, std::uint16_t index, std::uint8_t sub, std::uint8_t bits,
                                            PdoDirection direction);
 
