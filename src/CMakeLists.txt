@@ -130,6 +130,7 @@ endif()
 # examples and the bindings call.
 add_library(pkm_runs
   runs/run_config.cpp
+  runs/bus_config.cpp
   runs/run_assembly.cpp
   runs/can_rig.cpp
   runs/firmware_header.cpp)

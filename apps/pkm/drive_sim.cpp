@@ -1,10 +1,15 @@
 /// \file drive_sim.cpp
-/// `pkm drive-sim`: three CiA 402 servo drives (pkm::can::SimulatedDrive,
-/// node ids 1–3) on a simulated 3-PRS, reachable over the socketcand
-/// raw-mode protocol on a TCP port. Each SYNC advances the plant by one
-/// communication period (0x1006, default 1 ms) with the torques the drives
-/// apply, then the drives sample their TPDOs. While not every drive is in
-/// Operation enabled the plant is held (brakes), so an idle machine does not fall.
+/// `pkm drive-sim`: three CiA 402 servo drives (pkm::can::SimulatedDrive) on
+/// a simulated 3-PRS, reachable over the socketcand raw-mode protocol on a
+/// TCP port: node ids 1–3 in CST, or the drives a bus description describes
+/// (--bus: node ids, modes with their inner loops, encoders with direction and
+/// counts per revolution, absolute with the stored offset or incremental from
+/// 0 at power-on, a home switch at the homing height). Each SYNC advances the
+/// plant by one communication period (0x1006, default 1 ms) with the torques
+/// the drives apply, then the drives sample their TPDOs. While not every drive
+/// is in Operation enabled in a cyclic mode the plant is held (brakes), so an
+/// idle machine does not fall; a home-switch search moves its slider at the
+/// search speed (the pose follows by forward kinematics, at rest).
 /// Faults can be injected at a time: --fault AXIS@SECONDS[:CODE].
 /// SIGINT/SIGTERM (issue #18): every drive goes to Quick stop active (torque
 /// 0) at once and refuses to be enabled again (SimulatedDrive::quick_stop),
@@ -26,6 +31,8 @@
 #include "pkm/can/socketcand_server.hpp"
 #include "pkm/can/units.hpp"
 #include "pkm/prs3/dynamics.hpp"
+#include "pkm/prs3/forward_kinematics.hpp"
+#include "pkm/runs/bus_config.hpp"
 #include "pkm/sim/plant.hpp"
 
 namespace pkm::app {
@@ -37,8 +44,35 @@ struct DriveSimOptions {
   double duration_s{0};
   double z_m{0}, alpha_deg{0}, beta_deg{0};
   std::optional<std::string> fault;  ///< --fault given (an empty string is an error)
+  std::string bus_file;
+  std::string supported_modes;       ///< --supported-modes: 0x6502 of every drive
+  bool no_home_switch{false};
   bool quiet{false};
 };
+
+/// The drive-side settings of one slider from a bus description: the drive's
+/// inner loop in its own units (‰ of rated torque per count, per count/s),
+/// the encoder the drive counts with.
+can::SimulatedDriveOptions drive_options(const runs::BusAxis& axis, const can::DriveConfig& d, double h_start_m,
+                                         bool home_switch, can::DriveUnits& encoder) {
+  can::SimulatedDriveOptions o;
+  const can::DriveUnits& u = axis.units;
+  // F = k Δh, Δh = d · Δcounts / counts_per_metre, ‰ = 1000 d F τ/F / τ_rated: d cancels.
+  const double permille_per_N = 1000.0 * u.torque_per_force_m() / u.rated_torque_Nm();
+  const double per_count = permille_per_N / u.counts_per_metre();
+  o.csp_kp_permille_per_count = axis.inner_loop.kp_N_per_m * per_count;
+  o.csp_kd_permille_per_count_per_s = axis.inner_loop.kd_N_s_per_m * per_count;
+  o.csv_kv_permille_per_count_per_s = axis.inner_loop.kv_N_s_per_m * per_count;
+  o.counts_per_rev = u.encoder_counts_per_rev();
+  encoder = u;
+  if (axis.encoder == runs::EncoderKind::kIncremental) {
+    encoder.set_offset(h_start_m);  // an incremental encoder counts from 0 where the slider is at power-on
+  }
+  const bool switch_method = d.homing.method >= 19 && d.homing.method <= 22;
+  o.has_home_switch = home_switch && switch_method;
+  o.home_switch_counts = encoder.counts_from_position(axis.home_height_m);
+  return o;
+}
 
 can::TimeUs monotonic_us() {
   timespec ts;
@@ -75,25 +109,74 @@ int run_drive_sim(const DriveSimOptions& o) {
   const double deg = 3.14159265358979323846 / 180;
   const Vec3<double> q0(o.z_m, o.alpha_deg * deg, o.beta_deg * deg);
   if (plant.reset(q0) != sim::SimStatus::kOk) throw UsageError("drive-sim: the start pose is not reachable");
-  const can::DriveUnits units(plant.model());
 
+  // The drives: a bus description's, or today's nodes 1–3 in CST.
+  runs::BusContext context;
+  context.actuator = robot.prs3.actuator;
+  const runs::BusDescription bus =
+      o.bus_file.empty() ? runs::default_bus_description(context) : runs::load_bus_description(o.bus_file, context);
+  std::optional<std::uint32_t> modes;
+  if (!o.supported_modes.empty()) {
+    std::size_t used = 0;
+    unsigned long v = 0;
+    try {
+      v = std::stoul(o.supported_modes, &used, 0);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != o.supported_modes.size() || v > 0xFFFFFFFFul)
+      throw UsageError("--supported-modes: expected a 0x6502 value such as 0x3A0, got '" + o.supported_modes + "'");
+    modes = static_cast<std::uint32_t>(v);
+  }
   can::SocketcandServer server(host, static_cast<std::uint16_t>(port));
   std::array<can::SimulatedDrive, 3> drives;
+  std::array<can::DriveUnits, 3> units;  // the drives' encoders and torque scaling, slider i
   for (int i = 0; i < 3; ++i) {
-    drives[i] = can::SimulatedDrive(static_cast<std::uint8_t>(i + 1), &server);
+    can::SimulatedDriveOptions opt =
+        drive_options(bus.axes[i], bus.master.drives[i], plant.state().h_m[i], !o.no_home_switch, units[i]);
+    if (modes) opt.supported_modes = *modes;
+    drives[i] = can::SimulatedDrive(bus.master.drives[i].node_id, &server, opt);
     drives[i].start(monotonic_us());
   }
   sim::SensorReadings readings;
   auto publish = [&] {
     const sim::MechanismState& s = plant.state();
     for (int i = 0; i < 3; ++i) {
-      drives[i].set_position_counts(units.counts_from_position(s.h_m[i]));
-      drives[i].set_velocity_counts(static_cast<std::int32_t>(s.hd_m_s[i] / units.metres_per_count()));
+      drives[i].set_position_counts(units[i].counts_from_position(s.h_m[i]));
+      drives[i].set_velocity_counts(units[i].counts_from_velocity(s.hd_m_s[i]));
     }
   };
   publish();
-  std::printf("pkm drive-sim: 3 CiA 402 drives (nodes 1-3) on %s, socketcand raw mode on %s:%u\n",
-              robot.name.c_str(), host.c_str(), server.port());
+  // A home-switch search moves its slider (kinematically: the plant is held, at rest, at the new heights).
+  prs3::Configuration<double> fk_config;
+  Mat3<double> fk_J;
+  can::TimeUs last_homing_us = monotonic_us();
+  auto homing_motion = [&](can::TimeUs now) {
+    const double dt = static_cast<double>(now - last_homing_us) * 1e-6;
+    last_homing_us = now;
+    Vec3<double> h = plant.state().h_m;
+    bool moved = false;
+    for (int i = 0; i < 3; ++i) {
+      if (const std::int32_t v = drives[i].homing_velocity_counts_per_s(); v != 0) {
+        h[i] += units[i].velocity_from_counts(v) * dt;
+        moved = true;
+      }
+    }
+    if (!moved) return;
+    const prs3::ForwardKinematicsReport fk =
+        prs3::compute_forward_kinematics(plant.model(), h, plant.state().q, fk_config, fk_J);
+    if (fk.status != KinematicsStatus::kOk || plant.reset(fk_config.q) != sim::SimStatus::kOk) {
+      for (auto& d : drives) d.inject_fault(0x6320, true);  // the search left the workspace
+      return;
+    }
+    publish();
+  };
+  std::printf("pkm drive-sim: 3 CiA 402 drives (nodes %u, %u, %u; %s, %s, %s) on %s, socketcand raw mode on %s:%u\n",
+              unsigned{bus.master.drives[0].node_id}, unsigned{bus.master.drives[1].node_id},
+              unsigned{bus.master.drives[2].node_id}, std::string(can::to_string(bus.master.drives[0].mode)).c_str(),
+              std::string(can::to_string(bus.master.drives[1].mode)).c_str(),
+              std::string(can::to_string(bus.master.drives[2].mode)).c_str(), robot.name.c_str(), host.c_str(),
+              server.port());
   std::fflush(stdout);
 
   const can::TimeUs t_start = monotonic_us();
@@ -115,8 +198,9 @@ int run_drive_sim(const DriveSimOptions& o) {
         bool enabled = true;
         Vec3<double> F;
         for (int i = 0; i < 3; ++i) {
-          enabled = enabled && drives[i].state() == can::Cia402State::kOperationEnabled;
-          F[i] = units.force_from_permille(drives[i].torque_actual_permille());
+          const std::int8_t mode = drives[i].mode_display();
+          enabled = enabled && drives[i].state() == can::Cia402State::kOperationEnabled && mode >= 8 && mode <= 10;
+          F[i] = units[i].force_from_permille(drives[i].torque_actual_permille());
         }
         const std::uint32_t period_us = drives[0].value(0x1006, 0);
         const double dt = (period_us > 0 ? period_us : 1000) * 1e-6;
@@ -135,6 +219,7 @@ int run_drive_sim(const DriveSimOptions& o) {
       for (auto& d : drives) d.on_frame(f, now);
     }
     for (auto& d : drives) d.poll(now);
+    homing_motion(now);
     if (o.duration_s > 0 && now - t_start > static_cast<can::TimeUs>(o.duration_s * 1e6)) break;
   }
   if (!o.quiet) std::printf("pkm drive-sim: %zu SYNCs, plant t = %.3f s\n", syncs, plant.state().t_s);
@@ -161,6 +246,13 @@ Command add_drive_sim_command(CLI::App& pkm) {
   app->add_option("--alpha-deg", o->alpha_deg, "start pose alpha, deg");
   app->add_option("--beta-deg", o->beta_deg, "start pose beta, deg");
   app->add_option("--fault", o->fault, "inject a drive fault: AXIS@SECONDS[:HEXCODE] (SYNC time)");
+  app->add_option("--bus", o->bus_file,
+                  "bus description (config/buses/*.yaml): play the drives it describes (node ids, modes with their "
+                  "inner loops, encoders, homing); default nodes 1-3 in CST")
+      ->check(CLI::ExistingFile);
+  app->add_option("--supported-modes", o->supported_modes,
+                  "0x6502 every drive reports (default 0x3A0: csp csv cst hm), e.g. 0x200 for a CST-only drive");
+  app->add_flag("--no-home-switch", o->no_home_switch, "the home switch never triggers (a homing that times out)");
   app->add_flag("--quiet", o->quiet, "no summary at exit");
   app->footer(
       "Exit codes: 0 --duration-s reached, 2 usage or input error, 130 / 143 stopped by SIGINT / SIGTERM (every\n"

@@ -47,6 +47,7 @@ struct RunArgs {
   std::string virtual_input;
   std::string plant_method;
   std::string can_url;
+  std::string bus_file;
 };
 
 void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bool realtime, bool stopped,
@@ -54,11 +55,18 @@ void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bo
   const can::CanPlantCounters& c = rig.plant->counters();
   const can::CanopenMaster& m = rig.drives->master();
   const double deg = 180 / std::numbers::pi;
-  std::printf("CAN plant: %s, drives nodes %u-%u, %s; start-up %.3f s (%llu SYNCs while enabling)\n",
-              rig.url.c_str(), unsigned{m.config().drives[0].node_id}, unsigned{m.config().drives[2].node_id},
+  std::printf("CAN plant: %s, bus %s, %s; start-up %.3f s (%llu SYNCs while enabling)\n", rig.url.c_str(),
+              rig.bus.source.empty() ? "default (nodes 1-3, cst)" : rig.bus.source.c_str(),
               realtime ? "SYNC paced by the 1 kHz runner" : "lock-step (each SYNC waits for its TPDOs)",
               static_cast<double>(rig.startup.elapsed_us) * 1e-6,
               static_cast<unsigned long long>(rig.startup.syncs));
+  for (int i = 0; i < m.axis_count(); ++i) {
+    const can::DriveConfig& d = m.config().drives[i];
+    std::printf("  slider %d: node %u, %s%s%s\n", i, unsigned{d.node_id}, std::string(can::to_string(d.mode)).c_str(),
+                d.homing.method != 0 ? ", homed (0x6098 method " : "",
+                d.homing.method != 0 ? (std::to_string(d.homing.method) + ")").c_str() : "");
+  }
+  if (rig.startup.checked) std::printf("  start-up check passed: the encoders give an assembled pose at the run's start\n");
   const Vec3<double>& Fh = rig.startup.hold_force_N;
   if (rig.startup.preloaded) {
     std::printf("  enabled holding the start pose: F = %.2f, %.2f, %.2f N (0x6072 = %u permille)\n", Fh[0], Fh[1],
@@ -211,12 +219,17 @@ int run_command(const RunArgs& a) {
   const StopSignals signals;
   if (a.realtime && a.lockstep) throw UsageError("--realtime and --lockstep exclude each other");
   const bool can_plant = a.plant_method == "can";
-  if (can_plant && a.can_url.empty()) {
-    throw UsageError("--plant can needs --can URL (socketcand://HOST:PORT[/CHANNEL], e.g. the port of "
-                     "`pkm drive-sim --listen`, or socketcan://IFACE)");
-  }
   if (!can_plant && !a.can_url.empty()) throw UsageError("--can URL is used only with --plant can");
+  if (!can_plant && !a.bus_file.empty()) throw UsageError("--bus FILE is used only with --plant can");
   runs::RunConfig cfg = runs::load_run_config(a.config, shipped_robot_dirs());
+  if (can_plant && a.can_url.empty()) {
+    // The link: --can, else the bus description's url (checked here, before any work).
+    const std::string url = a.bus_file.empty() ? (cfg.bus ? cfg.bus->url : std::string())
+                                               : runs::bus_for_run(cfg, a.bus_file).url;
+    if (url.empty())
+      throw UsageError("--plant can needs --can URL (socketcand://HOST:PORT[/CHANNEL], e.g. the port of "
+                       "`pkm drive-sim --listen`, or socketcan://IFACE) or a bus description with url:");
+  }
   if (a.duration) {
     if (const std::string why = runs::run_length_problem(*a.duration, cfg.rate_hz); !why.empty()) {
       throw UsageError("--duration: " + why);
@@ -232,6 +245,7 @@ int run_command(const RunArgs& a) {
   runs::RunOptions options;
   options.realtime = a.realtime;
   options.can_url = a.can_url;
+  options.bus_file = a.bus_file;
   if (!a.plant_method.empty()) {
     if (a.plant_method == "ida") {
       options.plant = runs::PlantChoice::kIda;
@@ -324,10 +338,14 @@ Command add_run_command(CLI::App& pkm) {
   app->add_option("--virtual-input", args->virtual_input, "decoupling: v = z̈,α̈,β̈ (m/s², rad/s²), e.g. 1,0,0");
   app->add_option("--plant", args->plant_method,
                   "override plant.method: ida or ode (3-PRS simulation), or can: three CiA 402 slider drives "
-                  "(nodes 1-3) reached through --can");
+                  "reached through --can, as --bus (or the run file's can:) describes them, else nodes 1-3 in CST");
   app->add_option("--can", args->can_url,
                   "CAN link for --plant can: socketcand://HOST:PORT[/CHANNEL] (e.g. pkm drive-sim) or "
                   "socketcan://IFACE");
+  app->add_option("--bus", args->bus_file,
+                  "bus description for --plant can (config/buses/*.yaml, docs/canopen.md): node ids, modes, "
+                  "encoders, homing, limits; overrides the run file's can:")
+      ->check(CLI::ExistingFile);
   app->footer(
       "Exit codes: 0 the run completed, 1 it ended in a safe stop, 2 usage or input error, 130 / 143 stopped by\n"
       "SIGINT / SIGTERM (the loop stops at the next cycle, the drives get their quick stop, whole rows are\n"

@@ -98,12 +98,15 @@ std::string describe_drives(const CanDrives& drives) {
   return out;
 }
 
-StartupReport start_drives(CanDrives& drives, const DriveCycleOptions& o, const HoldForce& hold) {
+StartupReport start_drives(CanDrives& drives, const DriveCycleOptions& o, const HoldForce& hold,
+                           const StartupCheck& check) {
   const ClockUs clock = o.clock != nullptr ? o.clock : &monotonic_us;
   CanopenMaster& m = drives.master();
   const Vec3<double> zero = Vec3<double>::Zero();
   StartupReport report;
   const TimeUs t0 = clock();
+  if (check) m.close_enable();  // no axis beyond Switch on disabled before the check passed
+  bool checked = !check;
   drives.start(t0);
   TimeUs next_sync = t0;
   DriveSensors sensors;
@@ -135,12 +138,24 @@ StartupReport start_drives(CanDrives& drives, const DriveCycleOptions& o, const 
     // Enabling: RPDO (controlword; the preload with Enable operation) + SYNC per cycle.
     bool all_tpdos = true;
     for (int i = 0; i < m.axis_count(); ++i) all_tpdos = all_tpdos && m.feedback(i).tpdos > 0;
-    if (hold && all_tpdos) {
+    if (!checked && all_tpdos) {
+      const std::string why = check(sensors);
+      if (!why.empty()) {
+        const std::string what = "CAN start-up refused before enabling: " + why + " [" + describe_drives(drives) + "]";
+        m.request_torque_off(now);
+        wind_down(drives, o, clock, 500'000);
+        throw DriveStartupError(what);
+      }
+      checked = true;
+      report.checked = true;
+      m.open_enable(now);
+    }
+    if (hold && all_tpdos && checked) {
       Vec3<double> F = Vec3<double>::Zero();
       report.preloaded = hold(sensors, F) && F.allFinite();
       if (!report.preloaded) F.setZero();
       report.hold_force_N = F;
-      for (int i = 0; i < m.axis_count(); ++i) m.set_enable_torque(i, drives.units(i).permille_from_force(F[i]));
+      for (int i = 0; i < m.axis_count(); ++i) drives.set_enable_force(i, F[i]);
     }
     drives.write_forces(zero, now);
     ++report.syncs;

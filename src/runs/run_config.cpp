@@ -8,6 +8,8 @@
 #include "pkm/io/input_file.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/parameter_check.hpp"
+#include "bus_config_yaml.hpp"
+#include "yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,6 +26,8 @@ namespace pkm::runs {
 
 namespace {
 
+using detail::line_of;
+using detail::Reader;
 using io::CsvError;
 using io::CsvTable;
 using io::Mechanism;
@@ -41,109 +45,6 @@ std::string compose(const std::string& file, const std::string& key, const std::
 }
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-int line_of(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.is_null() ? 0 : m.line + 1;
-}
-
-class Reader {
- public:
-  Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& reason, const YAML::Node& at) const {
-    throw RunConfigError(file_, key, reason, line_of(at));
-  }
-
-  /// Rejects duplicate keys (YAML keeps both and a lookup finds the first, so a
-  /// second `controller:` would be ignored) and keys not in `allowed`.
-  void check_keys(const YAML::Node& map, const std::string& prefix, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(prefix, "must be a mapping", map);
-    std::map<std::string, int> seen;
-    for (const auto& kv : map) {
-      if (!kv.first.IsScalar()) fail(prefix.empty() ? "(top level)" : prefix, "keys must be plain words", kv.first);
-      const auto k = kv.first.as<std::string>();
-      const std::string path = prefix.empty() ? k : prefix + "." + k;
-      if (const auto it = seen.find(k); it != seen.end()) {
-        fail(path, "duplicate key (first at line " + std::to_string(it->second) + ")", kv.first);
-      }
-      seen.emplace(k, line_of(kv.first));
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(prefix.empty() ? k : prefix + "." + k, "unknown key (allowed: " + list + ")", kv.first);
-      }
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be a number", n);
-    }
-  }
-  double number(const YAML::Node& map, const std::string& name, const std::string& prefix, double fallback) const {
-    const YAML::Node n = child(map, name, prefix);
-    return n ? number(n, prefix + name) : fallback;
-  }
-  bool boolean(const YAML::Node& map, const std::string& name, const std::string& prefix, bool fallback) const {
-    const YAML::Node n = child(map, name, prefix);
-    if (!n) return fallback;
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(prefix + name, "must be true or false", n);
-    }
-  }
-  std::string text(const YAML::Node& map, const std::string& name, const std::string& prefix,
-                   const std::string& fallback) const {
-    const YAML::Node n = child(map, name, prefix);
-    if (!n) return fallback;
-    if (!n.IsScalar()) fail(prefix + name, "must be a string", n);
-    return n.as<std::string>();
-  }
-  /// A scalar (same on all three axes) or a list of three numbers.
-  Vec3<double> vec3(const YAML::Node& map, const std::string& name, const std::string& prefix,
-                    const Vec3<double>& fallback, double scale = 1) const {
-    const YAML::Node n = child(map, name, prefix);
-    if (!n) return fallback;
-    if (n.IsScalar()) return Vec3<double>::Constant(number(n, prefix + name) * scale);
-    if (!n.IsSequence() || n.size() != 3) fail(prefix + name, "must be a number or a list of 3 numbers", n);
-    Vec3<double> v;
-    for (int i = 0; i < 3; ++i) v[i] = number(n[i], prefix + name + "[" + std::to_string(i) + "]") * scale;
-    return v;
-  }
-  double positive(const YAML::Node& map, const std::string& name, const std::string& prefix, double fallback) const {
-    const double v = number(map, name, prefix, fallback);
-    if (!(v > 0) || !std::isfinite(v)) fail(prefix + name, "must be a finite number > 0 (got " + std::to_string(v) + ")", map[name] ? map[name] : map);
-    return v;
-  }
-
-  /// A whole number in [lo, hi], for the integer settings: a value outside its
-  /// type's range (timing.cpu: 1e300) was cast with undefined behaviour (fuzz_run_file).
-  long long whole(const YAML::Node& map, const std::string& name, const std::string& prefix, long long fallback,
-                  long long lo, long long hi) const {
-    const double v = number(map, name, prefix, static_cast<double>(fallback));
-    if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)) || v != std::floor(v))
-      fail(prefix + name, "must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi),
-           map[name] ? map[name] : map);
-    return static_cast<long long>(v);
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  /// `map[name]` of a section `prefix` ("controller."), which must be a
-  /// mapping: yaml-cpp throws its own BadSubscript for a key looked up in a
-  /// scalar (`controller: pid`), which named neither the file nor the key.
-  YAML::Node child(const YAML::Node& map, const std::string& name, const std::string& prefix) const {
-    if (!map.IsMap()) fail(prefix.empty() ? "(top level)" : prefix.substr(0, prefix.size() - 1), "must be a mapping", map);
-    return map[name];
-  }
-
-  std::string file_;
-};
 
 /// Angles: `alpha` in rad or `alpha_deg` in degrees.
 double angle(const Reader& rd, const YAML::Node& map, const std::string& name, const std::string& prefix,
@@ -492,7 +393,7 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
   const Reader rd(file_label);
   if (!root || !root.IsMap()) throw RunConfigError(file_label, "", "a run file must be a YAML mapping");
   rd.check_keys(root, "", {"robot", "duration", "rate", "initial_pose", "trajectory", "controller", "estimator",
-                           "plant", "limits", "timing", "description"});
+                           "plant", "limits", "timing", "description", "can"});
   RunConfig cfg;
   cfg.source_path = file_label;
   cfg.name = std::filesystem::path(file_label).stem().string();
@@ -686,6 +587,25 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
     }
     cfg.realtime.prefault_stack_bytes = static_cast<std::size_t>(prefault_kib * 1024);
     cfg.realtime.cpu = static_cast<int>(rd.whole(t, "cpu", p, -1, -1, 1023));  // -1: no pinning; CPU_SETSIZE
+  }
+  // can: the bus description (inline) or a bus file relative to the run file (docs/canopen.md).
+  if (const YAML::Node c = root["can"]) {
+    if (cfg.robot.mechanism != Mechanism::kPrs3)
+      rd.fail("can", "the CAN drives are the three sliders of a 3-PRS; " + cfg.robot.name + " is not one", c);
+    BusContext context;
+    context.actuator = cfg.robot.prs3.actuator;
+    context.force_max_N = cfg.loop.limits.force_max_N;
+    context.cycle_us = static_cast<std::uint32_t>(std::llround(static_cast<double>(cfg.loop.period_ns) * 1e-3));
+    if (c.IsScalar()) {
+      namespace fs = std::filesystem;
+      const fs::path bus = fs::path(c.Scalar()).is_absolute() ? fs::path(c.Scalar()) : fs::path(base_dir) / c.Scalar();
+      if (!fs::is_regular_file(bus)) rd.fail("can", "no bus file " + bus.string(), c);
+      cfg.bus = load_bus_description(bus.lexically_normal().string(), context);
+    } else if (c.IsMap()) {
+      cfg.bus = detail::read_bus_description(c, file_label, "can.", base_dir, context);
+    } else {
+      rd.fail("can", "must be a bus file name or a bus description (docs/canopen.md)", c);
+    }
   }
   return cfg;
 }

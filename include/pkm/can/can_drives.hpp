@@ -3,7 +3,9 @@
 /// The three slider drives of a 3-PRS as a plant for the 1 kHz loop:
 /// read_sensors(now) drains the transport into the CANopen master and runs
 /// its supervisor; the controller then computes slider forces;
-/// write_forces(F, now) converts them to ‰ of rated torque, steps the 402
+/// write_forces(F, now) converts them to each drive's set-point — ‰ of rated
+/// torque (CST), or through the model of the drive's own loop a position
+/// (CSP) or velocity (CSV) set-point (inner_loop.hpp) — steps the 402
 /// state machines and sends RPDOs + SYNC. That is the cycle order
 /// drain → supervisor → (controller) → 402 steppers → RPDOs → SYNC → telemetry.
 ///
@@ -16,10 +18,13 @@
 /// the constructor. rt_plant.hpp adapts CanDrives to pkm::rt::Plant.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 
 #include "pkm/can/clock.hpp"
+#include "pkm/can/inner_loop.hpp"
 #include "pkm/can/master.hpp"
 #include "pkm/can/transport.hpp"
 #include "pkm/can/units.hpp"
@@ -32,7 +37,7 @@ struct DriveSensors {
   TimeUs t_us{0};
   std::array<std::int32_t, 3> encoder_counts{};
   Vec3<double> h_m{Vec3<double>::Zero()};             ///< slider positions
-  Vec3<double> hd_mps{Vec3<double>::Zero()};          ///< from 0x606C if mapped, else 0
+  Vec3<double> hd_mps{Vec3<double>::Zero()};          ///< 0x606C if mapped, else from successive positions
   Vec3<double> force_actual_N{Vec3<double>::Zero()};  ///< from 0x6077 torque actual
   std::array<std::uint16_t, 3> statusword{};
   std::array<Cia402State, 3> state{};
@@ -54,9 +59,23 @@ class CanDrives {
   static constexpr int kAxes = 3;
   static constexpr std::size_t kMaxFramesPerCycle = 256;  ///< bound on the drain loop
 
-  /// `config.drive_count` must be 3; `units[i]` converts for slider i.
-  CanDrives(const MasterConfig& config, Transport& transport, const std::array<DriveUnits, 3>& units)
-      : transport_(&transport), master_(config, transport), units_(units) {}
+  /// `config.drive_count` must be 3; `units[i]` converts for slider i;
+  /// `inner_loops[i]` models the loop of a CSP or CSV drive (kp > 0 for CSP,
+  /// kv > 0 for CSV; unused for CST). Throws std::invalid_argument otherwise.
+  CanDrives(const MasterConfig& config, Transport& transport, const std::array<DriveUnits, 3>& units,
+            const std::array<InnerLoopModel, 3>& inner_loops = {})
+      : transport_(&transport), master_(config, transport), units_(units), loops_(inner_loops),
+        period_s_(config.cycle_us * 1e-6) {
+    if (config.drive_count != kAxes) throw std::invalid_argument("CanDrives: drive_count must be 3");
+    for (int i = 0; i < kAxes; ++i) {
+      velocity_mapped_[i] = config.drives[i].tpdo1_map().contains(0x606C) || config.drives[i].tpdo2_map().contains(0x606C);
+      const DriveMode m = config.drives[i].mode;
+      if (m == DriveMode::kCsp && !(loops_[i].kp_N_per_m > 0 && loops_[i].kd_N_s_per_m >= 0))
+        throw std::invalid_argument("CanDrives: a CSP axis needs its drive's inner loop kp > 0, kd >= 0");
+      if (m == DriveMode::kCsv && !(loops_[i].kv_N_s_per_m > 0))
+        throw std::invalid_argument("CanDrives: a CSV axis needs its drive's inner loop kv > 0");
+    }
+  }
 
   void start(TimeUs now) { master_.start(now); }
 
@@ -72,7 +91,8 @@ class CanDrives {
       const AxisFeedback& fb = master_.feedback(i);
       out.encoder_counts[i] = fb.position_counts;
       out.h_m[i] = units_[i].position_from_counts_m(fb.position_counts);
-      out.hd_mps[i] = units_[i].velocity_from_counts(fb.velocity_counts_per_s);
+      estimate_velocity(i, fb);
+      out.hd_mps[i] = velocity_mps(i);
       out.force_actual_N[i] = units_[i].force_from_permille(fb.torque_actual_permille);
       out.statusword[i] = fb.statusword;
       out.state[i] = decode_statusword(fb.statusword);
@@ -82,14 +102,40 @@ class CanDrives {
     }
   }
 
-  /// Slider forces → target torque (‰, clamped to 0x6072), steppers, RPDOs, SYNC.
+  /// Slider forces → each drive's set-point (setpoint_for_force), steppers, RPDOs, SYNC.
   void write_forces(const Vec3<double>& force_N, TimeUs now) {
     for (int i = 0; i < kAxes; ++i) {
-      master_.set_target_torque(i, units_[i].permille_from_force(force_N[i]));
+      master_.set_target(i, setpoint_for_force(i, force_N[i]));
       tpdos_at_sync_[i] = master_.feedback(i).tpdos;
     }
     master_.transmit(now);
   }
+
+  /// The set-point that makes drive `axis` produce `force_N` over the next
+  /// period, in its mode's units, from its latest feedback: CST ‰ of rated
+  /// torque (clamped to 0x6072); CSP counts, CSV counts/s (inner_loop.hpp). A
+  /// non-finite force gives the hold set-point (0 ‰, the last position, 0 counts/s).
+  std::int32_t setpoint_for_force(int axis, double force_N) const {
+    const AxisFeedback& fb = master_.feedback(axis);
+    const DriveUnits& u = units_[axis];
+    const InnerLoopModel& loop = loops_[axis];
+    const bool finite = std::isfinite(force_N);
+    switch (master_.config().drives[axis].mode) {
+      case DriveMode::kCst: return u.permille_from_force(force_N);
+      case DriveMode::kCsp: {
+        if (!finite) return fb.position_counts;
+        const double h = u.position_from_counts_m(fb.position_counts);
+        return u.counts_from_position(loop.position_setpoint_m(force_N, h, velocity_mps(axis), period_s_));
+      }
+      case DriveMode::kCsv: {
+        if (!finite) return 0;
+        return u.counts_from_velocity(loop.velocity_setpoint_mps(force_N, velocity_mps(axis)));
+      }
+    }
+    return 0;
+  }
+  /// The enable preload of an axis as a force (CanopenMaster::set_enable_target).
+  void set_enable_force(int axis, double force_N) { master_.set_enable_target(axis, setpoint_for_force(axis, force_N)); }
 
   /// Lock-step: drains frames as they come (on_frame only; the supervisor
   /// runs in the next read_sensors) until every axis has delivered a TPDO1
@@ -127,8 +173,30 @@ class CanDrives {
   const CanopenMaster& master() const { return master_; }
   Transport& transport() { return *transport_; }
   const DriveUnits& units(int axis) const { return units_[axis]; }
+  const InnerLoopModel& inner_loop(int axis) const { return loops_[axis]; }
 
  private:
+  /// The slider velocity of an axis, counts/s: 0x606C when a TPDO maps it,
+  /// else the difference of the last two TPDO positions over the SYNCs
+  /// between them (one TPDO per SYNC), the mean velocity of the last period.
+  void estimate_velocity(int i, const AxisFeedback& fb) {
+    if (velocity_mapped_[i]) {
+      velocity_counts_per_s_[i] = fb.velocity_counts_per_s;
+      return;
+    }
+    if (fb.tpdos == velocity_tpdos_[i]) return;  // no new position
+    if (velocity_tpdos_[i] != 0) {
+      const double periods = static_cast<double>(fb.tpdos - velocity_tpdos_[i]);
+      velocity_counts_per_s_[i] =
+          static_cast<double>(fb.position_counts - velocity_position_[i]) / (periods * period_s_);
+    }
+    velocity_position_[i] = fb.position_counts;
+    velocity_tpdos_[i] = fb.tpdos;
+  }
+  double velocity_mps(int i) const {
+    return units_[i].direction() * velocity_counts_per_s_[i] * units_[i].metres_per_count();
+  }
+
   void drain(TimeUs now) {
     Frame f;
     for (std::size_t n = 0; n < kMaxFramesPerCycle && transport_->receive(f, nullptr); ++n)
@@ -140,6 +208,12 @@ class CanDrives {
   Transport* transport_;
   CanopenMaster master_;
   std::array<DriveUnits, 3> units_;
+  std::array<InnerLoopModel, 3> loops_;
+  double period_s_;
+  std::array<bool, 3> velocity_mapped_{};
+  std::array<double, 3> velocity_counts_per_s_{};
+  std::array<std::int32_t, 3> velocity_position_{};
+  std::array<std::uint32_t, 3> velocity_tpdos_{};
   std::array<std::uint32_t, 3> last_tpdos_{};
   std::array<std::uint32_t, 3> tpdos_at_sync_{};
 };

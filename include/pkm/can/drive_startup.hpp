@@ -15,7 +15,11 @@
 /// torque off (≤ 0.5 s more). With a `hold` function the drives are enabled with a
 /// preload (CanopenMaster::set_enable_torque): the slider forces that hold the
 /// pose the encoders report, so a vertical machine does not drop between its
-/// enable and the loop's first command.
+/// enable and the loop's first command. With a `check` function no axis is
+/// taken beyond Switch on disabled until the first positions of every axis
+/// passed it (the heights are an assembled pose of the robot, near where the
+/// run starts: runs/can_rig.hpp); a check that fails gives torque off and a
+/// DriveStartupError with its reason.
 ///
 /// stop_drives() requests a quick stop (0x605A) on every axis and keeps the
 /// SYNCs going until every axis has left Operation enabled or the time is up;
@@ -47,6 +51,7 @@ struct StartupReport {
   TimeUs elapsed_us{0};
   std::uint64_t syncs{0};       ///< SYNCs sent while enabling
   bool preloaded{false};        ///< the enable carried hold_force_N
+  bool checked{false};          ///< the StartupCheck ran and passed
   Vec3<double> hold_force_N{Vec3<double>::Zero()};
 };
 
@@ -54,6 +59,10 @@ struct StartupReport {
 /// TPDO, each cycle until the drives run): slider forces in `force_N`; false
 /// when there is none (the drives then enable with zero torque).
 using HoldForce = std::function<bool(const DriveSensors& sensors, Vec3<double>& force_N)>;
+
+/// The start-up check of the first positions (every axis has sent a TPDO,
+/// no axis enabled yet): an empty string to go on, else why not.
+using StartupCheck = std::function<std::string(const DriveSensors& sensors)>;
 
 /// The preload of any mechanism (core/actuator.hpp, HoldingForceModel): the
 /// slider forces that hold it at rest at the heights the encoders report, from
@@ -67,7 +76,8 @@ HoldForce holding_force_preload(const Model& model) {
 }
 
 /// Runs the start-up to kRunning (see the file comment). Throws DriveStartupError.
-StartupReport start_drives(CanDrives& drives, const DriveCycleOptions& options = {}, const HoldForce& hold = {});
+StartupReport start_drives(CanDrives& drives, const DriveCycleOptions& options = {}, const HoldForce& hold = {},
+                           const StartupCheck& check = {});
 
 /// Quick stop on every axis; true when every axis left Operation enabled in time.
 bool stop_drives(CanDrives& drives, const DriveCycleOptions& options = {});

@@ -1,10 +1,13 @@
 #pragma once
 /// \file master.hpp
-/// The CANopen master for N CiA 402 drives in cyclic synchronous torque mode:
-/// NMT, heartbeat producer and consumer, SDO start-up scripts (expedited and
-/// segmented), static PDO configuration in the order drives enforce, SYNC
-/// producer, EMCY consumer, one non-blocking 402 stepper per axis, and the
-/// supervisor that turns faults into a safe stop of all axes.
+/// The CANopen master for N CiA 402 drives in a cyclic synchronous mode
+/// (torque CST, position CSP or velocity CSV, per drive): NMT, heartbeat
+/// producer and consumer, SDO start-up scripts (expedited and segmented; the
+/// supported-modes check 0x6502, limits, optional CiA 402 homing, extra
+/// writes), static PDO configuration in the order drives enforce with the
+/// mapping of the configuration, SYNC producer, EMCY consumer, one
+/// non-blocking 402 stepper per axis, and the supervisor that turns faults
+/// into a safe stop of all axes.
 ///
 /// Clocking (CANopenNode style, no OS calls): on_frame(frame, now) for each
 /// received frame, then once per cycle update(now) (SDO scripts, supervisor)
@@ -63,6 +66,9 @@ enum class MasterErrorCode : std::uint8_t {
   kStopRequested,    ///< request_quick_stop() / request_torque_off() by the application
   kForeignSync,      ///< a SYNC (0x080) this master did not send: a second SYNC producer
   kStaleFeedback,    ///< no TPDO for more than stale_limit_cycles cycles in a row (value = cycles)
+  kModeNotSupported,  ///< 0x6502 lacks the configured mode (value = 0x6502, abort_code = the mode)
+  kHomingError,       ///< homing: statusword bit 13 "homing error" (value = statusword)
+  kHomingTimeout,     ///< homing not attained within HomingConfig::timeout_us (value = statusword)
 };
 
 constexpr std::string_view to_string(MasterErrorCode c) {
@@ -81,6 +87,9 @@ constexpr std::string_view to_string(MasterErrorCode c) {
     case MasterErrorCode::kStopRequested: return "stop requested";
     case MasterErrorCode::kForeignSync: return "second SYNC producer on the bus";
     case MasterErrorCode::kStaleFeedback: return "stale feedback";
+    case MasterErrorCode::kModeNotSupported: return "mode of operation not supported by the drive";
+    case MasterErrorCode::kHomingError: return "homing error";
+    case MasterErrorCode::kHomingTimeout: return "homing not attained in time";
   }
   return "unknown";
 }
@@ -100,6 +109,20 @@ struct MasterError {
   std::uint8_t emcy_register{0};
   TimeUs time_us{0};
 };
+
+/// The name of a mode of operation (0x6060), for messages.
+constexpr const char* mode_name(std::int8_t mode) {
+  switch (mode) {
+    case 1: return "profile position";
+    case 3: return "profile velocity";
+    case 4: return "profile torque";
+    case 6: return "homing";
+    case 8: return "CSP";
+    case 9: return "CSV";
+    case 10: return "CST";
+    default: return "mode";
+  }
+}
 
 /// "axis 1 (node 2): SDO abort 0x06020000 (object does not exist …) writing 0x6060:00";
 /// an error of no single axis (bus-off, a requested stop) reads "all drives: bus-off".
@@ -123,8 +146,17 @@ inline int format_error(const MasterError& e, char* out, std::size_t n) {
       return std::snprintf(out, n, "%s: %.*s: 0x1000 = 0x%08X, expected profile 0x0192", head,
                            int(what.size()), what.data(), e.value);
     case MasterErrorCode::kModeNotReached:
-      return std::snprintf(out, n, "%s: %.*s: 0x6061 = %d, expected %d (CST)", head, int(what.size()),
-                           what.data(), static_cast<std::int8_t>(e.value), 10);
+      return std::snprintf(out, n, "%s: %.*s: 0x6061 = %d, expected %d (%s)", head, int(what.size()),
+                           what.data(), static_cast<std::int8_t>(e.value), static_cast<int>(e.abort_code),
+                           mode_name(static_cast<std::int8_t>(e.abort_code)));
+    case MasterErrorCode::kModeNotSupported:
+      return std::snprintf(out, n, "%s: %.*s: 0x6502 = 0x%08X lacks bit %d (%s, 0x6060 = %d)", head,
+                           int(what.size()), what.data(), e.value, static_cast<int>(e.abort_code) - 1,
+                           mode_name(static_cast<std::int8_t>(e.abort_code)), static_cast<int>(e.abort_code));
+    case MasterErrorCode::kHomingError:
+    case MasterErrorCode::kHomingTimeout:
+      return std::snprintf(out, n, "%s: %.*s (0x6098 method %d, statusword 0x%04X)", head, int(what.size()),
+                           what.data(), static_cast<int>(static_cast<std::int8_t>(e.abort_code)), e.value);
     case MasterErrorCode::kEnableTimeout:
     case MasterErrorCode::kDriveFault: {
       const std::string_view st = to_string(e.state);
@@ -148,6 +180,9 @@ struct AxisFeedback {
   std::int32_t position_counts{0};
   std::int16_t torque_actual_permille{0};
   std::int32_t velocity_counts_per_s{0};
+  std::int32_t following_error_counts{0};  ///< 0x60F4, if mapped
+  std::int8_t mode_display{0};             ///< 0x6061, if mapped
+  std::uint32_t supported_modes{0};        ///< 0x6502 as read at start-up (0: not read)
   std::uint8_t nmt_state{0xFF};       ///< last heartbeat state (0xFF: none yet)
   std::uint16_t last_emcy_code{0};
   std::uint32_t tpdos{0};             ///< TPDO1 frames received
@@ -175,6 +210,9 @@ class CanopenMaster {
       a.node = config_.drives[i].node_id;
       a.sdo = SdoClient(a.node, sink_, config_.sdo_timeout_us);
       a.stepper = Cia402Stepper(config_.enable_timeout_us, 1);
+      a.rx1 = config_.drives[i].tpdo1_map();
+      a.rx2 = config_.drives[i].tpdo2_map();
+      a.tx = config_.drives[i].rpdo_map();
       build_script(i);
     }
   }
@@ -211,18 +249,16 @@ class CanopenMaster {
     if (i < 0) return;
     Axis& a = axes_[i];
     switch (fn) {
-      case 0x180:  // TPDO1 {0x6041, 0x6064, 0x6077}
-        if (f.len >= 8) {
-          a.fb.statusword = get_u16(&f.data[0]);
-          a.fb.position_counts = static_cast<std::int32_t>(get_u32(&f.data[2]));
-          a.fb.torque_actual_permille = static_cast<std::int16_t>(get_u16(&f.data[6]));
+      case 0x180:  // TPDO1, mapping rx1 (CST default {0x6041, 0x6064, 0x6077})
+        if (f.len >= a.rx1.bytes()) {
+          unpack(a.rx1, f, a.fb);
           ++a.fb.tpdos;
           a.fb.cycles_since_tpdo = 0;
           a.have_tpdo = true;
         }
         break;
-      case 0x280:  // TPDO2 {0x606C}
-        if (f.len >= 4) a.fb.velocity_counts_per_s = static_cast<std::int32_t>(get_u32(&f.data[0]));
+      case 0x280:  // TPDO2, mapping rx2 (CSP/CSV default {0x606C, 0x6077})
+        if (a.rx2.count > 0 && f.len >= a.rx2.bytes()) unpack(a.rx2, f, a.fb);
         break;
       case 0x580: a.sdo.on_frame(f, now); break;
       case 0x700:
@@ -300,13 +336,7 @@ class CanopenMaster {
         // While enabling, the RPDO that carries Enable operation carries the
         // preload: the drive applies it from the SYNC it enters Operation enabled at.
         const bool preload = phase_ == MasterPhase::kEnabling && cw == controlword::kEnableOperation;
-        const std::int16_t torque = torque_ok ? a.target_permille : (preload ? a.enable_permille : 0);
-        Frame f;
-        f.id = 0x200u + a.node;
-        f.len = 4;
-        put_u16(&f.data[0], cw);
-        put_u16(&f.data[2], static_cast<std::uint16_t>(torque));
-        tx(f);
+        tx(rpdo_frame(i, cw, torque_ok ? a.target : hold_target(i, preload)));
       }
       Frame sync;
       sync.id = 0x080;
@@ -330,20 +360,38 @@ class CanopenMaster {
     transmit(now);
   }
 
-  /// Target torque for an axis, ‰ of rated, clamped to ±0x6072. Sent only
-  /// while running and the axis is Operation enabled; else 0.
-  void set_target_torque(int axis, std::int16_t permille) {
-    const std::int16_t lim = static_cast<std::int16_t>(config_.drives[axis].max_torque_permille);
-    axes_[axis].target_permille = permille > lim ? lim : (permille < -lim ? static_cast<std::int16_t>(-lim) : permille);
+  /// The set-point of an axis in the units of its mode: CST ‰ of rated torque
+  /// (clamped to ±0x6072), CSP counts (clamped to the software limits when
+  /// they are configured), CSV counts/s. Sent only while running and the axis
+  /// is Operation enabled; otherwise the RPDO carries the hold set-point
+  /// (CST 0 ‰, CSP the position the drive last reported, CSV 0 counts/s).
+  void set_target(int axis, std::int32_t value) { axes_[axis].target = clamp_target(axis, value); }
+  /// CST: target torque, ‰ of rated, clamped to ±0x6072 (set_target of a CST axis).
+  void set_target_torque(int axis, std::int16_t permille) { set_target(axis, permille); }
+  /// The set-point sent with Enable operation during start-up, until the
+  /// master runs and set_target() takes over: the holding torque of a
+  /// vertical axis in CST (or the set-point that makes the drive's inner
+  /// loop produce it in CSP/CSV, can/inner_loop.hpp), so it does not drop in
+  /// the cycles between its enable and the loop's first command. Without one:
+  /// the hold set-point (see set_target).
+  void set_enable_target(int axis, std::int32_t value) {
+    axes_[axis].enable_target = clamp_target(axis, value);
+    axes_[axis].has_enable_target = true;
   }
-  /// Torque (‰ of rated, clamped to ±0x6072) sent with Enable operation during
-  /// start-up, until the master runs and set_target_torque() takes over: the
-  /// holding torque of a vertical axis, so it does not drop in the cycles
-  /// between its enable and the loop's first command. Default 0.
-  void set_enable_torque(int axis, std::int16_t permille) {
-    const std::int16_t lim = static_cast<std::int16_t>(config_.drives[axis].max_torque_permille);
-    axes_[axis].enable_permille = permille > lim ? lim : (permille < -lim ? static_cast<std::int16_t>(-lim) : permille);
+  /// CST: the enable torque, ‰ (set_enable_target of a CST axis).
+  void set_enable_torque(int axis, std::int16_t permille) { set_enable_target(axis, permille); }
+  /// The enable gate: while closed, start-up runs to PDOs but no axis is
+  /// taken beyond Switch on disabled (the application checks the first
+  /// positions: drive_startup.hpp, StartupCheck). Open by default; open_enable()
+  /// lets the steppers go on to Operation enabled.
+  void close_enable() { enable_open_ = false; }
+  void open_enable(TimeUs now) {
+    if (enable_open_) return;
+    enable_open_ = true;
+    if (phase_ == MasterPhase::kEnabling)
+      for (int i = 0; i < config_.drive_count; ++i) axes_[i].stepper.set_target(Cia402Target::kOperationEnabled, now);
   }
+  bool enable_open() const { return enable_open_; }
   /// Application stop: quick stop (or torque off) on every axis.
   void request_quick_stop(TimeUs now) {
     fail_all(MasterErrorCode::kStopRequested, -1, Cia402Target::kQuickStop, now);
@@ -378,7 +426,15 @@ class CanopenMaster {
   int script_length(int axis) const { return axes_[axis].steps; }
 
  private:
-  enum class StepKind : std::uint8_t { kWrite, kCheckDeviceType, kReadName, kWaitMode };
+  enum class StepKind : std::uint8_t {
+    kWrite,
+    kCheckDeviceType,
+    kReadName,
+    kWaitMode,             ///< poll 0x6061 until it equals value (mode_timeout_us)
+    kCheckSupportedModes,  ///< read 0x6502; every bit of value must be set
+    kWaitStatus,           ///< poll 0x6041 until (sw & value >> 16) == (value & 0xFFFF) (enable_timeout_us)
+    kWaitHoming,           ///< poll 0x6041 until bits 12 and 10 (attained, reached); bit 13 = error
+  };
   struct Step {
     StepKind kind{StepKind::kWrite};
     std::uint16_t index{0};
@@ -386,7 +442,7 @@ class CanopenMaster {
     std::uint8_t bytes{0};
     std::uint32_t value{0};
   };
-  static constexpr int kMaxSteps = 40;
+  static constexpr int kMaxSteps = 96;
   struct Axis {
     std::uint8_t node{0};
     SdoClient sdo{};
@@ -403,9 +459,63 @@ class CanopenMaster {
     bool hb_lost{false};
     bool tpdo_lost{false};
     bool stale{false};
-    std::int16_t target_permille{0};
-    std::int16_t enable_permille{0};
+    PdoMap rx1{}, rx2{}, tx{};  ///< TPDO1, TPDO2 (drive → master) and RPDO1 (master → drive) mappings
+    std::int32_t target{0};
+    std::int32_t enable_target{0};
+    bool has_enable_target{false};
   };
+
+  std::int32_t clamp_target(int axis, std::int32_t v) const {
+    const DriveConfig& d = config_.drives[axis];
+    if (d.mode == DriveMode::kCst) {
+      const std::int32_t lim = d.max_torque_permille;
+      return v > lim ? lim : (v < -lim ? -lim : v);
+    }
+    if (d.mode == DriveMode::kCsp && d.software_limits)
+      return v > d.max_position_counts ? d.max_position_counts : (v < d.min_position_counts ? d.min_position_counts : v);
+    return v;
+  }
+  /// The set-point while the axis is not (yet) under the loop's command.
+  std::int32_t hold_target(int i, bool preload) const {
+    const Axis& a = axes_[i];
+    if (preload && a.has_enable_target) return a.enable_target;
+    return config_.drives[i].mode == DriveMode::kCsp ? clamp_target(i, a.fb.position_counts) : 0;
+  }
+  /// RPDO1 of axis i: each mapped object little-endian in mapping order.
+  Frame rpdo_frame(int i, std::uint16_t cw, std::int32_t target) const {
+    const Axis& a = axes_[i];
+    const std::uint16_t target_index = target_object(config_.drives[i].mode);
+    Frame f;
+    f.id = 0x200u + a.node;
+    std::uint8_t off = 0;
+    for (int k = 0; k < a.tx.count; ++k) {
+      const PdoEntry& e = a.tx.entries[k];
+      std::uint32_t v = 0;
+      if (e.index == 0x6040) v = cw;
+      else if (e.index == target_index) v = static_cast<std::uint32_t>(target);
+      for (int b = 0; b < e.bits / 8; ++b) f.data[off++] = static_cast<std::uint8_t>(v >> (8 * b));
+    }
+    f.len = off;
+    return f;
+  }
+  /// A TPDO into the feedback, by the mapping the master wrote.
+  static void unpack(const PdoMap& map, const Frame& f, AxisFeedback& fb) {
+    std::uint8_t off = 0;
+    for (int k = 0; k < map.count; ++k) {
+      const PdoEntry& e = map.entries[k];
+      std::uint32_t raw = 0;
+      for (int b = 0; b < e.bits / 8; ++b) raw |= std::uint32_t{f.data[off++]} << (8 * b);
+      switch (e.index) {
+        case 0x6041: fb.statusword = static_cast<std::uint16_t>(raw); break;
+        case 0x6064: fb.position_counts = static_cast<std::int32_t>(raw); break;
+        case 0x606C: fb.velocity_counts_per_s = static_cast<std::int32_t>(raw); break;
+        case 0x6077: fb.torque_actual_permille = static_cast<std::int16_t>(raw); break;
+        case 0x6061: fb.mode_display = static_cast<std::int8_t>(raw); break;
+        case 0x60F4: fb.following_error_counts = static_cast<std::int32_t>(raw); break;
+        default: break;
+      }
+    }
+  }
 
   bool running_phase() const { return phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kRunning; }
   int axis_of(std::uint8_t node) const {
@@ -438,45 +548,72 @@ class CanopenMaster {
     auto w = [&a](std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t bytes) {
       a.script[a.steps++] = Step{StepKind::kWrite, index, sub, bytes, value};
     };
+    auto step = [&a](StepKind kind, std::uint16_t index, std::uint32_t value) {
+      a.script[a.steps++] = Step{kind, index, 0, 0, value};
+    };
+    const auto mode = static_cast<std::int8_t>(d.mode);
     a.steps = 0;
-    a.script[a.steps++] = Step{StepKind::kCheckDeviceType, 0x1000, 0, 4, 0};
+    step(StepKind::kCheckDeviceType, 0x1000, 0);
     a.script[a.steps++] = Step{StepKind::kReadName, 0x1008, 0, 0, 0};
+    if (d.check_supported_modes)
+      step(StepKind::kCheckSupportedModes, 0x6502,
+           supported_mode_bit(mode) | (d.homing.method != 0 ? supported_mode_bit(kHomingModeOfOperation) : 0));
     w(0x60C2, 1, 1, 1);                                      // interpolation period 1 · 10^−3 s
     w(0x60C2, 2, static_cast<std::uint8_t>(-3), 1);
     if (d.write_sync_period) w(0x1006, 0, config_.cycle_us, 4);
     w(0x6072, 0, d.max_torque_permille, 2);
+    if (d.software_limits) {
+      w(0x607D, 1, static_cast<std::uint32_t>(d.min_position_counts), 4);
+      w(0x607D, 2, static_cast<std::uint32_t>(d.max_position_counts), 4);
+    }
+    if (d.max_motor_speed > 0) w(0x6080, 0, d.max_motor_speed, 4);
     w(0x605A, 0, static_cast<std::uint16_t>(d.quick_stop_option), 2);
     w(0x6007, 0, static_cast<std::uint16_t>(d.abort_connection_option), 2);
     w(0x1017, 0, d.heartbeat_ms, 2);
     w(0x1016, 1, (std::uint32_t(config_.master_node_id) << 16) | d.master_heartbeat_timeout_ms, 4);
+    for (int k = 0; k < d.sdo_write_count; ++k)
+      w(d.sdo_writes[k].index, d.sdo_writes[k].sub, d.sdo_writes[k].value, d.sdo_writes[k].bytes);
     // PDOs: disable (COB-ID bit 31) → clear mapping (count 0) → entries →
     // count → transmission type → enable (CANopenNode 301/CO_PDO.c order).
-    const std::uint32_t rpdo = 0x200u + a.node, tpdo1 = 0x180u + a.node, tpdo2 = 0x280u + a.node;
-    w(0x1400, 1, 0x80000000u | rpdo, 4);
-    w(0x1600, 0, 0, 1);
-    w(0x1600, 1, 0x60400010, 4);
-    w(0x1600, 2, 0x60710010, 4);
-    w(0x1600, 0, 2, 1);
-    w(0x1400, 2, 1, 1);
-    w(0x1400, 1, rpdo, 4);
-    w(0x1800, 1, 0x80000000u | tpdo1, 4);
-    w(0x1A00, 0, 0, 1);
-    w(0x1A00, 1, 0x60410010, 4);
-    w(0x1A00, 2, 0x60640020, 4);
-    w(0x1A00, 3, 0x60770010, 4);
-    w(0x1A00, 0, 3, 1);
-    w(0x1800, 2, 1, 1);
-    w(0x1800, 1, tpdo1, 4);
-    w(0x1801, 1, 0x80000000u | tpdo2, 4);
-    if (d.velocity_tpdo) {
-      w(0x1A01, 0, 0, 1);
-      w(0x1A01, 1, 0x606C0020, 4);
-      w(0x1A01, 0, 1, 1);
-      w(0x1801, 2, d.velocity_tpdo_every, 1);
-      w(0x1801, 1, tpdo2, 4);
+    auto pdo = [&](std::uint16_t comm, std::uint32_t cob, const PdoMap& map, std::uint8_t transmission) {
+      const std::uint16_t mapping = static_cast<std::uint16_t>(comm + 0x200);
+      w(comm, 1, 0x80000000u | cob, 4);
+      if (map.count == 0) return;  // left disabled
+      w(mapping, 0, 0, 1);
+      for (std::uint8_t k = 0; k < map.count; ++k)
+        w(mapping, static_cast<std::uint8_t>(k + 1), map.entries[k].mapping_value(), 4);
+      w(mapping, 0, map.count, 1);
+      w(comm, 2, transmission, 1);
+      w(comm, 1, cob, 4);
+    };
+    pdo(0x1400, 0x200u + a.node, a.tx, 1);
+    pdo(0x1800, 0x180u + a.node, a.rx1, 1);
+    pdo(0x1801, 0x280u + a.node, a.rx2, d.tpdo2_transmission());
+    if (d.homing.method != 0) {
+      // CiA 402 §9 homing, by SDO before NMT start: mode 6, method, offset,
+      // speeds; to Operation enabled (each transition confirmed in 0x6041);
+      // bit 4 starts it; 0x6041 bits 12 + 10 say attained; back to Ready to
+      // switch on for the cyclic mode.
+      w(0x6060, 0, static_cast<std::uint8_t>(kHomingModeOfOperation), 1);
+      step(StepKind::kWaitMode, 0x6061, static_cast<std::uint8_t>(kHomingModeOfOperation));
+      w(0x6098, 0, static_cast<std::uint8_t>(d.homing.method), 1);
+      w(0x607C, 0, static_cast<std::uint32_t>(d.homing.home_offset_counts), 4);
+      if (d.homing.switch_speed > 0) w(0x6099, 1, d.homing.switch_speed, 4);
+      if (d.homing.zero_speed > 0) w(0x6099, 2, d.homing.zero_speed, 4);
+      if (d.homing.acceleration > 0) w(0x609A, 0, d.homing.acceleration, 4);
+      w(0x6040, 0, controlword::kShutdown, 2);
+      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x21);  // Ready to switch on
+      w(0x6040, 0, controlword::kSwitchOn, 2);
+      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x23);  // Switched on
+      w(0x6040, 0, controlword::kEnableOperation, 2);
+      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x27);  // Operation enabled
+      w(0x6040, 0, controlword::kEnableOperation | 0x10, 2);      // bit 4: homing operation start
+      step(StepKind::kWaitHoming, 0x6041, static_cast<std::uint8_t>(d.homing.method));
+      w(0x6040, 0, controlword::kShutdown, 2);
+      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x21);
     }
-    w(0x6060, 0, 10, 1);  // cyclic synchronous torque
-    a.script[a.steps++] = Step{StepKind::kWaitMode, 0x6061, 0, 1, 10};
+    w(0x6060, 0, static_cast<std::uint8_t>(mode), 1);
+    step(StepKind::kWaitMode, 0x6061, static_cast<std::uint8_t>(mode));
   }
 
   void run_scripts(TimeUs now) {
@@ -494,7 +631,7 @@ class CanopenMaster {
       for (int i = 0; i < config_.drive_count; ++i) {
         axes_[i].last_hb_us = now;  // the consumer's grace starts here
         axes_[i].fb.cycles_since_tpdo = 0;
-        axes_[i].stepper.set_target(Cia402Target::kOperationEnabled, now);
+        if (enable_open_) axes_[i].stepper.set_target(Cia402Target::kOperationEnabled, now);
       }
     }
   }
@@ -546,12 +683,61 @@ class CanopenMaster {
           if (now - a.step_since_us > config_.mode_timeout_us) {
             MasterError& e = startup_error(i, MasterErrorCode::kModeNotReached, s, 0, now);
             e.value = a.sdo.value() & 0xFF;
+            e.abort_code = s.value;  // the mode expected
             return;
           }
           a.sdo.start_read(s.index, s.sub, now);  // poll again next cycle
           return;
         }
         break;
+      case StepKind::kCheckSupportedModes:
+        a.fb.supported_modes = a.sdo.value();
+        if ((a.sdo.value() & s.value) != s.value) {
+          const std::uint32_t missing = s.value & ~a.sdo.value();
+          MasterError& e = startup_error(i, MasterErrorCode::kModeNotSupported, s, 0, now);
+          e.value = a.sdo.value();
+          // The mode whose bit is missing (the cyclic mode before homing).
+          const auto cyclic = static_cast<std::int8_t>(config_.drives[i].mode);
+          e.abort_code = (missing & supported_mode_bit(cyclic)) ? static_cast<std::uint32_t>(cyclic)
+                                                                  : std::uint32_t{kHomingModeOfOperation};
+          return;
+        }
+        break;
+      case StepKind::kWaitStatus: {
+        const std::uint16_t sw = static_cast<std::uint16_t>(a.sdo.value());
+        a.fb.statusword = sw;
+        if ((sw & (s.value >> 16)) != (s.value & 0xFFFF)) {
+          if (now - a.step_since_us > config_.enable_timeout_us) {
+            MasterError& e = startup_error(i, MasterErrorCode::kEnableTimeout, s, 0, now);
+            e.state = decode_statusword(sw);
+            e.value = sw;
+            return;
+          }
+          a.sdo.start_read(s.index, s.sub, now);
+          return;
+        }
+        break;
+      }
+      case StepKind::kWaitHoming: {
+        const std::uint16_t sw = static_cast<std::uint16_t>(a.sdo.value());
+        a.fb.statusword = sw;
+        const bool error = sw & (1u << 13), attained = (sw & (1u << 12)) && (sw & (1u << 10));
+        const bool late = now - a.step_since_us > config_.drives[i].homing.timeout_us;
+        if (error || (!attained && late)) {
+          MasterError& e = startup_error(i, error ? MasterErrorCode::kHomingError : MasterErrorCode::kHomingTimeout,
+                                         s, 0, now);
+          e.value = sw;
+          e.abort_code = s.value;  // the method
+          // Homing ran in Operation enabled: stop the axis before reporting.
+          a.sdo.start_write(0x6040, 0, controlword::kDisableVoltage, 2, now);
+          return;
+        }
+        if (!attained) {
+          a.sdo.start_read(s.index, s.sub, now);
+          return;
+        }
+        break;
+      }
       case StepKind::kWrite: break;
     }
     next_step(a);
@@ -571,7 +757,10 @@ class CanopenMaster {
     switch (s.kind) {
       case StepKind::kWrite: a.sdo.start_write(s.index, s.sub, s.value, s.bytes, now); break;
       case StepKind::kCheckDeviceType:
-      case StepKind::kWaitMode: a.sdo.start_read(s.index, s.sub, now); break;
+      case StepKind::kWaitMode:
+      case StepKind::kCheckSupportedModes:
+      case StepKind::kWaitStatus:
+      case StepKind::kWaitHoming: a.sdo.start_read(s.index, s.sub, now); break;
       case StepKind::kReadName:
         a.sdo.start_upload(s.index, s.sub, reinterpret_cast<std::uint8_t*>(a.fb.device_name),
                            sizeof a.fb.device_name - 1, now);
@@ -580,6 +769,7 @@ class CanopenMaster {
   }
 
   void check_enabling(TimeUs now) {
+    if (!enable_open_) return;  // the steppers wait at Switch on disabled (close_enable)
     bool all = true;
     for (int i = 0; i < config_.drive_count; ++i) {
       const Axis& a = axes_[i];
@@ -627,8 +817,8 @@ class CanopenMaster {
       // Torque off wins over quick stop; never go back up from a stop.
       if (a.stepper.target() == Cia402Target::kDisableVoltage && phase_ == MasterPhase::kSafeStop) continue;
       a.stepper.set_target(target, now);
-      a.target_permille = 0;
-      a.enable_permille = 0;
+      a.target = 0;
+      a.has_enable_target = false;
     }
   }
   /// Safe stop of every axis with `target`; keeps the first error.
@@ -655,6 +845,7 @@ class CanopenMaster {
   bool bus_off_{false};
   bool pdo_started_{false};  ///< NMT start sent: RPDO + SYNC every cycle from then on
   int own_sync_echoes_{0};   ///< own_frames_echoed: SYNCs sent whose echo has not come back yet
+  bool enable_open_{true};   ///< close_enable() / open_enable()
 };
 
 }  // namespace pkm::can

@@ -23,14 +23,17 @@
 /// cycle k − 1 (docs/canopen.md §Cycle).
 /// No allocation or exceptions after construction.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "pkm/can/can_drives.hpp"
 #include "pkm/can/clock.hpp"
+#include "pkm/can/units.hpp"
 #include "pkm/rt/latency_histogram.hpp"
 #include "pkm/rt/plant.hpp"
 
@@ -40,6 +43,11 @@ struct CanPlantOptions {
   ClockUs clock{nullptr};  ///< master time; null: own time advanced by dt per advance()
   bool lockstep{false};    ///< advance() waits for every axis's TPDO of its SYNC (needs `clock`)
   TimeUs feedback_timeout_us{100'000};  ///< lock-step: longest wait for one SYNC's TPDOs
+  /// The units the loop reads counts in (the robot's actuator, the run's
+  /// encoder offsets): read() hands the loop counts_from_position(h) of the
+  /// heights the drives report through their own units (a bus file's encoder,
+  /// direction, homing offset). Empty: the drives' counts as they are.
+  std::optional<std::array<DriveUnits, 3>> loop_units{};
 };
 
 /// What the adapter counted (read from any thread only after the run).
@@ -74,7 +82,9 @@ class CanDrivesPlant final : public rt::Plant {
       stale_run_ = 0;
     }
     synced_since_read_ = false;
-    for (int i = 0; i < 3; ++i) sensors.encoder_counts[i] = last_.encoder_counts[i];
+    for (int i = 0; i < 3; ++i)
+      sensors.encoder_counts[i] = options_.loop_units ? (*options_.loop_units)[i].counts_from_position(last_.h_m[i])
+                                                      : last_.encoder_counts[i];
     sensors.use_heights = false;
     sensors.use_rates = false;
   }

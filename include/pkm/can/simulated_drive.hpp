@@ -6,8 +6,17 @@
 /// server (expedited + segmented upload and download), PDO mapping with the
 /// disable → clear → map → count → enable order CANopenNode enforces
 /// (301/CO_PDO.c OD_write_PDO_mapping), synchronous RPDO/TPDO on SYNC, the
-/// 402 state machine driven by 0x6040, the CST torque path (0x6071 → 0x6077,
-/// clamped by 0x6072) and EMCY (0x80 + id) on injected faults.
+/// 402 state machine driven by 0x6040, the cyclic modes with a stated inner
+/// loop (can/inner_loop.hpp; torque clamped by 0x6072, set as 0x6077):
+///   CST  torque = 0x6071 target torque
+///   CSP  torque = kp (0x607A − 0x6064) − kd 0x606C, 0x607A clamped to 0x607D
+///   CSV  torque = kv (0x60FF − 0x606C), 0x60FF clamped to 0x6080 (rpm)
+/// evaluated when a SYNC applies the RPDO and held until the next; CiA 402
+/// homing (mode 6): methods 35/37 (current position) and 19–22 (home switch,
+/// searched at 0x6099:1 by the plant coupling: homing_velocity_counts_per_s);
+/// 0x6502 supported modes as configured; EMCY (0x80 + id) on injected faults.
+/// Positions: 0x6064 = the raw encoder counts the plant sets + the offset
+/// homing establishes (0 before; an incremental encoder counts from 0 at power-on).
 ///
 /// Frames in via on_frame(), timed work in poll(); the plant (position,
 /// velocity) is set from outside between SYNCs. Fixed-size object
@@ -16,6 +25,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 
 #include "pkm/can/cia402.hpp"
@@ -33,6 +43,14 @@ struct SimulatedDriveOptions {
   std::uint8_t abort_sub{0};
   std::uint32_t abort_code{0};       ///< … with this code (0 = off)
   bool heartbeat_enabled{true};      ///< false: never produce heartbeats (to test the consumer)
+  std::uint32_t supported_modes{0x000003A0};  ///< 0x6502: bit 5 hm, 7 csp, 8 csv, 9 cst
+  /// The inner loop in drive units (can/inner_loop.hpp in SI; `pkm drive-sim` converts):
+  double csp_kp_permille_per_count{0};          ///< CSP ‰ of rated torque per count of error
+  double csp_kd_permille_per_count_per_s{0};    ///< CSP ‰ per count/s of velocity
+  double csv_kv_permille_per_count_per_s{0};    ///< CSV ‰ per count/s of velocity error
+  double counts_per_rev{131072};                ///< for 0x6080 (rpm) → counts/s
+  bool has_home_switch{false};                  ///< a home switch at …
+  std::int32_t home_switch_counts{0};           ///< … this raw encoder position
 };
 
 class SimulatedDrive {
@@ -108,9 +126,22 @@ class SimulatedDrive {
     if (state_ == Cia402State::kOperationEnabled) state_ = Cia402State::kQuickStopActive;
     update_statusword();
   }
-  void set_position_counts(std::int32_t counts) { set(0x6064, 0, static_cast<std::uint32_t>(counts)); }
+  /// The raw encoder position from the plant; 0x6064 reports it plus the homing offset.
+  void set_position_counts(std::int32_t counts) {
+    raw_counts_ = counts;
+    set(0x6064, 0, static_cast<std::uint32_t>(counts + position_offset_));
+    if (homing_active_) check_home_switch();
+  }
+  /// While a home-switch search runs: the velocity (raw counts/s) the drive
+  /// moves its slider at, for the plant coupling to integrate; else 0.
+  std::int32_t homing_velocity_counts_per_s() const { return homing_active_ ? homing_velocity_ : 0; }
+  bool homing_attained() const { return homing_attained_; }
+  std::int32_t position_offset_counts() const { return position_offset_; }
   void set_velocity_counts(std::int32_t counts_per_s) { set(0x606C, 0, static_cast<std::uint32_t>(counts_per_s)); }
-  void set_options(const SimulatedDriveOptions& o) { options_ = o; }
+  void set_options(const SimulatedDriveOptions& o) {
+    options_ = o;
+    set(0x6502, 0, o.supported_modes);
+  }
 
   /// The torque the drive applies now, ‰ of rated (0 unless Operation enabled).
   std::int16_t torque_actual_permille() const { return static_cast<std::int16_t>(value(0x6077, 0)); }
@@ -118,6 +149,7 @@ class SimulatedDrive {
   std::uint8_t nmt_state() const { return nmt_; }
   std::uint16_t statusword() const { return static_cast<std::uint16_t>(value(0x6041, 0)); }
   std::uint16_t controlword() const { return static_cast<std::uint16_t>(value(0x6040, 0)); }
+  std::int8_t mode_display() const { return static_cast<std::int8_t>(value(0x6061, 0)); }
   std::uint8_t node_id() const { return id_; }
   std::size_t syncs() const { return syncs_; }
   std::size_t rpdos_applied() const { return rpdos_applied_; }
@@ -143,7 +175,7 @@ class SimulatedDrive {
     std::uint8_t access{kRw};
     std::uint32_t value{0};
   };
-  static constexpr std::size_t kEntries = 64;
+  static constexpr std::size_t kEntries = 96;
   static constexpr std::uint16_t kDomainIndex = 0x2000;  ///< 64-byte DOMAIN, segmented transfers
   static constexpr std::uint16_t kNameIndex = 0x1008;
 
@@ -187,7 +219,19 @@ class SimulatedDrive {
     add(0x60C2, 0, 1, 2, kRo);
     add(0x60C2, 1, 1, 1);
     add(0x60C2, 2, 1, static_cast<std::uint8_t>(-2));
-    add(0x6502, 0, 4, 0x200, kRo);  // CST supported
+    add(0x6502, 0, 4, options_.supported_modes, kRo);
+    add(0x607A, 0, 4, 0);  // target position, counts
+    add(0x607C, 0, 4, 0);  // home offset, counts
+    add(0x607D, 0, 1, 2, kRo);  // software position limits (both 0: off)
+    add(0x607D, 1, 4, 0);
+    add(0x607D, 2, 4, 0);
+    add(0x6080, 0, 4, 0);  // max motor speed, rpm (0: off)
+    add(0x6098, 0, 1, 0);  // homing method
+    add(0x6099, 0, 1, 2, kRo);
+    add(0x6099, 1, 4, 10000);  // speed during search for switch, counts/s
+    add(0x6099, 2, 4, 1000);   // speed during search for zero, counts/s
+    add(0x609A, 0, 4, 0);      // homing acceleration
+    add(0x60FF, 0, 4, 0);      // target velocity, counts/s
     static constexpr char kName[] = "pkm simulated CiA 402 drive";
     name_size_ = sizeof kName - 1;
     std::memcpy(name_.data(), kName, name_size_);
@@ -261,6 +305,7 @@ class SimulatedDrive {
   // --- 402 state machine --------------------------------------------------------
   void apply_controlword(std::uint16_t cw) {
     const bool reset_edge = (cw & 0x80) && !(last_cw_ & 0x80);
+    const bool homing_edge = (cw & 0x10) && !(last_cw_ & 0x10);
     last_cw_ = cw;
     const bool shutdown = (cw & 0x87) == 0x06;
     const bool switch_on = (cw & 0x8F) == 0x07;
@@ -306,6 +351,9 @@ class SimulatedDrive {
         break;
       case S::kUnknown: break;
     }
+    if (state_ != S::kOperationEnabled) homing_active_ = false;  // a disable ends a search
+    if (state_ == S::kOperationEnabled && homing_edge && static_cast<std::int8_t>(value(0x6061, 0)) == 6)
+      start_homing();
     update_statusword();
   }
   void update_statusword() {
@@ -322,15 +370,74 @@ class SimulatedDrive {
       case S::kFault: sw |= 0x08; break;
       case S::kUnknown: break;
     }
-    set(0x6041, 0, sw);
-    // CST torque path: 0x6071 clamped by 0x6072 when enabled, else no torque.
-    std::int32_t torque = 0;
-    if (state_ == S::kOperationEnabled && static_cast<std::int8_t>(value(0x6061, 0)) == 10) {
-      const auto target = static_cast<std::int16_t>(value(0x6071, 0));
-      const auto lim = static_cast<std::int32_t>(value(0x6072, 0));
-      torque = target > lim ? lim : (target < -lim ? -lim : target);
+    const auto mode = static_cast<std::int8_t>(value(0x6061, 0));
+    if (state_ == S::kOperationEnabled) {
+      if (mode == 6) {
+        if (homing_attained_) sw |= (1u << 12) | (1u << 10);  // homing attained, target reached
+        if (homing_error_) sw |= 1u << 13;
+      } else if (mode >= 8 && mode <= 10) {
+        sw |= 1u << 12;  // the drive follows the cyclic set-point
+      }
     }
-    set(0x6077, 0, static_cast<std::uint32_t>(torque));
+    set(0x6041, 0, sw);
+    // The cyclic torque path (file comment), clamped by 0x6072, when enabled; else no torque.
+    double torque = 0;
+    if (state_ == S::kOperationEnabled) {
+      const auto position = static_cast<std::int32_t>(value(0x6064, 0));
+      const auto velocity = static_cast<std::int32_t>(value(0x606C, 0));
+      if (mode == 10) {
+        torque = static_cast<std::int16_t>(value(0x6071, 0));
+      } else if (mode == 8) {
+        std::int32_t target = static_cast<std::int32_t>(value(0x607A, 0));
+        const auto lo = static_cast<std::int32_t>(value(0x607D, 1)), hi = static_cast<std::int32_t>(value(0x607D, 2));
+        if (lo < hi) target = target < lo ? lo : (target > hi ? hi : target);
+        torque = options_.csp_kp_permille_per_count * (double(target) - double(position)) -
+                 options_.csp_kd_permille_per_count_per_s * double(velocity);
+      } else if (mode == 9) {
+        double target = static_cast<std::int32_t>(value(0x60FF, 0));
+        if (const std::uint32_t rpm = value(0x6080, 0); rpm > 0) {
+          const double vmax = rpm * options_.counts_per_rev / 60.0;
+          target = target > vmax ? vmax : (target < -vmax ? -vmax : target);
+        }
+        torque = options_.csv_kv_permille_per_count_per_s * (target - double(velocity));
+      }
+    }
+    const double lim = static_cast<double>(value(0x6072, 0));
+    torque = torque > lim ? lim : (torque < -lim ? -lim : torque);
+    set(0x6077, 0, static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(torque))));
+  }
+
+  // --- homing (mode 6) ------------------------------------------------------------
+  /// Bit 4 rising in Operation enabled with 0x6061 = 6 starts the method of 0x6098.
+  void start_homing() {
+    homing_attained_ = false;
+    homing_error_ = false;
+    homing_active_ = false;
+    const auto method = static_cast<std::int8_t>(value(0x6098, 0));
+    const auto home_offset = static_cast<std::int32_t>(value(0x607C, 0));
+    if (method == 35 || method == 37) {  // on the current position
+      position_offset_ = home_offset - raw_counts_;
+      set(0x6064, 0, static_cast<std::uint32_t>(raw_counts_ + position_offset_));
+      homing_attained_ = true;
+    } else if (method >= 19 && method <= 22) {  // home switch, no index pulse
+      homing_active_ = true;
+      const auto speed = static_cast<std::int32_t>(value(0x6099, 1));
+      homing_velocity_ = method <= 20 ? speed : -speed;
+      check_home_switch();
+    } else {
+      homing_error_ = true;  // a method this drive does not have
+    }
+  }
+  void check_home_switch() {
+    if (!options_.has_home_switch) return;  // searches until the master gives up
+    const bool found = homing_velocity_ >= 0 ? raw_counts_ >= options_.home_switch_counts
+                                             : raw_counts_ <= options_.home_switch_counts;
+    if (!found) return;
+    homing_active_ = false;
+    position_offset_ = static_cast<std::int32_t>(value(0x607C, 0)) - options_.home_switch_counts;
+    set(0x6064, 0, static_cast<std::uint32_t>(raw_counts_ + position_offset_));
+    homing_attained_ = true;
+    update_statusword();
   }
 
   // --- PDOs ----------------------------------------------------------------------
@@ -555,6 +662,10 @@ class SimulatedDrive {
   bool local_stop_{false};  ///< quick_stop(): held in Quick stop active
   std::uint16_t last_cw_{0};
   int mode_delay_{0};
+  std::int32_t raw_counts_{0};
+  std::int32_t position_offset_{0};  ///< set by homing
+  bool homing_active_{false}, homing_attained_{false}, homing_error_{false};
+  std::int32_t homing_velocity_{0};
   Frame rpdo_{};
   bool rpdo_pending_{false};
   std::size_t syncs_{0}, rpdos_applied_{0}, master_heartbeat_losses_{0};

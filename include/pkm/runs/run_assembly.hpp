@@ -43,7 +43,8 @@ enum class PlantChoice : std::uint8_t {
 
 struct RunOptions {
   PlantChoice plant{PlantChoice::kFromRunFile};
-  std::string can_url;  ///< kCan: socketcand://HOST:PORT[/CHANNEL] or socketcan://IFACE
+  std::string can_url;  ///< kCan: socketcand://HOST:PORT[/CHANNEL] or socketcan://IFACE (else the bus's url)
+  std::string bus_file; ///< kCan: a bus description overriding the run file's `can:` (bus_config.hpp)
   bool realtime{false};  ///< periodic executor on CLOCK_MONOTONIC, else lock-step
   /// Set (e.g. by a SIGINT/SIGTERM handler) to stop the run at the next cycle:
   /// kStopRequested, then the drives' quick stop (rt::SessionOptions::stop_request).

@@ -15,6 +15,8 @@
 
 #include "pkm/core/types.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/runs/bus_config.hpp"
+#include "pkm/runs/config_error.hpp"
 #include "pkm/rt/control_loop.hpp"
 #include "pkm/rt/cycle_scheduler.hpp"
 #include "pkm/rt/linux_runner.hpp"
@@ -22,14 +24,6 @@
 
 namespace pkm::runs {
 
-class RunConfigError : public std::runtime_error {
- public:
-  RunConfigError(std::string file, std::string key, std::string reason, int line = 0);
-  const std::string& key() const { return key_; }
-
- private:
-  std::string key_;
-};
 
 /// Multipliers on the plant's inertial parameters relative to its robot file
 /// (plant.robot, else the top-level robot; the controller's model always uses
@@ -83,6 +77,11 @@ struct RunConfig {
   /// Lock-step fault injection (timing.inject_overrun_every): every N-th cycle
   /// overruns into the next slot (rt::SessionOptions::lockstep_overrun_every).
   std::uint32_t inject_overrun_every{0};
+  /// The `can:` section (a bus description inline, or the name of a bus file
+  /// relative to the run file): the drives `pkm run --plant can` talks to.
+  /// Empty: today's three CST drives at nodes 1–3 (default_bus_description);
+  /// `--bus FILE` overrides either.
+  std::optional<BusDescription> bus;
 };
 
 /// The most cycles a run may have (duration × rate): 1e8, 27.8 h at 1 kHz. A
