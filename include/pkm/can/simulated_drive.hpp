@@ -143,7 +143,7 @@ class SimulatedDrive {
     std::uint8_t access{kRw};
     std::uint32_t value{0};
   };
-  static constexpr std::size_t kEntries = 64;
+  static constexpr std::size_t kEntries = 96;
   static constexpr std::uint16_t kDomainIndex = 0x2000;  ///< 64-byte DOMAIN, segmented transfers
   static constexpr std::uint16_t kNameIndex = 0x1008;
 
@@ -154,6 +154,13 @@ class SimulatedDrive {
   void build_dictionary() {
     add(0x1000, 0, 4, kDeviceType402, kRo);
     add(0x1001, 0, 1, 0, kRo);
+    // Identity (0x1018), fictitious: vendor 0x00504B4D ('PKM', not a CiA-assigned id), product 0x00000402,
+    // revision 1.0 (0x00010000), serial = node id.
+    add(0x1018, 0, 1, 4, kRo);
+    add(0x1018, 1, 4, 0x00504B4Du, kRo);
+    add(0x1018, 2, 4, 0x00000402u, kRo);
+    add(0x1018, 3, 4, 0x00010000u, kRo);
+    add(0x1018, 4, 4, id_, kRo);
     add(0x1005, 0, 4, 0x80);  // COB-ID SYNC (consumer)
     add(0x1006, 0, 4, 0);     // communication cycle period, µs
     add(0x1016, 0, 1, 1, kRo);
