@@ -87,7 +87,8 @@ add_library(pkm_can
   can/socketcan_transport.cpp
   can/socketcand.cpp
   can/clock.cpp
-  can/drive_startup.cpp)
+  can/drive_startup.cpp
+  can/bus_scan.cpp)
 add_library(pkm::can ALIAS pkm_can)
 set_target_properties(pkm_can PROPERTIES EXPORT_NAME can)
 target_link_libraries(pkm_can PUBLIC pkm_core pkm_rt)

@@ -13,6 +13,7 @@ if(TARGET pkm_can)
     socketcan_transport_test.cpp
     socketcand_transport_test.cpp
     drive_startup_test.cpp
+    bus_scan_test.cpp
     LIBS pkm_can pkm_io LABELS can)
   include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/interop.cmake OPTIONAL)
 endif()
