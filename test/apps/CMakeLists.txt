@@ -55,12 +55,12 @@ endforeach()
 pkm_cli_test(pkm_cli.id_missing_column 2 "missing columns 'alpha, dz" id --robot ${PROJECT_SOURCE_DIR}/config/robots/chen2021.yaml
   --in ${CMAKE_CURRENT_SOURCE_DIR}/data/poses_without_alpha.csv --out ${CMAKE_CURRENT_BINARY_DIR}/unused_id.csv)
 
-# `pkm run --plant can` against `pkm drive-sim` over socketcand on a free
+# `pkm run --plant can` and `pkm can-scan` against `pkm drive-sim` over socketcand on a free
 # loopback port (label interop: two processes over TCP, like the python
 # canopen test; not `unit`, so the sanitizer stage does not spawn them), and
 # its failures (no --can, nothing listening, no drives, drives gone mid-run).
 if(TARGET pkm_can)
-  add_executable(pkm_can_run_tests can_run_test.cpp)
+  add_executable(pkm_can_run_tests can_run_test.cpp can_scan_test.cpp)
   target_link_libraries(pkm_can_run_tests PRIVATE pkm_test_support GTest::gtest_main pkm_runs)
   pkm_set_warnings(pkm_can_run_tests)
   add_dependencies(pkm_can_run_tests pkm)
@@ -69,6 +69,12 @@ if(TARGET pkm_can)
     PKM_APP_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
   gtest_discover_tests(pkm_can_run_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "interop;cli" TIMEOUT 60)
 endif()
+# `pkm can-scan`: its help and exit codes, and a malformed --nodes refused before any link is opened.
+add_test(NAME pkm_cli.can_scan_help COMMAND $<TARGET_FILE:pkm> can-scan --help)
+set_tests_properties(pkm_cli.can_scan_help PROPERTIES LABELS "unit;cli"
+  PASS_REGULAR_EXPRESSION "--can.*Exit codes: 0 at least one node answered, 1 none answered, 2 usage error")
+pkm_cli_test(pkm_cli.can_scan_without_can 2 "--can is required" can-scan)
+pkm_cli_test(pkm_cli.can_scan_bad_nodes 2 "--nodes: expected FIRST-LAST" can-scan --can socketcand://127.0.0.1:1 --nodes 5-200)
 pkm_cli_test(pkm_cli.run_bad_plant 2 "--plant must be ida, ode or can" run --config
   ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml --plant foo)
 # Issue #18, defects 9 and 10: an overflowing row is a failed row (exit 1), not

@@ -53,6 +53,7 @@
 #include "pkm/rt/prs3_loop.hpp"
 #include "pkm/rt/session.hpp"
 #include "pkm/runs/run_config.hpp"
+#include "drive_sim_process.hpp"
 #include "pkm/sim/plant.hpp"
 #include "run_pkm.hpp"
 #include "test_data.hpp"
@@ -83,62 +84,23 @@ RunResult pkm(const std::vector<std::string>& args, const fs::path& dir) {
   return test::run_binary(PKM_BINARY, args, dir, "timeout 60 ");
 }
 
-/// `pkm drive-sim` in the background on 127.0.0.1, port 0 (any free one): the
-/// port is read from its first line. Stopped (SIGTERM, then reaped) by the destructor.
-class DriveSim {
+/// `pkm drive-sim` in the background on a free loopback port (drive_sim_process.hpp).
+/// Started at the pose q0 (z m, alpha rad, beta rad).
+class DriveSim : public test::DriveSimProcess {
  public:
-  explicit DriveSim(const Vec3<double>& q0, const std::vector<std::string>& extra = {}) {
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) return;
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  explicit DriveSim(const Vec3<double>& q0, const std::vector<std::string>& extra = {})
+      : DriveSimProcess(PKM_BINARY, pose_arguments(q0, extra)) {}
+
+ private:
+  static std::vector<std::string> pose_arguments(const Vec3<double>& q0, const std::vector<std::string>& extra) {
     char z[64], a[64], b[64];
     std::snprintf(z, sizeof z, "%.17g", q0[0]);
     std::snprintf(a, sizeof a, "%.17g", q0[1] * 180 / std::numbers::pi);
     std::snprintf(b, sizeof b, "%.17g", q0[2] * 180 / std::numbers::pi);
-    std::vector<std::string> args{PKM_BINARY, "drive-sim", "--robot", "huang2025", "--listen", "127.0.0.1:0",
-                                  "--z", z, "--alpha-deg", a, "--beta-deg", b};
+    std::vector<std::string> args{"--z", z, "--alpha-deg", a, "--beta-deg", b};
     args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& s : args) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, PKM_BINARY, &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(fds[1]);
-    // "pkm drive-sim: 3 CiA 402 drives (nodes 1-3) on huang2025, socketcand raw mode on 127.0.0.1:PORT"
-    std::string text;
-    const auto deadline = Clock::now() + std::chrono::seconds(10);
-    while (pid_ > 0 && text.find('\n') == std::string::npos && Clock::now() < deadline) {
-      pollfd p{fds[0], POLLIN, 0};
-      if (::poll(&p, 1, 100) <= 0) continue;
-      char buf[256];
-      const ssize_t n = ::read(fds[0], buf, sizeof buf);
-      if (n <= 0) break;
-      text.append(buf, static_cast<std::size_t>(n));
-    }
-    ::close(fds[0]);
-    banner_ = text;
-    const auto at = text.rfind("127.0.0.1:");
-    if (at != std::string::npos) port_ = std::atoi(text.c_str() + at + 10);
+    return args;
   }
-  ~DriveSim() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
-  DriveSim(const DriveSim&) = delete;
-  DriveSim& operator=(const DriveSim&) = delete;
-  int port() const { return port_; }
-  const std::string& banner() const { return banner_; }
-  std::string url() const { return "socketcand://127.0.0.1:" + std::to_string(port_); }
-
- private:
-  pid_t pid_{-1};
-  int port_{0};
-  std::string banner_;
 };
 
 // --- the in-process model of the drive path (claim 2) ---------------------------
