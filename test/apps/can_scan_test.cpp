@@ -58,7 +58,7 @@ TEST(CanScan, ListsTheThreeDrivesOfDriveSim) {
     const std::string& line = found[static_cast<std::size_t>(k)];
     EXPECT_EQ(line.rfind("node " + std::to_string(k + 1) + ": ", 0), 0u) << line;
     EXPECT_NE(line.find("device type 0x00020192 (CiA 402 drive, servo)"), std::string::npos) << line;
-    EXPECT_NE(line.find("vendor 0x00504B4D product 0x00000402 revision 0x00010000 serial 0x0000000" +
+    EXPECT_NE(line.find("vendor 0x504B4D00 product 0x53494D31 revision 0x00010000 serial 0x0000000" +
                         std::to_string(k + 1)),
               std::string::npos)
         << line;

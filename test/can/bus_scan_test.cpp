@@ -126,8 +126,8 @@ TEST(ScanBus, FindsExactlyTheThreeDrivesWithWhatTheyAre) {
     ASSERT_TRUE(n.device_type.has_value());
     EXPECT_EQ(*n.device_type, SimulatedDrive::kDeviceType402);
     ASSERT_TRUE(n.identity[0] && n.identity[1] && n.identity[2] && n.identity[3]);
-    EXPECT_EQ(*n.identity[0], 0x00504B4Du);
-    EXPECT_EQ(*n.identity[1], 0x00000402u);
+    EXPECT_EQ(*n.identity[0], 0x504B4D00u);
+    EXPECT_EQ(*n.identity[1], 0x53494D31u);
     EXPECT_EQ(*n.identity[2], 0x00010000u);
     EXPECT_EQ(*n.identity[3], 11 + k);
     ASSERT_TRUE(n.supported_modes.has_value());
@@ -138,7 +138,7 @@ TEST(ScanBus, FindsExactlyTheThreeDrivesWithWhatTheyAre) {
   }
   EXPECT_EQ(describe_node(nodes[0]),
             "node 11: NMT state unknown (no heartbeat; SDO answers, so pre-operational or operational), "
-            "device type 0x00020192 (CiA 402 drive, servo), vendor 0x00504B4D product 0x00000402 "
+            "device type 0x00020192 (CiA 402 drive, servo), vendor 0x504B4D00 product 0x53494D31 "
             "revision 0x00010000 serial 0x0000000B, modes cst, name 'pkm simulated CiA 402 drive'");
 }
 

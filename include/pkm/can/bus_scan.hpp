@@ -83,7 +83,7 @@ class BusScanError : public std::runtime_error {
 std::vector<ScannedNode> scan_bus(Transport& link, const BusScanOptions& options = {});
 
 /// One line, "node 1: NMT pre-operational, device type 0x00020192 (CiA 402
-/// drive, servo), vendor 0x00504B4D product 0x00000402 revision 0x00010000
+/// drive, servo), vendor 0x504B4D00 product 0x53494D31 revision 0x00010000
 /// serial 0x00000001, modes cst, name 'pkm simulated CiA 402 drive'"; a
 /// missing object reads e.g. "modes 0x6502 missing (object does not exist in
 /// the object dictionary)".

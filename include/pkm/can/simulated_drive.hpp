@@ -154,11 +154,11 @@ class SimulatedDrive {
   void build_dictionary() {
     add(0x1000, 0, 4, kDeviceType402, kRo);
     add(0x1001, 0, 1, 0, kRo);
-    // Identity (0x1018), fictitious: vendor 0x00504B4D ('PKM', not a CiA-assigned id), product 0x00000402,
-    // revision 1.0 (0x00010000), serial = node id.
+    // Identity (0x1018), fictitious, not registered with CiA (as config/eds/pkm-sim-drive.eds): vendor
+    // 0x504B4D00 ("PKM\0"), product 0x53494D31 ("SIM1"), revision 1.0 (0x00010000), serial = node id.
     add(0x1018, 0, 1, 4, kRo);
-    add(0x1018, 1, 4, 0x00504B4Du, kRo);
-    add(0x1018, 2, 4, 0x00000402u, kRo);
+    add(0x1018, 1, 4, 0x504B4D00u, kRo);
+    add(0x1018, 2, 4, 0x53494D31u, kRo);
     add(0x1018, 3, 4, 0x00010000u, kRo);
     add(0x1018, 4, 4, id_, kRo);
     add(0x1005, 0, 4, 0x80);  // COB-ID SYNC (consumer)
