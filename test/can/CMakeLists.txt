@@ -13,6 +13,7 @@ if(TARGET pkm_can)
     socketcan_transport_test.cpp
     socketcand_transport_test.cpp
     drive_startup_test.cpp
+    bus_scan_test.cpp
     LIBS pkm_can pkm_io LABELS can)
   # EDS/DCF import (pkm/can/eds.hpp) against config/eds/ and the master's start-up.
   pkm_add_test(pkm_can_eds_tests SOURCES eds_test.cpp LIBS pkm_can LABELS can)
