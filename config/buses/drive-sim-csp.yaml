@@ -25,21 +25,21 @@ axes:
     encoder: {counts_per_rev: 131072, direction: -1, type: absolute}
     position_offset_m: 0.0
     inner_loop: {kp_N_per_m: 200000, kd_N_s_per_m: 0}
-    software_limits_m: [0.0, 0.6]
-    max_motor_speed_rpm: 3000
+    software_limits_m: [-0.2, 1.0]      # the robot's stroke
+    max_motor_speed_rpm: 6000         # 0.5 m/s at the 5 mm lead
   - node_id: 11
     slider: 0
     mode: csp
     eds: ../eds/pkm-sim-drive.eds
     encoder: {counts_per_rev: 131072, direction: 1, type: absolute}
     inner_loop: {kp_N_per_m: 200000, kd_N_s_per_m: 0}
-    software_limits_m: [0.0, 0.6]
-    max_motor_speed_rpm: 3000
+    software_limits_m: [-0.2, 1.0]      # the robot's stroke
+    max_motor_speed_rpm: 6000         # 0.5 m/s at the 5 mm lead
   - node_id: 12
     slider: 1
     mode: csp
     eds: ../eds/pkm-sim-drive.eds
     encoder: {counts_per_rev: 131072, direction: 1, type: absolute}
     inner_loop: {kp_N_per_m: 200000, kd_N_s_per_m: 0}
-    software_limits_m: [0.0, 0.6]
-    max_motor_speed_rpm: 3000
+    software_limits_m: [-0.2, 1.0]      # the robot's stroke
+    max_motor_speed_rpm: 6000         # 0.5 m/s at the 5 mm lead

@@ -20,6 +20,7 @@ axes:
     encoder: {counts_per_rev: 131072, direction: 1, type: incremental}
     homing: {method: home-switch-positive, home_height_m: 0.255272, switch_speed_mps: 0.002, timeout_s: 5}
     inner_loop: {kv_N_s_per_m: 500}
+    max_motor_speed_rpm: 6000   # 0.5 m/s at the 5 mm lead (the EDS default, 3000, is below the run's 0.32 m/s peak)
   - node_id: 22
     slider: 1
     mode: csv
@@ -27,6 +28,7 @@ axes:
     encoder: {counts_per_rev: 131072, direction: 1, type: incremental}
     homing: {method: home-switch-positive, home_height_m: 0.255272, switch_speed_mps: 0.002, timeout_s: 5}
     inner_loop: {kv_N_s_per_m: 500}
+    max_motor_speed_rpm: 6000   # 0.5 m/s at the 5 mm lead (the EDS default, 3000, is below the run's 0.32 m/s peak)
   - node_id: 23
     slider: 2
     mode: csv
@@ -34,3 +36,4 @@ axes:
     encoder: {counts_per_rev: 131072, direction: 1, type: incremental}
     homing: {method: home-switch-positive, home_height_m: 0.255272, switch_speed_mps: 0.002, timeout_s: 5}
     inner_loop: {kv_N_s_per_m: 500}
+    max_motor_speed_rpm: 6000   # 0.5 m/s at the 5 mm lead (the EDS default, 3000, is below the run's 0.32 m/s peak)

@@ -225,6 +225,8 @@ void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, co
     d.homing.switch_speed = speed("switch_speed_mps");
     d.homing.zero_speed = speed("zero_speed_mps");
     d.homing.acceleration = static_cast<std::uint32_t>(std::llround(finite_number(rd, h, "acceleration_mps2", hp, 0, 0, 1000) * cpm));
+    if (d.homing.method >= 17 && d.homing.method <= 30 && d.homing.switch_speed == 0)
+      rd.fail(hp + "switch_speed_mps", "a home-switch method searches at this speed: give it (> 0, m/s)", h);
     d.homing.timeout_us = static_cast<can::TimeUs>(std::llround(finite_number(rd, h, "timeout_s", hp, 10, 0.001, 3600) * 1e6));
     // After homing the drive reports home_offset_counts at home_height_m.
     axis.units.set_offset(axis.home_height_m - axis.units.direction() * d.homing.home_offset_counts / cpm);

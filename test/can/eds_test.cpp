@@ -407,7 +407,7 @@ std::vector<ProbedObject> probe_simulated_drive() {
 TEST(EdsConsistency, EveryObjectOfTheSimulatedDriveIsInTheSimDriveFile) {
   const EdsFile& eds = sim_eds();
   const std::vector<ProbedObject> objects = probe_simulated_drive();
-  ASSERT_EQ(objects.size(), 50u);  // the probe found the whole dictionary (48 entries + 0x1008 + 0x2000)
+  ASSERT_EQ(objects.size(), 67u);  // the probe found the whole dictionary (65 entries + 0x1008 + 0x2000)
   for (const ProbedObject& p : objects) {
     SCOPED_TRACE(::testing::Message() << std::hex << "0x" << p.index << ":" << int(p.sub));
     const EdsObject* o = eds.find(p.index, p.sub);
@@ -428,10 +428,8 @@ TEST(EdsConsistency, DefaultsOfTheSimDriveFileAreTheSimulatedDrivesValues) {
   LastFrame sink;
   const std::uint8_t node = 11;
   const SimulatedDrive drive(node, &sink);
-  // 0x6041: the drive's live statusword (0x0200 before start()); 0x6502: the
-  // file lists the modes of the drive it describes (csp, csv, cst, hm), the
-  // simulation implements cst only (0x200).
-  const std::set<std::uint16_t> differ{0x6041, 0x6502};
+  // 0x6041: the drive's live statusword (0x0200 before start()).
+  const std::set<std::uint16_t> differ{0x6041};
   std::set<std::pair<std::uint16_t, std::uint8_t>> present;
   for (const ProbedObject& p : probe_simulated_drive()) present.insert({p.index, p.sub});
   int compared = 0;
@@ -445,21 +443,20 @@ TEST(EdsConsistency, DefaultsOfTheSimDriveFileAreTheSimulatedDrivesValues) {
         << std::hex << "0x" << o.index << ":" << int(o.sub) << " '" << o.name << "'";
     ++compared;
   }
-  EXPECT_EQ(compared, 46);  // the 48 expedited entries less 0x6041 and 0x6502
+  EXPECT_EQ(compared, 64);  // the 65 expedited entries less 0x6041
   EXPECT_EQ(eds.default_integer(0x6502, 0, node), 0x3A0);
-  EXPECT_EQ(drive.value(0x6502, 0), 0x200u);
+  EXPECT_EQ(drive.value(0x6502, 0), 0x3A0u);  // csp csv cst hm, as the file says
 }
 
 TEST(EdsConsistency, ObjectsInTheFileThatTheSimulatedDriveLacks) {
   // The file describes the whole csp/csv/cst/homing drive; SimulatedDrive
-  // plays its CST part. This list is the gap (docs/canopen.md, EDS/DCF import).
+  // plays all of it but the velocity and torque offsets (docs/canopen.md, EDS/DCF import).
   std::set<std::uint16_t> probed;
   for (const ProbedObject& p : probe_simulated_drive()) probed.insert(p.index);
   std::set<std::uint16_t> lacking;
   for (const EdsObject& o : sim_eds().objects())
     if (probed.count(o.index) == 0) lacking.insert(o.index);
-  const std::set<std::uint16_t> expected{0x1018, 0x607A, 0x607C, 0x607D, 0x6080, 0x6098,
-                                         0x6099, 0x609A, 0x60B1, 0x60B2, 0x60FF};
+  const std::set<std::uint16_t> expected{0x60B1, 0x60B2};
   EXPECT_EQ(lacking, expected);
 }
 

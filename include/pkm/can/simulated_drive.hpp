@@ -229,14 +229,14 @@ class SimulatedDrive {
     add(0x6502, 0, 4, options_.supported_modes, kRo);
     add(0x607A, 0, 4, 0);  // target position, counts
     add(0x607C, 0, 4, 0);  // home offset, counts
-    add(0x607D, 0, 1, 2, kRo);  // software position limits (both 0: off)
-    add(0x607D, 1, 4, 0);
-    add(0x607D, 2, 4, 0);
-    add(0x6080, 0, 4, 0);  // max motor speed, rpm (0: off)
+    add(0x607D, 0, 1, 2, kRo);  // software position limits, counts (the INT32 range: none)
+    add(0x607D, 1, 4, 0x80000000u);
+    add(0x607D, 2, 4, 0x7FFFFFFFu);
+    add(0x6080, 0, 4, 3000);  // max motor speed, rpm (0: none)
     add(0x6098, 0, 1, 0);  // homing method
     add(0x6099, 0, 1, 2, kRo);
-    add(0x6099, 1, 4, 10000);  // speed during search for switch, counts/s
-    add(0x6099, 2, 4, 1000);   // speed during search for zero, counts/s
+    add(0x6099, 1, 4, 0);  // speed during search for switch, counts/s (the master writes it)
+    add(0x6099, 2, 4, 0);  // speed during search for zero, counts/s
     add(0x609A, 0, 4, 0);      // homing acceleration
     add(0x60FF, 0, 4, 0);      // target velocity, counts/s
     static constexpr char kName[] = "pkm simulated CiA 402 drive";
