@@ -5,6 +5,7 @@ pkm_add_test(pkm_can_tests SOURCES
   bus_load_test.cpp
   units_test.cpp
   master_test.cpp
+  master_modes_test.cpp
   rt_plant_test.cpp
   fault_injection_test.cpp
   LIBS pkm_io LABELS can)

@@ -164,10 +164,16 @@ TEST(CanopenMaster, EnableTorqueGoesOutWithEnableOperationAndIsAppliedFromThatSy
   EXPECT_EQ(first_enabled_torque[0], 78);
   EXPECT_EQ(first_enabled_torque[1], -5);
   EXPECT_EQ(first_enabled_torque[2], 1000);
-  // Running: the target torque takes over; a stop drops the preload too.
+  // Running: the target torque takes over where the application sets one; an
+  // axis it has not commanded yet keeps holding its preload (issue #17: a CSP
+  // axis must not see target 0 in its first running cycle, a CST axis must not
+  // drop its holding torque).
   rig.master.set_target_torque(0, 7);
   rig.cycle();
   EXPECT_EQ(rig.drives[0].torque_actual_permille(), 7);
+  EXPECT_EQ(rig.drives[1].torque_actual_permille(), -5);
+  rig.master.set_target_torque(1, 0);
+  rig.cycle();
   EXPECT_EQ(rig.drives[1].torque_actual_permille(), 0);
 }
 

@@ -785,7 +785,12 @@ class CanopenMaster {
       }
       all = all && a.stepper.status() == Cia402StepStatus::kReached;
     }
-    if (all) phase_ = MasterPhase::kRunning;
+    if (all) {
+      // The first set-points of the running phase, until the application sets
+      // its own: what the enable carried (a CSP drive must not see target 0).
+      for (int i = 0; i < config_.drive_count; ++i) axes_[i].target = hold_target(i, true);
+      phase_ = MasterPhase::kRunning;
+    }
   }
 
   MasterError& record(MasterErrorCode code, int axis, TimeUs now) {
