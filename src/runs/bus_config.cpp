@@ -95,15 +95,16 @@ std::string resolve_relative(const std::string& value, const std::string& base_d
 }
 
 /// Checks every object the master maps or writes for `axis` against its EDS.
+can::EdsFile load_eds(const Reader& rd, const YAML::Node& at, const std::string& key, const std::string& path) {
+  try {
+    return can::EdsFile::load(path);
+  } catch (const std::exception& e) {
+    rd.fail(key, e.what(), at);
+  }
+}
+
 void check_against_eds(const Reader& rd, const YAML::Node& at, const std::string& key, const can::DriveConfig& d,
-                       BusAxis& axis, bool rated_torque_given) {
-  const can::EdsFile eds = [&] {
-    try {
-      return can::EdsFile::load(axis.eds_path);
-    } catch (const std::exception& e) {
-      rd.fail(key, e.what(), at);
-    }
-  }();
+                       const BusAxis& axis, const can::EdsFile& eds) {
   auto pdo = [&](const can::PdoMap& p, can::PdoDirection dir, const char* which) {
     for (int k = 0; k < p.count; ++k)
       if (const auto why = can::check_pdo_entry(eds, p.entries[k].index, p.entries[k].sub, p.entries[k].bits, dir))
@@ -146,10 +147,6 @@ void check_against_eds(const Reader& rd, const YAML::Node& at, const std::string
       rd.fail(key, buf, at);
     }
   }
-  // The rated torque 0x6076 (mN·m) from the EDS when the file gives none.
-  if (!rated_torque_given)
-    if (const auto rated = eds.default_integer(0x6076, 0, d.node_id); rated && *rated > 0)
-      axis.units.set_rated_torque(static_cast<double>(*rated) * 1e-3);
 }
 
 void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, const std::string& base_dir,
@@ -190,8 +187,22 @@ void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, co
   } else {
     axis.encoder = a["homing"] ? EncoderKind::kIncremental : EncoderKind::kAbsolute;
   }
-  const bool rated_given = static_cast<bool>(a["rated_torque_Nm"]);
-  if (rated_given) axis.units.set_rated_torque(rd.positive(a, "rated_torque_Nm", p, 1));
+  // rated_torque_Nm: a number, `eds` (0x6076 of the EDS), or absent (the robot file's actuator block).
+  const bool rated_from_eds = a["rated_torque_Nm"] && a["rated_torque_Nm"].IsScalar() && a["rated_torque_Nm"].Scalar() == "eds";
+  if (rated_from_eds && !a["eds"]) rd.fail(p + "rated_torque_Nm", "eds, but the axis names no eds: file", a["rated_torque_Nm"]);
+  if (a["rated_torque_Nm"] && !rated_from_eds) axis.units.set_rated_torque(rd.positive(a, "rated_torque_Nm", p, 1));
+  std::optional<can::EdsFile> eds;
+  if (const YAML::Node e = a["eds"]) {
+    if (!e.IsScalar()) rd.fail(p + "eds", "must be the path of the drive's EDS or DCF file", e);
+    axis.eds_path = resolve_relative(e.Scalar(), base_dir);
+    eds = load_eds(rd, e, p + "eds", axis.eds_path);
+  }
+  if (rated_from_eds) {  // the drive's 0x6076, mN·m
+    const auto rated = eds->default_integer(0x6076, 0, d.node_id);
+    if (!rated || *rated <= 0)
+      rd.fail(p + "rated_torque_Nm", "eds, but " + axis.eds_path + " gives no 0x6076 default", a["rated_torque_Nm"]);
+    axis.units.set_rated_torque(static_cast<double>(*rated) * 1e-3);
+  }
   if (a["position_offset_m"] && a["homing"])
     rd.fail(p + "position_offset_m", "give position_offset_m (a stored offset) or homing, not both", a["position_offset_m"]);
   if (axis.encoder == EncoderKind::kIncremental && !a["homing"])
@@ -286,11 +297,7 @@ void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, co
     d.sdo_write_count = static_cast<int>(s.size());
   }
 
-  if (const YAML::Node e = a["eds"]) {
-    if (!e.IsScalar()) rd.fail(p + "eds", "must be the path of the drive's EDS or DCF file", e);
-    axis.eds_path = resolve_relative(e.Scalar(), base_dir);
-    check_against_eds(rd, e, p + "eds", d, axis, rated_given);
-  }
+  if (eds) check_against_eds(rd, a["eds"], p + "eds", d, axis, *eds);
 }
 
 }  // namespace

@@ -4,4 +4,5 @@ pkm_add_test(pkm_runs_tests SOURCES
   run_assembly_test.cpp
   sim_plant_adapter_test.cpp
   float_run_test.cpp
+  bus_config_test.cpp
   LIBS pkm_runs)
