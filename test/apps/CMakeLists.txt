@@ -60,7 +60,7 @@ pkm_cli_test(pkm_cli.id_missing_column 2 "missing columns 'alpha, dz" id --robot
 # canopen test; not `unit`, so the sanitizer stage does not spawn them), and
 # its failures (no --can, nothing listening, no drives, drives gone mid-run).
 if(TARGET pkm_can)
-  add_executable(pkm_can_run_tests can_run_test.cpp can_scan_test.cpp)
+  add_executable(pkm_can_run_tests can_run_test.cpp can_scan_test.cpp can_bus_test.cpp)
   target_link_libraries(pkm_can_run_tests PRIVATE pkm_test_support GTest::gtest_main pkm_runs)
   pkm_set_warnings(pkm_can_run_tests)
   add_dependencies(pkm_can_run_tests pkm)

@@ -62,7 +62,7 @@ TEST(CanScan, ListsTheThreeDrivesOfDriveSim) {
                         std::to_string(k + 1)),
               std::string::npos)
         << line;
-    EXPECT_NE(line.find("modes cst"), std::string::npos) << line;
+    EXPECT_NE(line.find("modes csp csv cst hm"), std::string::npos) << line;
     EXPECT_NE(line.find("name 'pkm simulated CiA 402 drive'"), std::string::npos) << line;
   }
   EXPECT_NE(r.err.find("3 nodes answered"), std::string::npos) << r.err;

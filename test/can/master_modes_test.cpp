@@ -378,10 +378,19 @@ TEST(InnerLoopModel, InvertsTheDriveLawOnePeriodAhead) {
   m.kp_N_per_m = 1e5;
   m.kd_N_s_per_m = 30;
   m.kv_N_s_per_m = 400;
-  const double h = 0.3, hd = 0.02, T = 1e-3, F = 17.5;
-  const double h_set = m.position_setpoint_m(F, h, hd, T);
-  EXPECT_NEAR(m.csp_force_N(h_set, h + hd * T, hd), F, 1e-9);
+  const double h = 0.3, hd = 0.02, F = 17.5;
+  EXPECT_NEAR(m.csp_force_N(m.position_setpoint_m(F, h, hd), h, hd), F, 1e-9);
   EXPECT_NEAR(m.csv_force_N(m.velocity_setpoint_mps(F, hd), hd), F, 1e-12);
+}
+
+TEST(SliderPrediction, IsExactForConstantAcceleration) {
+  // h(t) = h0 + v0 t + ½ a t²: positions at t = 0, T, 2T; predict the state at 3T.
+  const double h0 = 0.25, v0 = 0.1, a = 7.0, T = 1e-3;
+  auto h = [&](double t) { return h0 + v0 * t + 0.5 * a * t * t; };
+  const double v_prev = (h(T) - h(0)) / T, v = (h(2 * T) - h(T)) / T;
+  const SliderPrediction p = predict_at_application(h(2 * T), v, (v - v_prev) / T, T);
+  EXPECT_NEAR(p.h_m, h(3 * T), 1e-15);
+  EXPECT_NEAR(p.hd_mps, v0 + a * 3 * T, 1e-12);
 }
 
 }  // namespace

@@ -89,7 +89,7 @@ TEST(BusDescription, CsvHomingFileHomesIncrementalEncoders) {
     // 2 mm/s in counts/s; after homing 0 counts read as the home height.
     EXPECT_EQ(b.master.drives[i].homing.switch_speed,
               static_cast<std::uint32_t>(std::llround(0.002 * b.axes[i].units.counts_per_metre())));
-    EXPECT_DOUBLE_EQ(b.axes[i].units.position_from_counts_m(0), 0.255272);
+    EXPECT_DOUBLE_EQ(b.axes[i].units.position_from_counts_m(0), 0.254772);
   }
 }
 

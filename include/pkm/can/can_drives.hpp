@@ -37,7 +37,7 @@ struct DriveSensors {
   TimeUs t_us{0};
   std::array<std::int32_t, 3> encoder_counts{};
   Vec3<double> h_m{Vec3<double>::Zero()};             ///< slider positions
-  Vec3<double> hd_mps{Vec3<double>::Zero()};          ///< 0x606C if mapped, else from successive positions
+  Vec3<double> hd_mps{Vec3<double>::Zero()};          ///< from successive positions (the mean of the last period)
   Vec3<double> force_actual_N{Vec3<double>::Zero()};  ///< from 0x6077 torque actual
   std::array<std::uint16_t, 3> statusword{};
   std::array<Cia402State, 3> state{};
@@ -68,7 +68,6 @@ class CanDrives {
         period_s_(config.cycle_us * 1e-6) {
     if (config.drive_count != kAxes) throw std::invalid_argument("CanDrives: drive_count must be 3");
     for (int i = 0; i < kAxes; ++i) {
-      velocity_mapped_[i] = config.drives[i].tpdo1_map().contains(0x606C) || config.drives[i].tpdo2_map().contains(0x606C);
       const DriveMode m = config.drives[i].mode;
       if (m == DriveMode::kCsp && !(loops_[i].kp_N_per_m > 0 && loops_[i].kd_N_s_per_m >= 0))
         throw std::invalid_argument("CanDrives: a CSP axis needs its drive's inner loop kp > 0, kd >= 0");
@@ -124,12 +123,12 @@ class CanDrives {
       case DriveMode::kCst: return u.permille_from_force(force_N);
       case DriveMode::kCsp: {
         if (!finite) return fb.position_counts;
-        const double h = u.position_from_counts_m(fb.position_counts);
-        return u.counts_from_position(loop.position_setpoint_m(force_N, h, velocity_mps(axis), period_s_));
+        const SliderPrediction p = prediction(axis, fb);
+        return u.counts_from_position(loop.position_setpoint_m(force_N, p.h_m, p.hd_mps));
       }
       case DriveMode::kCsv: {
         if (!finite) return 0;
-        return u.counts_from_velocity(loop.velocity_setpoint_mps(force_N, velocity_mps(axis)));
+        return u.counts_from_velocity(loop.velocity_setpoint_mps(force_N, prediction(axis, fb).hd_mps));
       }
     }
     return 0;
@@ -176,25 +175,31 @@ class CanDrives {
   const InnerLoopModel& inner_loop(int axis) const { return loops_[axis]; }
 
  private:
-  /// The slider velocity of an axis, counts/s: 0x606C when a TPDO maps it,
-  /// else the difference of the last two TPDO positions over the SYNCs
-  /// between them (one TPDO per SYNC), the mean velocity of the last period.
+  /// The slider velocity of an axis, counts/s, and its acceleration: the
+  /// difference of the last two TPDO positions over the SYNCs between them
+  /// (one TPDO per SYNC), i.e. the mean velocity of the last period, and the
+  /// difference of the last two of those. (0x606C, when mapped, is only
+  /// reported: the positions' differences stay the estimate, so that the
+  /// set-point conversion has one timing whatever the mapping.)
   void estimate_velocity(int i, const AxisFeedback& fb) {
-    if (velocity_mapped_[i]) {
-      velocity_counts_per_s_[i] = fb.velocity_counts_per_s;
-      return;
-    }
     if (fb.tpdos == velocity_tpdos_[i]) return;  // no new position
     if (velocity_tpdos_[i] != 0) {
-      const double periods = static_cast<double>(fb.tpdos - velocity_tpdos_[i]);
-      velocity_counts_per_s_[i] =
-          static_cast<double>(fb.position_counts - velocity_position_[i]) / (periods * period_s_);
+      const double dt = static_cast<double>(fb.tpdos - velocity_tpdos_[i]) * period_s_;
+      const double v = static_cast<double>(fb.position_counts - velocity_position_[i]) / dt;
+      if (velocity_samples_[i] > 0) acceleration_counts_per_s2_[i] = (v - velocity_counts_per_s_[i]) / dt;
+      velocity_counts_per_s_[i] = v;
+      if (velocity_samples_[i] < 2) ++velocity_samples_[i];
     }
     velocity_position_[i] = fb.position_counts;
     velocity_tpdos_[i] = fb.tpdos;
   }
   double velocity_mps(int i) const {
     return units_[i].direction() * velocity_counts_per_s_[i] * units_[i].metres_per_count();
+  }
+  SliderPrediction prediction(int i, const AxisFeedback& fb) const {
+    const DriveUnits& u = units_[i];
+    const double a = u.direction() * acceleration_counts_per_s2_[i] * u.metres_per_count();
+    return predict_at_application(u.position_from_counts_m(fb.position_counts), velocity_mps(i), a, period_s_);
   }
 
   void drain(TimeUs now) {
@@ -210,8 +215,9 @@ class CanDrives {
   std::array<DriveUnits, 3> units_;
   std::array<InnerLoopModel, 3> loops_;
   double period_s_;
-  std::array<bool, 3> velocity_mapped_{};
   std::array<double, 3> velocity_counts_per_s_{};
+  std::array<double, 3> acceleration_counts_per_s2_{};
+  std::array<int, 3> velocity_samples_{};
   std::array<std::int32_t, 3> velocity_position_{};
   std::array<std::uint32_t, 3> velocity_tpdos_{};
   std::array<std::uint32_t, 3> last_tpdos_{};

@@ -9,15 +9,16 @@
 ///   CSP  F = kp (h_set − h) − kd ḣ          (0x607A target position)
 ///   CSV  F = kv (ḣ_set − ḣ)                  (0x60FF target velocity)
 /// with h, ḣ the slider position and velocity at the SYNC the set-point is
-/// applied. The master sees h and ḣ one period earlier (the TPDO of the last
-/// SYNC, docs/canopen.md §Cycle), so it predicts them one period on,
-///   ĥ = h + ḣ T,  ḣ̂ = ḣ,
-/// and inverts the law for the force F the controller wants:
+/// applied. The master sees the position one period earlier (the TPDO of the
+/// last SYNC, docs/canopen.md §Cycle), so it predicts ĥ, ḣ̂ at the SYNC of
+/// application (SliderPrediction, below) and inverts the law for the force F
+/// the controller wants:
 ///   CSP  h_set = ĥ + (F + kd ḣ̂) / kp
 ///   CSV  ḣ_set = ḣ̂ + F / kv.
-/// The force the drive then produces differs from F by the prediction error:
-/// kp ½ a T² + kd a T (CSP) or kv a T (CSV) for a slider acceleration a, plus
-/// one encoder count times kp (CSP) or one count/s times kv (CSV) of
+/// The force the drive then produces differs from F by the prediction error —
+/// with a constant-acceleration prediction, kp times the change of
+/// acceleration over two periods times T² (CSP) or kv times it times T (CSV)
+/// — plus one encoder count times kp (CSP) or one count/s times kv (CSV) of
 /// rounding; and by however far the real drive's loop is from the model
 /// (a cascaded P–PI loop at 8–16 kHz is not a zero-order-hold PD at 1 kHz).
 /// O(1), noexcept, no allocation.
@@ -32,10 +33,9 @@ struct InnerLoopModel {
   double kv_N_s_per_m{0};  ///< CSV velocity gain, N·s/m (> 0 for a CSV axis)
 
   /// CSP: the slider position set-point, m, that makes the drive produce
-  /// `force_N` one period (`period_s`) after the state (h_m, hd_mps) was sampled.
-  double position_setpoint_m(double force_N, double h_m, double hd_mps, double period_s) const {
-    const double h_next = h_m + hd_mps * period_s;
-    return h_next + (force_N + kd_N_s_per_m * hd_mps) / kp_N_per_m;
+  /// `force_N` when the slider is at (h_m, hd_mps) as the set-point is applied.
+  double position_setpoint_m(double force_N, double h_m, double hd_mps) const {
+    return h_m + (force_N + kd_N_s_per_m * hd_mps) / kp_N_per_m;
   }
   /// CSV: the slider velocity set-point, m/s.
   double velocity_setpoint_mps(double force_N, double hd_mps) const { return hd_mps + force_N / kv_N_s_per_m; }
@@ -46,5 +46,21 @@ struct InnerLoopModel {
   }
   double csv_force_N(double hd_set_mps, double hd_mps) const { return kv_N_s_per_m * (hd_set_mps - hd_mps); }
 };
+
+/// The slider's state at the SYNC a set-point computed now is applied, from
+/// the last two TPDO positions (constant-acceleration extrapolation). With
+/// p₁, p₀ the positions of the last two SYNCs (T apart), the mean velocity
+/// v = (p₁ − p₀)/T belongs to the middle of that period, the acceleration
+/// a = (v − v_prev)/T, and one period on (at the SYNC of application):
+///   ĥ  = p₁ + T (v + a T)          (the velocity at the middle of the next period)
+///   ḣ̂  = v + (3/2) a T
+/// (docs/canopen.md §Modes). O(1), noexcept.
+struct SliderPrediction {
+  double h_m{0};
+  double hd_mps{0};
+};
+inline SliderPrediction predict_at_application(double p1_m, double v_mps, double a_mps2, double period_s) {
+  return {p1_m + period_s * (v_mps + a_mps2 * period_s), v_mps + 1.5 * a_mps2 * period_s};
+}
 
 }  // namespace pkm::can
