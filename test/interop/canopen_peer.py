@@ -1,14 +1,27 @@
 #!/usr/bin/env python3
 """Interop test: the pkm CANopen master (C++, SocketcandTransport) against
-three python `canopen` LocalNodes acting as CiA 402 drives, through a small
-socketcand raw-mode TCP hub on 127.0.0.1 (rt_can_anchors.md §3.5).
+three python `canopen` LocalNodes acting as CiA 402 drives in CST, CSP or CSV,
+through a small socketcand raw-mode TCP hub on 127.0.0.1 (rt_can_anchors.md §3.5).
 
 LocalNode gives SDO server, NMT slave and heartbeat producer; this harness
 adds what it lacks: SYNC-triggered TPDOs (from the mapping the master wrote
-into 0x1A00/0x1A01), RPDO application at SYNC (0x1600), a CiA 402 state
-machine and the CST torque path. Bounded in time; stops by itself.
+into 0x1A00/0x1A01), RPDO application at SYNC (0x1600, any mapping of 8/16/32
+bit objects), a CiA 402 state machine, homing methods 35/37 (current
+position), 0x6502 supported drive modes, and a stated inner loop per mode,
+applied at each SYNC in Operation enabled (x = 0x6064, v = 0x606C before the SYNC):
+  CST  0x6077 = clamp(0x6071); toy plant x += 0x6077, v = 10 · 0x6077
+  CSP  0x6077 = clamp(kp · (0x607A − x)), kp = 1 ‰/count; then x = 0x607A
+       (ideal position loop), v = 1000 · (0x607A − x_before)  [T = 1 ms, 0x60C2]
+  CSV  0x6077 = clamp(floor((0x60FF − v) / 16)), kv = 1/16 ‰ per count/s;
+       then v = 0x60FF (ideal velocity loop), x = x_start + floor(Σ 0x60FF / 1000)
+clamp = ±0x6072. interop_master.cpp checks the same formulas on the TPDO of
+each SYNC; this harness also records the target of every RPDO applied and
+compares it with the lines "sent NODE SYNC TARGET" the master prints.
+Bounded in time; stops by itself.
 
-usage: canopen_peer.py MASTER_BINARY [--cycles N] [--timeout S]
+usage: canopen_peer.py MASTER_BINARY [--cycles N] [--timeout S] [--mode cst|csp|csv]
+         [--nodes 1,2,3] [--supported-modes 0x3A0] [--supported-modes-of NODE=MASK ...]
+         [--homing METHOD] [--expect-refusal NODE]
 """
 import argparse
 import socket
@@ -108,7 +121,11 @@ def record(od, name, index, members):
     od.add_object(r)
 
 
-def build_od(node_id):
+MODES = {"csp": 8, "csv": 9, "cst": 10}
+TARGET = {8: (0x607A, 32), 9: (0x60FF, 32), 10: (0x6071, 16)}  # the target object of each mode
+
+
+def build_od(node_id, supported_modes, position):
     od = canopen.ObjectDictionary()
     for v in [var("Device type", 0x1000, 0, UNSIGNED32, 0x00020192, "ro"),
               var("Error register", 0x1001, 0, UNSIGNED8, 0, "ro"),
@@ -124,11 +141,16 @@ def build_od(node_id):
               var("Quick stop option", 0x605A, 0, INTEGER16, 2),
               var("Modes of operation", 0x6060, 0, INTEGER8, 0),
               var("Modes display", 0x6061, 0, INTEGER8, 0, "ro"),
-              var("Position actual", 0x6064, 0, INTEGER32, 0, "ro"),
+              var("Position actual", 0x6064, 0, INTEGER32, position, "ro"),
               var("Velocity actual", 0x606C, 0, INTEGER32, 0, "ro"),
               var("Target torque", 0x6071, 0, INTEGER16, 0),
               var("Max torque", 0x6072, 0, UNSIGNED16, 1000),
-              var("Torque actual", 0x6077, 0, INTEGER16, 0, "ro")]:
+              var("Torque actual", 0x6077, 0, INTEGER16, 0, "ro"),
+              var("Target position", 0x607A, 0, INTEGER32, 0),
+              var("Home offset", 0x607C, 0, INTEGER32, 0),
+              var("Homing method", 0x6098, 0, INTEGER8, 0),
+              var("Target velocity", 0x60FF, 0, INTEGER32, 0),
+              var("Supported drive modes", 0x6502, 0, UNSIGNED32, supported_modes, "ro")]:
         od.add_object(v)
     record(od, "Consumer heartbeat", 0x1016, [("n", UNSIGNED8, 1), ("c1", UNSIGNED32, 0)])
     record(od, "RPDO1 comm", 0x1400, [("n", UNSIGNED8, 2), ("cob", UNSIGNED32, 0x200 + node_id), ("type", UNSIGNED8, 255)])
@@ -137,6 +159,7 @@ def build_od(node_id):
         record(od, "TPDO%d comm" % (k + 1), 0x1800 + k,
                [("n", UNSIGNED8, 2), ("cob", UNSIGNED32, 0x80000000 | (0x180 + 0x100 * k + node_id)), ("type", UNSIGNED8, 255)])
         record(od, "TPDO%d map" % (k + 1), 0x1A00 + k, [("n", UNSIGNED8, 0)] + [("m%d" % i, UNSIGNED32, 0) for i in range(1, 5)])
+    record(od, "Homing speeds", 0x6099, [("n", UNSIGNED8, 2), ("switch", UNSIGNED32, 0), ("zero", UNSIGNED32, 0)])
     record(od, "Interpolation period", 0x60C2, [("n", UNSIGNED8, 2), ("units", UNSIGNED8, 1), ("index", INTEGER8, -2)])
     return od
 
@@ -144,17 +167,27 @@ def build_od(node_id):
 SIZES = {1: "B", 2: "H", 4: "I"}
 
 
+def floor_div(a, b):
+    return a // b  # python floors; interop_master.cpp's floor_div does the same
+
+
 class Drive:
-    def __init__(self, network, node_id):
+    def __init__(self, network, node_id, mode, supported_modes, position):
         self.id = node_id
-        self.node = canopen.LocalNode(node_id, build_od(node_id))
+        self.mode = mode  # the cyclic mode this drive plays (8, 9, 10)
+        self.node = canopen.LocalNode(node_id, build_od(node_id, supported_modes, position))
         network.add_node(self.node)
         self.network = network
         self.state = "SOD"
         self.last_cw = 0
         self.rpdo = None
         self.syncs = self.rpdos = self.tpdos = 0
-        self.position = 0
+        self.position = position          # 0x6064, counts
+        self.velocity = 0                 # 0x606C, counts/s
+        self.csv_base, self.csv_sum = position, 0  # CSV: x = base + floor(Σ 0x60FF / 1000)
+        self.targets = {}                 # SYNC number → the target applied at it
+        self.homing_starts, self.homed, self.homing_error = 0, False, False
+        self.refused_mode_writes = []
         self.order_errors = []
         self.node.add_write_callback(self.on_write)
         network.subscribe(0x80, self.on_sync)
@@ -184,13 +217,20 @@ class Drive:
             if not (value >> 31) and self.u(index + 0x200, 0, 1) == 0:
                 self.order_errors.append("0x%04X enabled with an empty mapping" % index)
         if index == 0x6060:
-            self.put(0x6061, 0, struct.unpack("<b", bytes(data))[0], 1, True)
+            mode = struct.unpack("<b", bytes(data))[0]
+            if not (1 <= mode <= 10) or not (self.u(0x6502, 0) >> (mode - 1)) & 1:
+                self.refused_mode_writes.append(mode)  # a drive refuses a mode 0x6502 lacks
+                raise canopen.SdoAbortedError(0x06090030)  # value range exceeded
+            self.put(0x6061, 0, mode, 1, True)
+        if index == 0x6040:  # by SDO before NMT start (homing); cyclic controlwords come by RPDO
+            self.step402(struct.unpack("<H", bytes(data))[0])
 
     def on_rpdo(self, can_id, data, timestamp):
         self.rpdo = bytes(data)
 
     def step402(self, cw):
         edge = (cw & 0x80) and not (self.last_cw & 0x80)
+        homing_edge = (cw & 0x10) and not (self.last_cw & 0x10)
         self.last_cw = cw
         s = self.state
         shutdown = (cw & 0x87) == 0x06
@@ -211,13 +251,57 @@ class Drive:
         elif s == "FAULT" and edge:
             s = "SOD"
         self.state = s
+        mode = self.u(0x6061, 0, 1, True)
+        if s == "OE" and homing_edge and mode == 6:
+            self.start_homing()
         sw = {"SOD": 0x0250, "RTSO": 0x0231, "SO": 0x0233, "OE": 0x0237, "QSA": 0x0217, "FAULT": 0x0218}[s]
+        if s == "OE" and mode == 6:
+            sw |= (0x1400 if self.homed else 0) | (0x2000 if self.homing_error else 0)  # attained + reached, error
+        elif s == "OE" and 8 <= mode <= 10:
+            sw |= 0x1000  # bit 12: the drive follows the cyclic set-point
         self.put(0x6041, 0, sw, 2)
+
+    def start_homing(self):
+        # CiA 402 §9.5: methods 35 and 37 home on the current position (0x6064 := 0x607C).
+        self.homing_starts += 1
+        self.homed = self.homing_error = False
+        if self.u(0x6098, 0, 1, True) in (35, 37):
+            self.position = self.csv_base = self.u(0x607C, 0, 4, True)
+            self.csv_sum = 0
+            self.put(0x6064, 0, self.position, 4, True)
+            self.homed = True
+        else:
+            self.homing_error = True  # a method this drive does not have
 
     def mapped(self, mapindex):
         for sub in range(1, self.u(mapindex, 0, 1) + 1):
             m = self.u(mapindex, sub)
             yield m >> 16, (m >> 8) & 0xFF, (m & 0xFF) // 8
+
+    def inner_loop(self):
+        """The stated inner loop of the module docstring, once per SYNC."""
+        lim = self.u(0x6072, 0, 2)
+        clamp = lambda t: max(-lim, min(lim, t))
+        x, v, torque = self.position, self.velocity, 0
+        if self.state == "OE" and self.u(0x6061, 0, 1, True) == self.mode:
+            if self.mode == 10:
+                torque = clamp(self.u(0x6071, 0, 2, True))
+                x, v = x + torque, 10 * torque  # a toy plant: counts follow the torque integral
+            elif self.mode == 8:
+                target = self.u(0x607A, 0, 4, True)
+                torque = clamp(target - x)
+                x, v = target, 1000 * (target - x)
+            else:
+                target = self.u(0x60FF, 0, 4, True)
+                torque = clamp(floor_div(target - v, 16))
+                self.csv_sum += target
+                x, v = self.csv_base + floor_div(self.csv_sum, 1000), target
+        else:
+            v = 0
+        self.position, self.velocity = x, v
+        self.put(0x6077, 0, torque, 2, True)
+        self.put(0x6064, 0, x, 4, True)
+        self.put(0x606C, 0, v, 4, True)
 
     def on_sync(self, can_id, data, timestamp):
         if self.node.nmt.state != "OPERATIONAL":
@@ -230,15 +314,10 @@ class Drive:
                 off += size
             self.rpdo = None
             self.rpdos += 1
+            index, bits = TARGET[self.mode]
+            self.targets[self.syncs] = self.u(index, 0, bits // 8, True)
             self.step402(self.u(0x6040, 0, 2))
-        torque = 0
-        if self.state == "OE" and self.u(0x6061, 0, 1, True) == 10:
-            lim = self.u(0x6072, 0, 2)
-            torque = max(-lim, min(lim, self.u(0x6071, 0, 2, True)))
-        self.put(0x6077, 0, torque, 2, True)
-        self.position += torque  # a toy plant: counts follow the torque integral
-        self.put(0x6064, 0, self.position, 4, True)
-        self.put(0x606C, 0, torque * 10, 4, True)
+        self.inner_loop()
         for k in range(2):
             cob, ttype = self.u(0x1800 + k, 1), self.u(0x1800 + k, 2, 1)
             if cob >> 31 or not (1 <= ttype <= 240) or self.syncs % ttype:
@@ -248,70 +327,163 @@ class Drive:
             self.tpdos += 1
 
 
+def parse_int_list(text):
+    return [int(x, 0) for x in text.split(",") if x]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("master")
     ap.add_argument("--cycles", type=int, default=2000)
     ap.add_argument("--timeout", type=float, default=90)
+    ap.add_argument("--mode", choices=sorted(MODES), default="cst")
+    ap.add_argument("--nodes", type=parse_int_list, default=[1, 2, 3])
+    ap.add_argument("--supported-modes", type=lambda t: int(t, 0), default=0x3A0,
+                    help="0x6502 of every drive (default hm|csp|csv|cst)")
+    ap.add_argument("--supported-modes-of", action="append", default=[], metavar="NODE=MASK",
+                    help="0x6502 of one drive")
+    ap.add_argument("--homing", type=int, default=0, help="the master homes with this 0x6098 method first")
+    ap.add_argument("--expect-refusal", type=int, default=0, metavar="NODE",
+                    help="the master must refuse NODE's 0x6502 at start-up (kModeNotSupported)")
     args = ap.parse_args()
+    mode = MODES[args.mode]
+    per_node = {int(k, 0): int(v, 0) for k, v in (x.split("=") for x in args.supported_modes_of)}
 
     hub = Hub()
     drives = []
     networks = []
-    for node_id in (1, 2, 3):
+    for node_id in args.nodes:
         net = canopen.Network()
         net.connect(interface="socketcand", host="127.0.0.1", port=hub.port, channel="can0", tcp_tune=True)
         networks.append(net)
-        drives.append(Drive(net, node_id))
+        # Positions beyond 16 bits (and beyond 24 bits after CSP homing): a
+        # truncated 32-bit object shows.
+        drives.append(Drive(net, node_id, mode, per_node.get(node_id, args.supported_modes), 1_000_000 * node_id))
     time.sleep(0.2)
+    cmd = [args.master, str(hub.port), str(args.cycles), "--mode", args.mode,
+           "--nodes", ",".join(str(n) for n in args.nodes)]
+    if args.homing:
+        cmd += ["--homing", str(args.homing)]
+    if args.expect_refusal:
+        cmd += ["--expect-refusal", str(args.expect_refusal)]
     t0 = time.time()
     try:
-        proc = subprocess.run([args.master, str(hub.port), str(args.cycles)], timeout=args.timeout,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        proc = subprocess.run(cmd, timeout=args.timeout, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         out, rc = proc.stdout, proc.returncode
     except subprocess.TimeoutExpired as e:
         out, rc = (e.stdout or b"").decode() if isinstance(e.stdout, bytes) else (e.stdout or ""), -1
         out += "\nmaster timed out after %.0f s" % args.timeout
-    print(out, end="")
+    # "sent NODE SYNC TARGET": the set-points the master gave set_target, by SYNC number.
+    sent = {}
+    for line in out.splitlines():
+        if line.startswith("sent "):
+            node, sync, target = (int(x) for x in line.split()[1:4])
+            sent.setdefault(node, {})[sync] = target
+        else:
+            print(line)
     elapsed = time.time() - t0
 
     failures = []
     if rc != 0:
         failures.append("master exit code %d" % rc)
-    pattern = bytes((7 * i + 3) & 0xFF for i in range(40))
+    if args.expect_refusal:
+        failures += check_refusal(args, mode, drives, out)
+    else:
+        failures += check_run(args, mode, drives, sent)
     for d in drives:
-        n = "node %d" % d.id
-        ds = d.node.data_store
-        checks = {
-            "0x1600:1": (d.u(0x1600, 1), 0x60400010), "0x1600:2": (d.u(0x1600, 2), 0x60710010),
-            "0x1600:0": (d.u(0x1600, 0, 1), 2), "0x1A00:0": (d.u(0x1A00, 0, 1), 3),
-            "0x1A00:1": (d.u(0x1A00, 1), 0x60410010), "0x1A00:2": (d.u(0x1A00, 2), 0x60640020),
-            "0x1A00:3": (d.u(0x1A00, 3), 0x60770010), "0x1800:1": (d.u(0x1800, 1), 0x180 + d.id),
-            "0x1400:1": (d.u(0x1400, 1), 0x200 + d.id), "0x1800:2": (d.u(0x1800, 2, 1), 1),
-            "0x6060": (d.u(0x6060, 0, 1, True), 10), "0x60C2:1": (d.u(0x60C2, 1, 1), 1),
-            "0x60C2:2": (d.u(0x60C2, 2, 1, True), -3), "0x1017": (d.u(0x1017, 0, 2), 100),
-            "0x1006": (d.u(0x1006, 0), 1000), "0x605A": (d.u(0x605A, 0, 2, True), 6),
-        }
-        for key, (got, want) in checks.items():
-            if got != want:
-                failures.append("%s %s = 0x%X, expected 0x%X" % (n, key, got, want))
-        failures += ["%s: %s" % (n, e) for e in d.order_errors]
-        if d.syncs < args.cycles or d.rpdos < args.cycles:
-            failures.append("%s: %d SYNCs, %d RPDOs (< %d)" % (n, d.syncs, d.rpdos, args.cycles))
-        if d.state != "QSA":
-            failures.append("%s: final state %s, expected QSA after the master's quick stop" % (n, d.state))
-        if d.id == 1 and bytes(ds.get(0x2000, {}).get(0, b"")) != pattern:
-            failures.append("node 1: 0x2000 does not hold the 40-byte segmented download")
-        print("peer %s: %d SYNC, %d RPDO, %d TPDO, final %s" % (n, d.syncs, d.rpdos, d.tpdos, d.state))
+        print("peer node %d (%s, 0x6502 = 0x%X): %d SYNC, %d RPDO, %d TPDO, %d targets checked, final %s, NMT %s"
+              % (d.id, args.mode, d.u(0x6502, 0), d.syncs, d.rpdos, d.tpdos, len(sent.get(d.id, {})), d.state,
+                 d.node.nmt.state))
     for d in drives:
         d.node.nmt.stop_heartbeat()
     for net in networks:
         net.disconnect()
     hub.stop = True
-    print("interop: %.1f s, %s" % (elapsed, "PASS" if not failures else "FAIL"))
+    print("interop %s nodes %s: %.1f s, %s" % (args.mode, ",".join(map(str, args.nodes)), elapsed,
+                                              "PASS" if not failures else "FAIL"))
     for f in failures:
         print("  FAIL:", f)
     return 0 if not failures else 1
+
+
+def check_run(args, mode, drives, sent):
+    failures = []
+    pattern = bytes((7 * i + 3) & 0xFF for i in range(40))
+    target_index, target_bits = TARGET[mode]
+    for d in drives:
+        n = "node %d" % d.id
+        ds = d.node.data_store
+        checks = {
+            "0x1600:1": (d.u(0x1600, 1), 0x60400010), "0x1600:2": (d.u(0x1600, 2), target_index << 16 | target_bits),
+            "0x1600:0": (d.u(0x1600, 0, 1), 2), "0x1A00:0": (d.u(0x1A00, 0, 1), 3),
+            "0x1A00:1": (d.u(0x1A00, 1), 0x60410010), "0x1A00:2": (d.u(0x1A00, 2), 0x60640020),
+            "0x1A00:3": (d.u(0x1A00, 3), 0x60770010), "0x1800:1": (d.u(0x1800, 1), 0x180 + d.id),
+            "0x1400:1": (d.u(0x1400, 1), 0x200 + d.id), "0x1800:2": (d.u(0x1800, 2, 1), 1),
+            "0x6060": (d.u(0x6060, 0, 1, True), mode), "0x6061": (d.u(0x6061, 0, 1, True), mode),
+            "0x60C2:1": (d.u(0x60C2, 1, 1), 1),
+            "0x60C2:2": (d.u(0x60C2, 2, 1, True), -3), "0x1017": (d.u(0x1017, 0, 2), 100),
+            "0x1006": (d.u(0x1006, 0), 1000), "0x605A": (d.u(0x605A, 0, 2, True), 6),
+        }
+        if args.homing:
+            checks["0x6098"] = (d.u(0x6098, 0, 1, True), args.homing)
+            checks["homing starts"] = (d.homing_starts, 1)
+            checks["homing attained"] = (int(d.homed), 1)
+        for key, (got, want) in checks.items():
+            if got != want:
+                failures.append("%s %s = 0x%X, expected 0x%X" % (n, key, got, want))
+        failures += ["%s: %s" % (n, e) for e in d.order_errors]
+        if d.refused_mode_writes:
+            failures.append("%s: 0x6060 writes refused: %s" % (n, d.refused_mode_writes))
+        if d.syncs < args.cycles or d.rpdos < args.cycles:
+            failures.append("%s: %d SYNCs, %d RPDOs (< %d)" % (n, d.syncs, d.rpdos, args.cycles))
+        if d.state != "QSA":
+            failures.append("%s: final state %s, expected QSA after the master's quick stop" % (n, d.state))
+        if d.id == args.nodes[0] and bytes(ds.get(0x2000, {}).get(0, b"")) != pattern:
+            failures.append("%s: 0x2000 does not hold the 40-byte segmented download" % n)
+        # Every set-point the master sent arrived intact in the target object at the SYNC it was sent with.
+        mine = sent.get(d.id, {})
+        if len(mine) != args.cycles:
+            failures.append("%s: the master reported %d set-points, expected %d" % (n, len(mine), args.cycles))
+        bad = [(k, v, d.targets.get(k)) for k, v in sorted(mine.items()) if d.targets.get(k) != v]
+        if bad:
+            k, v, got = bad[0]
+            failures.append("%s: %d of %d set-points differ in 0x%04X; first at SYNC %d: sent %d, applied %s"
+                            % (n, len(bad), len(mine), target_index, k, v, got))
+    return failures
+
+
+MODE_NAMES = {8: "CSP", 9: "CSV", 10: "CST"}
+
+
+def check_refusal(args, mode, drives, out):
+    failures = []
+    node = args.expect_refusal
+    d = next((d for d in drives if d.id == node), None)
+    if d is None:
+        return ["--expect-refusal %d: not one of --nodes" % node]
+    if (d.u(0x6502, 0) >> (mode - 1)) & 1:
+        failures.append("node %d: 0x6502 = 0x%X has the %s bit: nothing to refuse" % (node, d.u(0x6502, 0), args.mode))
+    # The master's format_error, word for word (the master asserts it too).
+    want = ("axis %d (node %d): mode of operation not supported by the drive: 0x6502 = 0x%08X lacks bit %d (%s, 0x6060 = %d)"
+            % (args.nodes.index(node), node, d.u(0x6502, 0), mode - 1, MODE_NAMES[mode], mode))
+    if want not in out:
+        failures.append("the master's output lacks the error text \"%s\"" % want)
+    for d in drives:
+        n = "node %d" % d.id
+        # The master stops in its SDO start-up: no NMT start, no SYNC, no PDO.
+        if d.node.nmt.state == "OPERATIONAL" or d.syncs or d.rpdos:
+            failures.append("%s: NMT %s, %d SYNCs, %d RPDOs after a refused start-up (expected none)"
+                            % (n, d.node.nmt.state, d.syncs, d.rpdos))
+        if d.state != "SOD":
+            failures.append("%s: state %s, expected Switch on disabled" % (n, d.state))
+        if d.id == args.expect_refusal:
+            # Refused before any write: the mode was never asked for, no PDO was touched.
+            if d.u(0x6060, 0, 1, True) != 0 or d.refused_mode_writes:
+                failures.append("%s: 0x6060 written (%d, refused %s) after the 0x6502 check failed"
+                                % (n, d.u(0x6060, 0, 1, True), d.refused_mode_writes))
+            if d.u(0x1400, 1) != 0x200 + d.id or d.u(0x1600, 0, 1):  # still the power-on values
+                failures.append("%s: RPDO configured after the 0x6502 check failed" % n)
+    return failures
 
 
 if __name__ == "__main__":
