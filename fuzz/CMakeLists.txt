@@ -45,13 +45,18 @@ pkm_add_fuzzer(fuzz_csv SOURCES fuzz_csv.cpp LIBS pkm_fuzz_io)
 # The run-file loader is one file of pkm::runs; the rest of that library (the
 # run assembly) pulls in pkm::sim, pkm::can and pkm::rt, which the loader does
 # not call, so its source is compiled into the target.
-pkm_add_fuzzer(fuzz_run_file SOURCES fuzz_run_file.cpp ${PROJECT_SOURCE_DIR}/src/runs/run_config.cpp
-  LIBS pkm_fuzz_io yaml-cpp)
+# A run file's `can:` section is a bus description (bus_config.cpp), whose
+# `eds:` files are read by the EDS reader of pkm::can (eds.cpp): both compiled in.
+set(PKM_FUZZ_RUN_FILE_SOURCES ${PROJECT_SOURCE_DIR}/src/runs/run_config.cpp ${PROJECT_SOURCE_DIR}/src/runs/bus_config.cpp
+    ${PROJECT_SOURCE_DIR}/src/can/eds.cpp)
+pkm_add_fuzzer(fuzz_run_file SOURCES fuzz_run_file.cpp ${PKM_FUZZ_RUN_FILE_SOURCES} LIBS pkm_fuzz_io yaml-cpp)
+pkm_add_fuzzer(fuzz_bus_file SOURCES fuzz_bus_file.cpp ${PKM_FUZZ_RUN_FILE_SOURCES} LIBS pkm_fuzz_io yaml-cpp)
+pkm_add_fuzzer(fuzz_eds SOURCES fuzz_eds.cpp ${PROJECT_SOURCE_DIR}/src/can/eds.cpp)
 # The CANopen core is header-only.
 pkm_add_fuzzer(fuzz_socketcand_codec SOURCES fuzz_socketcand_codec.cpp)
 pkm_add_fuzzer(fuzz_sdo_client SOURCES fuzz_sdo_client.cpp)
 pkm_add_fuzzer(fuzz_cia402_status SOURCES fuzz_cia402_status.cpp)
 
-set(PKM_FUZZ_TARGETS fuzz_robot_yaml fuzz_urdf fuzz_csv fuzz_run_file fuzz_socketcand_codec fuzz_sdo_client
-    fuzz_cia402_status)
+set(PKM_FUZZ_TARGETS fuzz_robot_yaml fuzz_urdf fuzz_csv fuzz_run_file fuzz_bus_file fuzz_eds fuzz_socketcand_codec
+    fuzz_sdo_client fuzz_cia402_status)
 add_custom_target(pkm_fuzzers DEPENDS ${PKM_FUZZ_TARGETS})

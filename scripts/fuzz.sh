@@ -4,7 +4,7 @@
 # finding (a crash, a sanitizer report, a broken property, a timeout, a leak,
 # an out-of-memory). docs/robustness.md, "Fuzzing".
 #
-#   scripts/fuzz.sh                        # the CI run: 7 targets × 8 s
+#   scripts/fuzz.sh                        # the CI run: 9 targets × 8 s
 #   PKM_FUZZ_SECONDS=3600 scripts/fuzz.sh  # the long run: an hour each
 #   scripts/fuzz.sh fuzz_csv fuzz_urdf     # only these targets
 #
@@ -22,8 +22,8 @@ cd "$repo"
 seconds=${PKM_FUZZ_SECONDS:-8}
 jobs=${PKM_JOBS:-2}
 build=${PKM_FUZZ_BUILD_DIR:-$repo/build-fuzz}
-all_targets=(fuzz_robot_yaml fuzz_urdf fuzz_csv fuzz_run_file fuzz_socketcand_codec fuzz_sdo_client
-             fuzz_cia402_status)
+all_targets=(fuzz_robot_yaml fuzz_urdf fuzz_csv fuzz_run_file fuzz_bus_file fuzz_eds fuzz_socketcand_codec
+             fuzz_sdo_client fuzz_cia402_status)
 if [[ $# -gt 0 ]]; then targets=("$@"); else targets=("${all_targets[@]}"); fi
 
 # The longest input per target: the text targets get twice their largest
@@ -33,7 +33,8 @@ if [[ $# -gt 0 ]]; then targets=("$@"); else targets=("${all_targets[@]}"); fi
 max_len_of() {
   case $1 in
     fuzz_urdf) echo 16384 ;;
-    fuzz_robot_yaml | fuzz_run_file | fuzz_csv) echo 8192 ;;
+    fuzz_eds) echo 24576 ;;
+    fuzz_robot_yaml | fuzz_run_file | fuzz_bus_file | fuzz_csv) echo 8192 ;;
     *) echo 1024 ;;
   esac
 }

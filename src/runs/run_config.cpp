@@ -599,7 +599,8 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
     if (c.IsScalar()) {
       namespace fs = std::filesystem;
       const fs::path bus = fs::path(c.Scalar()).is_absolute() ? fs::path(c.Scalar()) : fs::path(base_dir) / c.Scalar();
-      if (!fs::is_regular_file(bus)) rd.fail("can", "no bus file " + bus.string(), c);
+      std::error_code ec;  // the non-throwing form: a name the file system refuses is an error, not an escape
+      if (!fs::is_regular_file(bus, ec)) rd.fail("can", "no bus file " + bus.string(), c);
       cfg.bus = load_bus_description(bus.lexically_normal().string(), context);
     } else if (c.IsMap()) {
       cfg.bus = detail::read_bus_description(c, file_label, "can.", base_dir, context);

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <numbers>
 #include <regex>
 #include <string>
@@ -103,6 +104,37 @@ void expect_tracks_like_the_simulation(const io::CsvTable& can, double t0, const
                 what.c_str(), kAxes[a].c_str(), t0, c.rms, s.rms, c.rms - s.rms, bound);
     EXPECT_LE(std::abs(c.rms - s.rms), bound) << what << " " << kAxes[a];
   }
+}
+
+TEST(CanBus, TheDriveSimBusFileIsTodaysSetupBitForBit) {
+  // config/buses/drive-sim.yaml spells out the default bus: the same run, every
+  // column but the wall-clock ones equal.
+  const std::string bus = pkm::test::source_path("config/buses/drive-sim.yaml");
+  std::array<io::CsvTable, 2> csv;
+  for (int with_bus = 0; with_bus < 2; ++with_bus) {
+    const fs::path dir = work_dir(with_bus ? "cst_bus" : "cst_default");
+    const test::DriveSimProcess sim = drive_sim(with_bus ? std::vector<std::string>{"--bus", bus} : std::vector<std::string>{});
+    ASSERT_GT(sim.port(), 0) << sim.banner();
+    std::vector<std::string> args{"run", "--config", kRunFile, "--plant", "can", "--can", sim.url(), "--lockstep",
+                                  "--duration", "1", "--out", (dir / "can.csv").string()};
+    if (with_bus) args.insert(args.end(), {"--bus", bus});
+    const test::RunResult r = pkm(args, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    csv[with_bus] = io::read_csv((dir / "can.csv").string());
+  }
+  ASSERT_EQ(csv[0].columns, csv[1].columns);
+  ASSERT_EQ(csv[0].rows.size(), csv[1].rows.size());
+  std::size_t compared = 0;
+  for (std::size_t c = 0; c < csv[0].columns.size(); ++c) {
+    const std::string& name = csv[0].columns[c];
+    if (name == "wake_latency_us" || name == "compute_us") continue;
+    for (std::size_t k = 0; k < csv[0].rows.size(); ++k) {
+      const double a = csv[0].rows[k][c], b = csv[1].rows[k][c];
+      ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << name << " at row " << k << ": " << a << " vs " << b;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 30'000u);
 }
 
 TEST(CanBus, CspDrivesAtNodes11To13TrackLikeThePureSimulation) {

@@ -1,10 +1,13 @@
-// CANopen master benchmarks: the frame codecs and one master cycle for
-// three drives (drain 3 TPDOs → supervisor → 402 steppers → 3 RPDOs + SYNC),
-// the drives answering in-process (their time is not measured).
+// CANopen master benchmarks: the frame codecs, one master cycle for three
+// drives (drain 3 TPDOs → supervisor → 402 steppers → 3 RPDOs + SYNC), and one
+// CanDrives cycle per mode (the same plus the force → set-point conversion:
+// ‰ in CST, through the inner-loop model in CSP/CSV), the drives answering
+// in-process (their time is not measured).
 #include <benchmark/benchmark.h>
 
 #include <array>
 
+#include "pkm/can/can_drives.hpp"
 #include "pkm/can/loopback.hpp"
 #include "pkm/can/master.hpp"
 #include "pkm/can/simulated_drive.hpp"
@@ -76,5 +79,62 @@ void BM_CanMasterCycle3Drives(benchmark::State& state) {
   if (master.phase() != MasterPhase::kRunning) state.SkipWithError("left running");
 }
 BENCHMARK(BM_CanMasterCycle3Drives);
+
+/// read_sensors + write_forces of CanDrives, the mode (0x6060 value) as the argument.
+void BM_CanDrivesCycle3Drives(benchmark::State& state) {
+  const auto mode = static_cast<DriveMode>(state.range(0));
+  LoopbackBus<2, 512> bus;
+  MasterConfig config;
+  for (int i = 0; i < 3; ++i) {
+    config.drives[i].node_id = static_cast<std::uint8_t>(11 + i);
+    config.drives[i].mode = mode;
+  }
+  const DriveUnits units{pkm::ActuatorParameters<double>{}};
+  InnerLoopModel loop;
+  loop.kp_N_per_m = 2e5;
+  loop.kv_N_s_per_m = 500;
+  CanDrives drives(config, bus.endpoint(0), {units, units, units}, {loop, loop, loop});
+  std::array<SimulatedDrive, 3> sim;
+  for (int i = 0; i < 3; ++i) {
+    sim[i] = SimulatedDrive(config.drives[i].node_id, &bus.endpoint(1));
+    sim[i].start(0);
+  }
+  Frame f;
+  while (bus.endpoint(0).receive(f, nullptr)) {}
+  TimeUs now = 0;
+  std::int32_t raw = 100'000;
+  auto drives_side = [&] {
+    raw += 37;
+    for (auto& d : sim) d.set_position_counts(raw);
+    while (bus.endpoint(1).receive(f, nullptr))
+      for (auto& d : sim) d.on_frame(f, now);
+    for (auto& d : sim) d.poll(now);
+  };
+  DriveSensors sensors;
+  drives.start(0);
+  const pkm::Vec3<double> zero = pkm::Vec3<double>::Zero();
+  for (int k = 0; k < 2000 && drives.master().phase() != MasterPhase::kRunning; ++k) {
+    now += 1000;
+    drives.read_sensors(now, sensors);
+    drives.write_forces(zero, now);
+    drives_side();
+  }
+  if (drives.master().phase() != MasterPhase::kRunning) {
+    state.SkipWithError("start-up failed");
+    return;
+  }
+  pkm::Vec3<double> F(10, -5, 3);
+  for (auto _ : state) {
+    now += 1000;
+    drives.read_sensors(now, sensors);
+    drives.write_forces(F, now);
+    F[0] = -F[0];
+    state.PauseTiming();
+    drives_side();
+    state.ResumeTiming();
+  }
+  if (drives.master().phase() != MasterPhase::kRunning) state.SkipWithError("left running");
+}
+BENCHMARK(BM_CanDrivesCycle3Drives)->Arg(10)->Arg(8)->Arg(9)->ArgName("mode");
 
 }  // namespace

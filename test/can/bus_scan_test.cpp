@@ -131,7 +131,7 @@ TEST(ScanBus, FindsExactlyTheThreeDrivesWithWhatTheyAre) {
     EXPECT_EQ(*n.identity[2], 0x00010000u);
     EXPECT_EQ(*n.identity[3], 11 + k);
     ASSERT_TRUE(n.supported_modes.has_value());
-    EXPECT_EQ(*n.supported_modes, 0x200u);
+    EXPECT_EQ(*n.supported_modes, 0x3A0u);  // csp csv cst hm: the simulated drive's default
     EXPECT_TRUE(n.has_device_name);
     EXPECT_EQ(n.device_name, "pkm simulated CiA 402 drive");
     EXPECT_EQ(n.first_abort_code, 0u);
@@ -139,7 +139,7 @@ TEST(ScanBus, FindsExactlyTheThreeDrivesWithWhatTheyAre) {
   EXPECT_EQ(describe_node(nodes[0]),
             "node 11: NMT state unknown (no heartbeat; SDO answers, so pre-operational or operational), "
             "device type 0x00020192 (CiA 402 drive, servo), vendor 0x504B4D00 product 0x53494D31 "
-            "revision 0x00010000 serial 0x0000000B, modes cst, name 'pkm simulated CiA 402 drive'");
+            "revision 0x00010000 serial 0x0000000B, modes csp csv cst hm, name 'pkm simulated CiA 402 drive'");
 }
 
 TEST(ScanBus, SendsSdoRequestsOnlyNoNmtAndLeavesTheDrivesAsTheyWere) {
