@@ -113,6 +113,7 @@ int run_drive_sim(const DriveSimOptions& o) {
   // The drives: a bus description's, or today's nodes 1–3 in CST.
   runs::BusContext context;
   context.actuator = robot.prs3.actuator;
+  context.cycle_us = 0;  // the drives follow whatever SYNC period the master writes (0x1006)
   const runs::BusDescription bus =
       o.bus_file.empty() ? runs::default_bus_description(context) : runs::load_bus_description(o.bus_file, context);
   std::optional<std::uint32_t> modes;

@@ -8,13 +8,17 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <string>
 
 #include "bus_config_yaml.hpp"
 #include "pkm/can/eds.hpp"
+#include "pkm/can/master.hpp"
 #include "pkm/io/input_file.hpp"
 #include "yaml_reader.hpp"
 
@@ -30,8 +34,11 @@ long long integer(const Reader& rd, const YAML::Node& n, const std::string& key,
   const std::string text = n.Scalar();
   std::size_t used = 0;
   long long v = 0;
+  // Decimal, or hex with 0x (a leading 0 is not octal here, as in YAML 1.2).
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const bool neg_hex = text.size() > 3 && text[0] == '-' && text[1] == '0' && (text[2] == 'x' || text[2] == 'X');
   try {
-    v = std::stoll(text, &used, 0);
+    v = std::stoll(text, &used, hex || neg_hex ? 16 : 10);
   } catch (const std::exception&) {
     used = 0;
   }
@@ -76,6 +83,30 @@ can::PdoMap pdo_of(const Reader& rd, const YAML::Node& n, const std::string& key
   return p;
 }
 
+/// The objects the master writes itself at start-up (or maps), with the key that sets them; null for the others.
+const char* master_owned(std::uint16_t index) {
+  switch (index) {
+    case 0x1006: return "the SYNC period: the loop's rate";
+    case 0x1016: return "master_heartbeat_timeout_ms";
+    case 0x1017: return "heartbeat_ms";
+    case 0x6007: return "abort_connection_option";
+    case 0x6040: return "the controlword: the CiA 402 state machine";
+    case 0x605A: return "quick_stop_option";
+    case 0x6060: return "mode";
+    case 0x6072: return "max_torque_permille";
+    case 0x607D: return "software_limits_m";
+    case 0x6080: return "max_motor_speed_rpm";
+    case 0x6098:
+    case 0x6099:
+    case 0x609A:
+    case 0x607C: return "homing";
+    case 0x60C2: return "the interpolation period: the loop's rate";
+    default: break;
+  }
+  if ((index >= 0x1400 && index <= 0x1BFF)) return "rpdo, tpdo1, tpdo2";
+  return nullptr;
+}
+
 std::int8_t homing_method_of(const Reader& rd, const YAML::Node& n, const std::string& key) {
   if (n.IsScalar()) {
     const std::string m = n.Scalar();
@@ -113,28 +144,26 @@ void check_against_eds(const Reader& rd, const YAML::Node& at, const std::string
   pdo(d.rpdo_map(), can::PdoDirection::kRpdo, "rpdo");
   pdo(d.tpdo1_map(), can::PdoDirection::kTpdo, "tpdo1");
   pdo(d.tpdo2_map(), can::PdoDirection::kTpdo, "tpdo2");
-  auto write = [&](std::uint16_t index, std::uint8_t sub, std::uint8_t bytes) {
-    if (const auto why = can::check_sdo_write(eds, index, sub, bytes)) rd.fail(key, "start-up write: " + *why, at);
-  };
-  write(0x6060, 0, 1);
-  write(0x6072, 0, 2);
-  write(0x605A, 0, 2);
-  write(0x6007, 0, 2);
-  write(0x1017, 0, 2);
-  write(0x1016, 1, 4);
-  if (d.software_limits) {
-    write(0x607D, 1, 4);
-    write(0x607D, 2, 4);
+  // Every read and write of the start-up script the master will run for this drive.
+  can::MasterConfig one;
+  one.drives[0] = d;
+  std::array<can::StartupStep, can::kMaxStartupSteps> script;
+  const int steps = can::build_startup_script(one, 0, script);
+  for (int k = 0; k < steps; ++k) {
+    const can::StartupStep& st = script[k];
+    if (st.kind == can::StartupStepKind::kWrite) {
+      if (const auto why = can::check_sdo_write(eds, st.index, st.sub, st.bytes)) rd.fail(key, "start-up write: " + *why, at);
+    } else if (st.kind != can::StartupStepKind::kReadName) {  // 0x1008 is optional
+      const can::EdsObject* o = eds.find(st.index, st.sub);
+      if (o == nullptr || o->access == can::EdsAccess::kWo) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "0x%04X:%02X", st.index, st.sub);
+        rd.fail(key, std::string("start-up read: ") + axis.eds_path + ": " + buf +
+                         (o == nullptr ? " is not in the object dictionary" : " is write-only") +
+                         ": the master reads it at start-up", at);
+      }
+    }
   }
-  if (d.max_motor_speed > 0) write(0x6080, 0, 4);
-  if (d.homing.method != 0) {
-    write(0x6098, 0, 1);
-    write(0x607C, 0, 4);
-    if (d.homing.switch_speed > 0) write(0x6099, 1, 4);
-    if (d.homing.zero_speed > 0) write(0x6099, 2, 4);
-    if (d.homing.acceleration > 0) write(0x609A, 0, 4);
-  }
-  for (int k = 0; k < d.sdo_write_count; ++k) write(d.sdo_writes[k].index, d.sdo_writes[k].sub, d.sdo_writes[k].bytes);
   // The modes the EDS says the drive supports (0x6502's default).
   if (const auto modes = eds.default_integer(0x6502, 0, d.node_id)) {
     const auto need = can::supported_mode_bit(static_cast<std::int8_t>(d.mode)) |
@@ -230,12 +259,16 @@ void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, co
     d.homing.home_offset_counts = static_cast<std::int32_t>(
         h["home_offset_counts"] ? integer(rd, h["home_offset_counts"], hp + "home_offset_counts", INT32_MIN, INT32_MAX) : 0);
     const double cpm = axis.units.counts_per_metre();
-    auto speed = [&](const char* name) {
-      return static_cast<std::uint32_t>(std::llround(finite_number(rd, h, name, hp, 0, 0, 10) * cpm));
+    // In counts (/s, /s²) as 0x6099/0x609A take them (UNSIGNED32: refused beyond, not wrapped).
+    auto in_counts = [&](const char* name, double max_si) {
+      const double counts = finite_number(rd, h, name, hp, 0, 0, max_si) * cpm;
+      if (counts > 4294967295.0)
+        rd.fail(hp + name, "is " + std::to_string(counts) + " counts: more than 0x6099/0x609A (UNSIGNED32) hold", h[name]);
+      return static_cast<std::uint32_t>(std::llround(counts));
     };
-    d.homing.switch_speed = speed("switch_speed_mps");
-    d.homing.zero_speed = speed("zero_speed_mps");
-    d.homing.acceleration = static_cast<std::uint32_t>(std::llround(finite_number(rd, h, "acceleration_mps2", hp, 0, 0, 1000) * cpm));
+    d.homing.switch_speed = in_counts("switch_speed_mps", 10);
+    d.homing.zero_speed = in_counts("zero_speed_mps", 10);
+    d.homing.acceleration = in_counts("acceleration_mps2", 1000);
     if (d.homing.method >= 17 && d.homing.method <= 30 && d.homing.switch_speed == 0)
       rd.fail(hp + "switch_speed_mps", "a home-switch method searches at this speed: give it (> 0, m/s)", h);
     d.homing.timeout_us = static_cast<can::TimeUs>(std::llround(finite_number(rd, h, "timeout_s", hp, 10, 0.001, 3600) * 1e6));
@@ -285,6 +318,8 @@ void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, co
       can::SdoWrite& w = d.sdo_writes[k];
       if (!s[k]["index"] || !s[k]["value"]) rd.fail(wk, "needs index and value", s[k]);
       w.index = static_cast<std::uint16_t>(integer(rd, s[k]["index"], wk + ".index", 0x1000, 0xFFFF));
+      if (const char* owner = master_owned(w.index))
+        rd.fail(wk + ".index", "the master writes this object itself (" + std::string(owner) + ")", s[k]["index"]);
       w.sub = static_cast<std::uint8_t>(s[k]["sub"] ? integer(rd, s[k]["sub"], wk + ".sub", 0, 255) : 0);
       w.bytes = static_cast<std::uint8_t>(s[k]["bytes"] ? integer(rd, s[k]["bytes"], wk + ".bytes", 1, 4) : 4);
       if (w.bytes == 3) rd.fail(wk + ".bytes", "must be 1, 2 or 4", s[k]["bytes"]);
@@ -304,7 +339,7 @@ void read_axis(const Reader& rd, const YAML::Node& a, const std::string& key, co
 
 BusDescription default_bus_description(const BusContext& context) {
   BusDescription b;
-  b.master.cycle_us = context.cycle_us;
+  b.master.cycle_us = context.cycle_us > 0 ? context.cycle_us : 1000;
   const can::DriveUnits units(context.actuator);
   const std::uint16_t limit = units.permille_limit_for(context.force_max_N);
   for (int i = 0; i < 3; ++i) {
@@ -330,7 +365,8 @@ BusDescription read_bus_description(const YAML::Node& root, const std::string& f
   m.bitrate_bps = static_cast<std::uint32_t>(rd.whole(root, "bitrate", prefix, m.bitrate_bps, 10'000, 1'000'000));
   if (root["sync_period_us"]) {
     const auto sync = static_cast<std::uint32_t>(rd.whole(root, "sync_period_us", prefix, m.cycle_us, 100, 1'000'000));
-    if (sync != context.cycle_us)
+    if (context.cycle_us == 0) m.cycle_us = sync;  // no loop to match (pkm drive-sim): the file's
+    else if (sync != context.cycle_us)
       rd.fail(prefix + "sync_period_us",
               std::to_string(sync) + " us, but the loop runs every " + std::to_string(context.cycle_us) +
                   " us: one SYNC per cycle (drop the key to take the loop's)",
@@ -348,7 +384,7 @@ BusDescription read_bus_description(const YAML::Node& root, const std::string& f
     if (s["max_angle_error_deg"] && s["max_angle_error_rad"])
       rd.fail(prefix + "startup.max_angle_error_rad", "give max_angle_error_rad or max_angle_error_deg, not both", s);
     b.startup.max_angle_error_rad = s["max_angle_error_deg"]
-                                        ? rd.positive(s, "max_angle_error_deg", prefix + "startup.", 1) * M_PI / 180
+                                        ? rd.positive(s, "max_angle_error_deg", prefix + "startup.", 1) * std::numbers::pi / 180
                                         : rd.positive(s, "max_angle_error_rad", prefix + "startup.", b.startup.max_angle_error_rad);
   }
   const YAML::Node axes = root["axes"];
@@ -378,7 +414,21 @@ BusDescription read_bus_description(const YAML::Node& root, const std::string& f
   }
   // The master's own check: timeouts against producer times, the mapping per mode, the bus load.
   const can::ConfigCheck check = can::validate(m);
-  if (!check.ok) rd.fail(sect.empty() ? "(bus)" : sect, std::string("the master cannot run this bus: ") + check.message, root);
+  if (!check.ok) {
+    // validate() names drives by slider ("drives[2]"): name the axis entry and its line instead.
+    std::string msg = check.message;
+    int line = line_of(root);
+    std::string key = sect.empty() ? "(bus)" : sect;
+    if (msg.rfind("drives[", 0) == 0 && msg.size() > 9 && msg[8] == ']' && msg[7] >= '0' && msg[7] <= '2') {
+      const int slider = msg[7] - '0';
+      for (std::size_t k = 0; k < 3; ++k)
+        if (line_of(axes[k]) == line_of_slider[slider]) key = prefix + "axes[" + std::to_string(k) + "]";
+      line = line_of_slider[slider];
+      msg = msg.substr(9);  // "drives[2].rpdo: …" → "rpdo: …" (the key names the axis)
+      while (!msg.empty() && (msg[0] == '.' || msg[0] == ' ' || msg[0] == ':')) msg.erase(0, 1);
+    }
+    throw RunConfigError(rd.file(), key, "the master cannot run this bus: " + msg, line);
+  }
   return b;
 }
 

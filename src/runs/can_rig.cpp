@@ -12,6 +12,7 @@
 #include "pkm/can/transport_error.hpp"
 #include "pkm/can/units.hpp"
 #include "pkm/prs3/forward_kinematics.hpp"
+#include "pkm/prs3/holding_forces.hpp"
 #include "pkm/runs/run_setup_error.hpp"
 
 namespace pkm::runs {
@@ -67,8 +68,8 @@ can::StartupCheck prs3_startup_check(const prs3::Model<double>& model, const Vec
   };
 }
 
-std::unique_ptr<CanRig> open_can_rig(const RunConfig& cfg, const BusDescription& bus, const can::HoldForce& preload,
-                                     const can::StartupCheck& check, const std::string& url, bool lockstep) {
+std::unique_ptr<CanRig> open_can_rig(const RunConfig& cfg, const BusDescription& bus, const prs3::Model<double>& model,
+                                     const std::string& url, bool lockstep) {
   auto rig = std::make_unique<CanRig>();
   rig->bus = bus;
   rig->url = url.empty() ? bus.url : url;
@@ -100,7 +101,8 @@ std::unique_ptr<CanRig> open_can_rig(const RunConfig& cfg, const BusDescription&
   can::TimeUs homing_us = 0;
   for (int i = 0; i < 3; ++i) homing_us = std::max(homing_us, mc.drives[i].homing.method != 0 ? mc.drives[i].homing.timeout_us : can::TimeUs{0});
   rig->cycle.timeout_us += homing_us;
-  rig->startup = can::start_drives(*rig->drives, rig->cycle, preload, check);
+  rig->startup = can::start_drives(*rig->drives, rig->cycle, can::holding_force_preload(model),
+                                   prs3_startup_check(model, cfg.initial_pose, bus.startup, bus.source));
   can::CanPlantOptions po;
   po.clock = &can::monotonic_us;
   po.lockstep = lockstep;

@@ -127,10 +127,7 @@ void AssembledRun::assemble_prs3(const RunOptions& options) {
     // Start-up (NMT, SDO scripts, CiA 402 enable) before the loop starts; the
     // loop then starts from wherever the encoders say the machine is.
     // The preload and the start-up check run inside open_can_rig only, on the controller's model.
-    const BusDescription bus = bus_for_run(cfg, options.bus_file);
-    can_rig_ = open_can_rig(cfg, bus, can::holding_force_preload(controller),
-                            prs3_startup_check(controller, cfg.initial_pose, bus.startup, bus.source), options.can_url,
-                            !options.realtime);
+    can_rig_ = open_can_rig(cfg, bus_for_run(cfg, options.bus_file), controller, options.can_url, !options.realtime);
     plant_ = can_rig_->plant.get();
     loop_ = std::move(loop);
     return;

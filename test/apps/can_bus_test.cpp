@@ -179,8 +179,9 @@ TEST(CanBus, ADriveWithoutTheConfiguredModeIsRefusedNamingTheDriveAndTheObject) 
   const test::RunResult r =
       pkm({"run", "--config", kRunFile, "--plant", "can", "--bus", kCspBus, "--can", sim.url()}, work_dir("mode"));
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find("(node 1"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("mode of operation not supported by the drive: 0x6502 = 0x00000200"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("axis [012] \\(node 1[123]\\): mode of operation not supported by "
+                                                 "the drive: 0x6502 = 0x00000200 lacks bit 7")))
+      << r.err;
   EXPECT_NE(r.err.find("CSP"), std::string::npos) << r.err;
   EXPECT_LT(r.seconds, 5.0);
 }
@@ -200,7 +201,7 @@ TEST(CanBus, AHomingThatTimesOutIsRefusedWithTheReason) {
       pkm({"run", "--config", kRunFile, "--plant", "can", "--bus", bus.string(), "--can", sim.url()}, dir);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("homing not attained in time (0x6098 method 19"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("(node 2"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("axis [012] \\(node 2[123]\\): homing not attained"))) << r.err;
   EXPECT_GT(r.seconds, 0.5);
   EXPECT_LT(r.seconds, 5.0);
 }
@@ -214,7 +215,12 @@ TEST(CanBus, HeightsThatAreNotTheRunsStartAreRefusedBeforeAnyEnable) {
   EXPECT_NE(r.err.find("CAN start-up refused before enabling"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("20.000 mm"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the machine is not where the run starts"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("'Switch on disabled'"), std::string::npos) << "no drive was enabled: " << r.err;
+  // Every drive is listed in Switch on disabled: none was enabled.
+  std::size_t disabled = 0;
+  for (std::size_t at = r.err.find("402 'Switch on disabled'"); at != std::string::npos;
+       at = r.err.find("402 'Switch on disabled'", at + 1))
+    ++disabled;
+  EXPECT_EQ(disabled, 3u) << r.err;
   EXPECT_LT(r.seconds, 5.0);
 }
 

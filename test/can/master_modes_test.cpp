@@ -204,11 +204,8 @@ TEST(MasterModes, HomingOnTheHomeSwitchSearchesUntilTheSwitch) {
     EXPECT_TRUE(rig.drives[i].homing_attained());
     EXPECT_GE(rig.raw[i], 30'000.0);
     EXPECT_LT(rig.raw[i], 30'000.0 + 2 * 200);  // stopped at the switch (one cycle's travel after it)
-    // After homing the drive reports 0 at the switch.
-    EXPECT_EQ(rig.master.feedback(i).position_counts, static_cast<std::int32_t>(std::lround(rig.raw[i])) - 30'000 +
-                                                          (static_cast<std::int32_t>(std::lround(rig.raw[i])) -
-                                                           static_cast<std::int32_t>(std::lround(rig.raw[i]))));
-    EXPECT_LE(std::abs(rig.master.feedback(i).position_counts), 2 * 200);
+    // After homing the drive reports 0 at the switch: the raw position less the switch's.
+    EXPECT_EQ(rig.master.feedback(i).position_counts, static_cast<std::int32_t>(std::lround(rig.raw[i])) - 30'000);
   }
 }
 
@@ -231,6 +228,40 @@ TEST(MasterModes, HomingThatTimesOutStopsTheDriveAndSaysSo) {
   for (int k = 0; k < 20; ++k) rig.cycle();  // the disable the master sent goes through
   EXPECT_EQ(rig.drives[rig.master.error().axis].state(), Cia402State::kSwitchOnDisabled);
   EXPECT_EQ(rig.drives[rig.master.error().axis].homing_velocity_counts_per_s(), 0);
+}
+
+TEST(MasterModes, AHomingThatFailsOnOneAxisDisablesEveryAxisThatWasHoming) {
+  // Axes 0 and 2 search a switch that is far away; axis 1 faults while it searches.
+  MasterConfig c = modes_config(DriveMode::kCsp, 81);
+  for (auto& d : c.drives) {
+    d.homing.method = homing_method::kHomeSwitchPositive;
+    d.homing.switch_speed = 1000;
+    d.homing.timeout_us = 5'000'000;
+  }
+  SimulatedDriveOptions o;
+  o.has_home_switch = true;
+  o.home_switch_counts = 1'000'000;
+  Rig rig(c, o);
+  rig.master.start(rig.now);
+  for (int k = 0; k < 60; ++k) rig.cycle();
+  for (const auto& d : rig.drives) {
+    ASSERT_EQ(d.state(), Cia402State::kOperationEnabled) << "every axis is searching";
+    ASSERT_NE(d.homing_velocity_counts_per_s(), 0);
+  }
+  rig.drives[1].inject_fault(0x7500);
+  for (int k = 0; k < 60; ++k) rig.cycle();
+  ASSERT_EQ(rig.master.phase(), MasterPhase::kStartupFailed);
+  // Its EMCY (or, without one, the statusword poll: kHomingError) ends the start-up at once, not a timeout.
+  EXPECT_TRUE(rig.master.error().code == MasterErrorCode::kEmergency ||
+              rig.master.error().code == MasterErrorCode::kHomingError)
+      << rig.error_text();
+  EXPECT_EQ(rig.master.error().axis, 1) << rig.error_text();
+  EXPECT_LT(rig.now, 1'000'000);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NE(rig.drives[i].state(), Cia402State::kOperationEnabled) << "axis " << i << " left homing";
+    EXPECT_EQ(rig.drives[i].homing_velocity_counts_per_s(), 0) << "axis " << i;
+    EXPECT_NE(rig.master.state(i), Cia402State::kOperationEnabled) << "the master knows it";
+  }
 }
 
 TEST(MasterModes, AHomingMethodTheDriveLacksIsAHomingError) {
@@ -300,11 +331,17 @@ TEST(MasterModes, ExtraStartUpWritesReachTheDrive) {
 }
 
 /// The force → set-point conversion, end to end through the drive's own loop:
-/// a CSP (then CSV) drive whose slider moves at constant velocity must apply
-/// the force the controller asked for, to the rounding of one count times the
-/// gain and half a per-mille of torque.
+/// a CSP (then CSV) drive whose slider accelerates uniformly must apply the
+/// force the controller asked for, also in the cycle after a lost TPDO. The
+/// bound is the rounding alone: ½ ‰ of torque, and the gains times what
+/// rounding a position to a count does to the prediction (½ count in p₁,
+/// 1 count/T in v, 2 counts/T² in a: ĥ within 3.5 counts and ḣ̂ within
+/// 4 counts/T for fresh feedback, twice that after a lost TPDO). Leaving out
+/// the acceleration term costs kp a T² (CSP) or 1.5 kv a T (CSV) — 0.38 N and
+/// 2.3 N here —, the prediction altogether kp v T: each well above the bound.
 void check_force_through_inner_loop(DriveMode mode) {
-  const ActuatorParameters<double> actuator{};  // 5 mm lead, η 0.9, 1 N·m rated, 131072 counts/rev
+  ActuatorParameters<double> actuator{};  // 5 mm lead, η 0.9, 131072 counts/rev …
+  actuator.rated_torque_Nm = 0.05;        // … and a small motor: 1 ‰ = 0.057 N of slider force
   const DriveUnits units(actuator);
   InnerLoopModel loop;
   loop.kp_N_per_m = 2e5;
@@ -316,7 +353,10 @@ void check_force_through_inner_loop(DriveMode mode) {
   o.csp_kd_permille_per_count_per_s = loop.kd_N_s_per_m * per_count;
   o.csv_kv_permille_per_count_per_s = loop.kv_N_s_per_m * per_count;
   MasterConfig c = modes_config(mode, 11);
-  for (auto& d : c.drives) d.max_torque_permille = 5000;
+  for (auto& d : c.drives) {
+    d.max_torque_permille = 30000;
+    d.max_motor_speed = 100'000;  // rpm: the speed limit (0x6080) out of the way of the ramp
+  }
   LoopbackBus<2> bus;
   CanDrives drives(c, bus.endpoint(0), {units, units, units}, {loop, loop, loop});
   std::array<SimulatedDrive, 3> sim;
@@ -324,46 +364,58 @@ void check_force_through_inner_loop(DriveMode mode) {
     sim[i] = SimulatedDrive(c.drives[i].node_id, &bus.endpoint(1), o);
     sim[i].start(0);
   }
-  const double v_counts = 52'000.0;  // counts/s ≈ 2 mm/s
-  double raw = 1e6;
+  const double T = kCycle * 1e-6;
+  const double v0 = 52'000.0, a = 5e7;  // counts/s, counts/s² (2 mm/s, 1.9 m/s²)
+  double t = 0;
+  auto raw_at = [&](double time) { return 1e6 + v0 * time + 0.5 * a * time * time; };
   TimeUs now = 0;
   DriveSensors s;
   const std::array<double, 3> force{40.0, -25.0, 3.0};
+  const double count_m = 1.0 / units.counts_per_metre();
+  const double rounding = 0.5 * std::abs(units.force_from_permille(1));
+  const double fresh = mode == DriveMode::kCsp ? loop.kp_N_per_m * 3.5 * count_m + loop.kd_N_s_per_m * 4 * count_m / T
+                                               : loop.kv_N_s_per_m * 4 * count_m / T;
   pkm::test::AllocationCounter counter;
   drives.start(now);
-  double worst = 0;
+  double worst = 0, worst_after_loss = 0;
   int compared = 0;
+  const int lost_at = 1300;  // the cycle whose TPDOs are lost
   for (int k = 0; k < 1500; ++k) {
     now += kCycle;
     drives.read_sensors(now, s);
     drives.write_forces(Vec3<double>(force[0], force[1], force[2]), now);
     // The drives' side: the slider moves one period, then the SYNC applies the set-point.
-    raw += v_counts * (kCycle * 1e-6);
+    const bool running = drives.master().phase() == MasterPhase::kRunning;
+    if (running) t += T;
     for (auto& d : sim) {
-      d.set_position_counts(static_cast<std::int32_t>(std::lround(raw)));
-      d.set_velocity_counts(static_cast<std::int32_t>(v_counts));
+      d.set_position_counts(static_cast<std::int32_t>(std::lround(raw_at(t))));
+      d.set_velocity_counts(static_cast<std::int32_t>(std::lround(v0 + a * t)));
     }
+    bus.set_drop_id(k == lost_at ? 0x18Bu : 0xFFFFFFFFu);  // axis 0's TPDO of this SYNC
     Frame f;
     while (bus.endpoint(1).receive(f, nullptr))
       for (auto& d : sim) d.on_frame(f, now);
     for (auto& d : sim) d.poll(now);
-    if (drives.master().phase() == MasterPhase::kRunning && k > 1000) {
+    if (running && k > 1000) {
       for (int i = 0; i < 3; ++i) {
-        const double applied = units.force_from_permille(sim[i].torque_actual_permille());
-        worst = std::max(worst, std::abs(applied - force[i]));
+        const double err = std::abs(units.force_from_permille(sim[i].torque_actual_permille()) - force[i]);
+        (k == lost_at + 1 && i == 0 ? worst_after_loss : worst) =
+            std::max(k == lost_at + 1 && i == 0 ? worst_after_loss : worst, err);
         ++compared;
       }
     }
   }
+  bus.set_drop_id(0xFFFFFFFFu);
   EXPECT_EQ(drives.master().phase(), MasterPhase::kRunning);
   EXPECT_GT(compared, 1000);
-  // Rounding: ½ ‰ of torque, plus (CSP) kp times ½ count, (CSV) kv times ½ count/s, plus the velocity estimate's ±1 count.
-  const double permille_N = units.force_from_permille(1);
-  const double count_m = 1.0 / units.counts_per_metre();
-  const double bound = 0.5 * permille_N + (mode == DriveMode::kCsp ? loop.kp_N_per_m * 1.5 * count_m
-                                                                       : loop.kv_N_s_per_m * 1.5 * count_m / 1e-3);
-  EXPECT_LE(worst, bound) << "worst force error " << worst << " N, bound " << bound << " N";
+  EXPECT_LE(worst, rounding + fresh) << "worst force error " << worst << " N";
+  EXPECT_LE(worst_after_loss, rounding + 2 * fresh) << "after a lost TPDO " << worst_after_loss << " N";
+  EXPECT_GT(worst_after_loss, 0.0) << "the lost-TPDO cycle was compared";
   EXPECT_EQ(counter.allocations(), 0u) << "read_sensors/write_forces allocate nothing";
+  // The bound is below what the acceleration term is worth, so the test can fail on it.
+  const double acceleration_term = mode == DriveMode::kCsp ? loop.kp_N_per_m * a * count_m * T * T
+                                                           : 1.5 * loop.kv_N_s_per_m * a * count_m * T;
+  EXPECT_LT(rounding + fresh, 0.5 * acceleration_term);
 }
 
 TEST(MasterModes, CspSetPointsGiveTheControllersForceThroughTheDrivesLoop) {
@@ -388,9 +440,15 @@ TEST(SliderPrediction, IsExactForConstantAcceleration) {
   const double h0 = 0.25, v0 = 0.1, a = 7.0, T = 1e-3;
   auto h = [&](double t) { return h0 + v0 * t + 0.5 * a * t * t; };
   const double v_prev = (h(T) - h(0)) / T, v = (h(2 * T) - h(T)) / T;
-  const SliderPrediction p = predict_at_application(h(2 * T), v, (v - v_prev) / T, T);
+  const SliderPrediction p = predict_at_application(h(2 * T), v, (v - v_prev) / T, T, T);
   EXPECT_NEAR(p.h_m, h(3 * T), 1e-15);
   EXPECT_NEAR(p.hd_mps, v0 + a * 3 * T, 1e-12);
+  // A lost sample: positions at 0, T, 3T (span 2T), predicted two periods on, at 5T.
+  const double v2 = (h(3 * T) - h(T)) / (2 * T);
+  const double a2 = (v2 - (h(T) - h(0)) / T) / (0.5 * (2 * T + T));
+  const SliderPrediction q = predict_at_application(h(3 * T), v2, a2, 2 * T, 2 * T);
+  EXPECT_NEAR(q.h_m, h(5 * T), 1e-15);
+  EXPECT_NEAR(q.hd_mps, v0 + a * 5 * T, 1e-12);
 }
 
 }  // namespace

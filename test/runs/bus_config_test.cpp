@@ -195,7 +195,22 @@ TEST(BusDescription, EveryErrorNamesTheFileTheLineAndTheKey) {
       {"pdo too long", kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, tpdo1: [0x6041, 0x6064, 0x606C]}\n",
        "key 'axes[2].tpdo1': maps 80 bits: a CAN frame holds 64"},
       {"pdo without target", kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, rpdo: [0x6040, 0x607A]}\n",
-       "the master cannot run this bus: drives[2].rpdo: mode cst needs its target 0x6071 mapped"},
+       "bus.yaml:4: key 'axes[2]': the master cannot run this bus: rpdo: mode cst needs its target 0x6071 mapped"},
+      {"drive watches a silent master", "heartbeat_ms: 0\n" + kAxes12 + "  - {node_id: 3, slider: 2, mode: cst}\n",
+       "key 'axes[0]': the master cannot run this bus: master_heartbeat_timeout_ms 300: the master's heartbeat comes "
+       "every 0 ms (never)"},
+      {"homing without the master watched",
+       kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, master_heartbeat_timeout_ms: 0, "
+                 "homing: {method: current-position, home_height_m: 0.2}}\n",
+       "bus.yaml:4: key 'axes[2]': the master cannot run this bus: homing needs the drive to watch the master"},
+      {"homing speed overflow",
+       kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, encoder: {counts_per_rev: 1e9}, "
+                 "homing: {method: home-switch-positive, home_height_m: 0.2, switch_speed_mps: 9}}\n",
+       "key 'axes[2].homing.switch_speed_mps': is "},
+      {"extra write to a master object",
+       kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, sdo: [{index: 0x1017, bytes: 2, value: 50}]}\n",
+       "key 'axes[2].sdo[0].index': the master writes this object itself (heartbeat_ms)"},
+
       {"limits", kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, software_limits_m: [0.5, 0.1]}\n",
        "key 'axes[2].software_limits_m': min must be below max"},
       {"sdo value", kAxes12 + "  - {node_id: 3, slider: 2, mode: cst, sdo: [{index: 0x2001, bytes: 1, value: 300}]}\n",
@@ -224,6 +239,15 @@ TEST(BusDescription, EveryErrorNamesTheFileTheLineAndTheKey) {
     const std::string e = error_of(c.yaml);
     EXPECT_NE(e.find(c.expected), std::string::npos) << "message: " << e;
   }
+}
+
+TEST(BusDescription, NumbersAreDecimalOrHexNeverOctal) {
+  const BusDescription b = parse_bus_description(kAxes12 + "  - {node_id: 010, slider: 2, mode: cst}\n", "b", buses(),
+                                                 huang_context());
+  EXPECT_EQ(b.master.drives[2].node_id, 10) << "YAML 1.2 reads 010 as ten";
+  const BusDescription h = parse_bus_description(kAxes12 + "  - {node_id: 0x1A, slider: 2, mode: cst}\n", "b", buses(),
+                                                 huang_context());
+  EXPECT_EQ(h.master.drives[2].node_id, 26);
 }
 
 TEST(BusDescription, EdsChecksNameTheObjectAndTheFile) {

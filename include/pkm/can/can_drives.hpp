@@ -119,6 +119,11 @@ class CanDrives {
     const DriveUnits& u = units_[axis];
     const InnerLoopModel& loop = loops_[axis];
     const bool finite = std::isfinite(force_N);
+    // No set-point asks for more than the drive may give (0x6072): a CSP
+    // target stays within (F_max + kd |ḣ|)/kp of the predicted position.
+    const std::uint16_t limit = master_.config().drives[axis].max_torque_permille;
+    const double f_max = std::abs(u.force_from_permille(static_cast<std::int16_t>(limit > 32767 ? 32767 : limit)));
+    force_N = force_N > f_max ? f_max : (force_N < -f_max ? -f_max : force_N);
     switch (master_.config().drives[axis].mode) {
       case DriveMode::kCst: return u.permille_from_force(force_N);
       case DriveMode::kCsp: {
@@ -176,30 +181,43 @@ class CanDrives {
 
  private:
   /// The slider velocity of an axis, counts/s, and its acceleration: the
-  /// difference of the last two TPDO positions over the SYNCs between them
-  /// (one TPDO per SYNC), i.e. the mean velocity of the last period, and the
-  /// difference of the last two of those. (0x606C, when mapped, is only
-  /// reported: the positions' differences stay the estimate, so that the
-  /// set-point conversion has one timing whatever the mapping.)
+  /// difference of the last two TPDO positions over the SYNCs between them,
+  /// i.e. the mean velocity of that span, and the change of two of those over
+  /// the time between their midpoints. A TPDO read now answers the last SYNC
+  /// sent, so a position is stamped with the master's SYNC count at the read;
+  /// a lost TPDO widens the span instead of doubling the velocity. (0x606C,
+  /// when mapped, is only reported: the positions' differences stay the
+  /// estimate, so that the set-point conversion has one timing whatever the mapping.)
   void estimate_velocity(int i, const AxisFeedback& fb) {
     if (fb.tpdos == velocity_tpdos_[i]) return;  // no new position
-    if (velocity_tpdos_[i] != 0) {
-      const double dt = static_cast<double>(fb.tpdos - velocity_tpdos_[i]) * period_s_;
-      const double v = static_cast<double>(fb.position_counts - velocity_position_[i]) / dt;
-      if (velocity_samples_[i] > 0) acceleration_counts_per_s2_[i] = (v - velocity_counts_per_s_[i]) / dt;
+    const std::uint64_t sync = master_.counters().syncs;
+    if (velocity_tpdos_[i] != 0 && sync > sample_sync_[i]) {
+      const double span = static_cast<double>(sync - sample_sync_[i]) * period_s_;
+      // The counts wrap at ±2³¹: the difference modulo 2³² (no signed overflow).
+      const auto dc = static_cast<std::int32_t>(static_cast<std::uint32_t>(fb.position_counts) -
+                                                static_cast<std::uint32_t>(velocity_position_[i]));
+      const double v = static_cast<double>(dc) / span;
+      if (velocity_samples_[i] > 0)
+        acceleration_counts_per_s2_[i] = (v - velocity_counts_per_s_[i]) / (0.5 * (span + sample_span_s_[i]));
       velocity_counts_per_s_[i] = v;
+      sample_span_s_[i] = span;
       if (velocity_samples_[i] < 2) ++velocity_samples_[i];
     }
     velocity_position_[i] = fb.position_counts;
     velocity_tpdos_[i] = fb.tpdos;
+    sample_sync_[i] = sync;
   }
   double velocity_mps(int i) const {
     return units_[i].direction() * velocity_counts_per_s_[i] * units_[i].metres_per_count();
   }
+  /// At the SYNC this cycle's transmit() sends: SYNCs since the position was sampled + 1 periods on.
   SliderPrediction prediction(int i, const AxisFeedback& fb) const {
     const DriveUnits& u = units_[i];
     const double a = u.direction() * acceleration_counts_per_s2_[i] * u.metres_per_count();
-    return predict_at_application(u.position_from_counts_m(fb.position_counts), velocity_mps(i), a, period_s_);
+    const std::uint64_t sync = master_.counters().syncs;
+    const double horizon = static_cast<double>(sync + 1 - (sync >= sample_sync_[i] ? sample_sync_[i] : sync)) * period_s_;
+    const double span = sample_span_s_[i] > 0 ? sample_span_s_[i] : period_s_;
+    return predict_at_application(u.position_from_counts_m(fb.position_counts), velocity_mps(i), a, span, horizon);
   }
 
   void drain(TimeUs now) {
@@ -218,6 +236,8 @@ class CanDrives {
   std::array<double, 3> velocity_counts_per_s_{};
   std::array<double, 3> acceleration_counts_per_s2_{};
   std::array<int, 3> velocity_samples_{};
+  std::array<std::uint64_t, 3> sample_sync_{};   ///< master SYNC count when the last position was read
+  std::array<double, 3> sample_span_s_{};        ///< time between the last two positions
   std::array<std::int32_t, 3> velocity_position_{};
   std::array<std::uint32_t, 3> velocity_tpdos_{};
   std::array<std::uint32_t, 3> last_tpdos_{};

@@ -23,8 +23,6 @@
 /// (a cascaded P–PI loop at 8–16 kHz is not a zero-order-hold PD at 1 kHz).
 /// O(1), noexcept, no allocation.
 
-#include <cmath>
-
 namespace pkm::can {
 
 struct InnerLoopModel {
@@ -48,19 +46,24 @@ struct InnerLoopModel {
 };
 
 /// The slider's state at the SYNC a set-point computed now is applied, from
-/// the last two TPDO positions (constant-acceleration extrapolation). With
-/// p₁, p₀ the positions of the last two SYNCs (T apart), the mean velocity
-/// v = (p₁ − p₀)/T belongs to the middle of that period, the acceleration
-/// a = (v − v_prev)/T, and one period on (at the SYNC of application):
-///   ĥ  = p₁ + T (v + a T)          (the velocity at the middle of the next period)
-///   ḣ̂  = v + (3/2) a T
-/// (docs/canopen.md §Modes). O(1), noexcept.
+/// the last TPDO positions (constant-acceleration extrapolation). With p₁ the
+/// last position, sampled at t₁, and p₀ the one before, Δ earlier, the mean
+/// velocity v = (p₁ − p₀)/Δ belongs to t₁ − Δ/2; with a the acceleration (the
+/// change of two such velocities over the time between their midpoints), the
+/// state H after t₁ is (docs/canopen.md §Modes)
+///   ĥ  = p₁ + H (v + a (H + Δ)/2)     (H times the velocity at t₁ + H/2)
+///   ḣ̂  = v + a (H + Δ/2).
+/// Fresh feedback (the TPDO of the last SYNC) has Δ = H = T: ĥ = p₁ + T (v + a T),
+/// ḣ̂ = v + 1.5 a T; a lost TPDO makes H (and the next Δ) 2T. Exact for constant
+/// acceleration. O(1), noexcept.
 struct SliderPrediction {
   double h_m{0};
   double hd_mps{0};
 };
-inline SliderPrediction predict_at_application(double p1_m, double v_mps, double a_mps2, double period_s) {
-  return {p1_m + period_s * (v_mps + a_mps2 * period_s), v_mps + 1.5 * a_mps2 * period_s};
+inline SliderPrediction predict_at_application(double p1_m, double v_mps, double a_mps2, double sample_span_s,
+                                               double horizon_s) {
+  return {p1_m + horizon_s * (v_mps + 0.5 * a_mps2 * (horizon_s + sample_span_s)),
+          v_mps + a_mps2 * (horizon_s + 0.5 * sample_span_s)};
 }
 
 }  // namespace pkm::can

@@ -190,6 +190,112 @@ struct AxisFeedback {
   char device_name[32]{};             ///< 0x1008 (segmented upload), if the drive has it
 };
 
+/// One step of a drive's SDO start-up script (build_startup_script).
+enum class StartupStepKind : std::uint8_t {
+  kWrite,
+  kCheckDeviceType,
+  kReadName,
+  kWaitMode,             ///< poll 0x6061 until it equals value (mode_timeout_us)
+  kCheckSupportedModes,  ///< read 0x6502; every bit of value must be set
+  kWaitStatus,           ///< poll 0x6041 until (sw & value >> 16) == (value & 0xFFFF) (enable_timeout_us)
+  kWaitHoming,           ///< poll 0x6041 until bits 12 and 10 (attained, reached); bit 13 = error
+};
+/// Step flags: where homing takes the axis to Operation enabled, and where it is back.
+inline constexpr std::uint8_t kStepPowersUp = 1, kStepPowersDown = 2;
+struct StartupStep {
+  StartupStepKind kind{StartupStepKind::kWrite};
+  std::uint16_t index{0};
+  std::uint8_t sub{0};
+  std::uint8_t bytes{0};
+  std::uint32_t value{0};
+  std::uint8_t flags{0};
+};
+inline constexpr int kMaxStartupSteps = 96;
+
+/// The SDO start-up script of drive `axis` (docs/canopen.md §Start-up), in
+/// order: what the master reads, waits for and writes. Also what a bus
+/// description checks against the drive's EDS (runs/bus_config.cpp), so the
+/// check is of the script the master runs. Returns the number of steps.
+inline int build_startup_script(const MasterConfig& config, int axis,
+                              std::array<StartupStep, kMaxStartupSteps>& script) {
+const DriveConfig& d = config.drives[axis];
+const std::uint8_t node = d.node_id;
+int n = 0;
+auto add = [&](StartupStep st) {
+  if (n < kMaxStartupSteps) script[n++] = st;
+};
+auto w = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t bytes,
+             std::uint8_t flags = 0) { add({StartupStepKind::kWrite, index, sub, bytes, value, flags}); };
+auto step = [&](StartupStepKind kind, std::uint16_t index, std::uint32_t value) {
+  add({kind, index, 0, 0, value, 0});
+};
+using StepKind = StartupStepKind;
+const auto mode = static_cast<std::int8_t>(d.mode);
+step(StepKind::kCheckDeviceType, 0x1000, 0);
+step(StepKind::kReadName, 0x1008, 0);
+  if (d.check_supported_modes)
+    step(StepKind::kCheckSupportedModes, 0x6502,
+         supported_mode_bit(mode) | (d.homing.method != 0 ? supported_mode_bit(kHomingModeOfOperation) : 0));
+  w(0x60C2, 1, 1, 1);                                      // interpolation period 1 · 10^−3 s
+  w(0x60C2, 2, static_cast<std::uint8_t>(-3), 1);
+  if (d.write_sync_period) w(0x1006, 0, config.cycle_us, 4);
+  w(0x6072, 0, d.max_torque_permille, 2);
+  if (d.software_limits) {
+    w(0x607D, 1, static_cast<std::uint32_t>(d.min_position_counts), 4);
+    w(0x607D, 2, static_cast<std::uint32_t>(d.max_position_counts), 4);
+  }
+  if (d.max_motor_speed > 0) w(0x6080, 0, d.max_motor_speed, 4);
+  w(0x605A, 0, static_cast<std::uint16_t>(d.quick_stop_option), 2);
+  w(0x6007, 0, static_cast<std::uint16_t>(d.abort_connection_option), 2);
+  w(0x1017, 0, d.heartbeat_ms, 2);
+  w(0x1016, 1, (std::uint32_t(config.master_node_id) << 16) | d.master_heartbeat_timeout_ms, 4);
+  for (int k = 0; k < d.sdo_write_count; ++k)
+    w(d.sdo_writes[k].index, d.sdo_writes[k].sub, d.sdo_writes[k].value, d.sdo_writes[k].bytes);
+  // PDOs: disable (COB-ID bit 31) → clear mapping (count 0) → entries →
+  // count → transmission type → enable (CANopenNode 301/CO_PDO.c order).
+  auto pdo = [&](std::uint16_t comm, std::uint32_t cob, const PdoMap& map, std::uint8_t transmission) {
+    const std::uint16_t mapping = static_cast<std::uint16_t>(comm + 0x200);
+    w(comm, 1, 0x80000000u | cob, 4);
+    if (map.count == 0) return;  // left disabled
+    w(mapping, 0, 0, 1);
+    for (std::uint8_t k = 0; k < map.count; ++k)
+      w(mapping, static_cast<std::uint8_t>(k + 1), map.entries[k].mapping_value(), 4);
+    w(mapping, 0, map.count, 1);
+    w(comm, 2, transmission, 1);
+    w(comm, 1, cob, 4);
+  };
+  pdo(0x1400, 0x200u + node, d.rpdo_map(), 1);
+  pdo(0x1800, 0x180u + node, d.tpdo1_map(), 1);
+  pdo(0x1801, 0x280u + node, d.tpdo2_map(), d.tpdo2_transmission());
+  if (d.homing.method != 0) {
+    // CiA 402 §9 homing, by SDO before NMT start: mode 6, method, offset,
+    // speeds; to Operation enabled (each transition confirmed in 0x6041);
+    // bit 4 starts it; 0x6041 bits 12 + 10 say attained; back to Ready to
+    // switch on for the cyclic mode.
+    w(0x6060, 0, static_cast<std::uint8_t>(kHomingModeOfOperation), 1);
+    step(StepKind::kWaitMode, 0x6061, static_cast<std::uint8_t>(kHomingModeOfOperation));
+    w(0x6098, 0, static_cast<std::uint8_t>(d.homing.method), 1);
+    w(0x607C, 0, static_cast<std::uint32_t>(d.homing.home_offset_counts), 4);
+    if (d.homing.switch_speed > 0) w(0x6099, 1, d.homing.switch_speed, 4);
+    if (d.homing.zero_speed > 0) w(0x6099, 2, d.homing.zero_speed, 4);
+    if (d.homing.acceleration > 0) w(0x609A, 0, d.homing.acceleration, 4);
+    w(0x6040, 0, controlword::kShutdown, 2);
+    step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x21);  // Ready to switch on
+    w(0x6040, 0, controlword::kSwitchOn, 2);
+    step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x23);  // Switched on
+    w(0x6040, 0, controlword::kEnableOperation, 2, kStepPowersUp);  // from here the axis may move
+    step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x27);  // Operation enabled
+    w(0x6040, 0, controlword::kEnableOperation | 0x10, 2);      // bit 4: homing operation start
+    step(StepKind::kWaitHoming, 0x6041, static_cast<std::uint8_t>(d.homing.method));
+    w(0x6040, 0, controlword::kShutdown, 2);
+    add({StepKind::kWaitStatus, 0x6041, 0, 0, (0x6Fu << 16) | 0x21, kStepPowersDown});  // back, not enabled
+  }
+  w(0x6060, 0, static_cast<std::uint8_t>(mode), 1);
+  step(StepKind::kWaitMode, 0x6061, static_cast<std::uint8_t>(mode));
+return n;
+}
+
+
 class CanopenMaster {
  public:
   struct Counters {
@@ -274,7 +380,15 @@ class CanopenMaster {
           ++counters_.emcy;
           const std::uint16_t code = get_u16(&f.data[0]);
           a.fb.last_emcy_code = code;
-          if (code != 0 && phase_ == MasterPhase::kRunning) {
+          if (code != 0 && phase_ == MasterPhase::kConfiguring && a.powered) {
+            // A drive that homes (in Operation enabled, by SDO) reports a fault:
+            // the start-up fails at once, every homing axis is disabled.
+            MasterError& e = fail_all(MasterErrorCode::kEmergency, i, Cia402Target::kDisableVoltage, now);
+            if (e.axis == i && e.code == MasterErrorCode::kEmergency) {
+              e.emcy_code = code;
+              e.emcy_register = f.data[2];
+            }
+          } else if (code != 0 && phase_ == MasterPhase::kRunning) {
             MasterError& e = fail_all(MasterErrorCode::kEmergency, i, Cia402Target::kQuickStop, now);
             if (e.axis == i && e.code == MasterErrorCode::kEmergency) {
               e.emcy_code = code;
@@ -292,6 +406,7 @@ class CanopenMaster {
   void update(TimeUs now) {
     ++counters_.cycles;
     if (phase_ == MasterPhase::kConfiguring) run_scripts(now);
+    if (phase_ == MasterPhase::kStartupFailed) disable_powered_axes(now);
     if (!running_phase() && phase_ != MasterPhase::kSafeStop) return;
     for (int i = 0; i < config_.drive_count; ++i) {
       Axis& a = axes_[i];
@@ -426,23 +541,9 @@ class CanopenMaster {
   int script_length(int axis) const { return axes_[axis].steps; }
 
  private:
-  enum class StepKind : std::uint8_t {
-    kWrite,
-    kCheckDeviceType,
-    kReadName,
-    kWaitMode,             ///< poll 0x6061 until it equals value (mode_timeout_us)
-    kCheckSupportedModes,  ///< read 0x6502; every bit of value must be set
-    kWaitStatus,           ///< poll 0x6041 until (sw & value >> 16) == (value & 0xFFFF) (enable_timeout_us)
-    kWaitHoming,           ///< poll 0x6041 until bits 12 and 10 (attained, reached); bit 13 = error
-  };
-  struct Step {
-    StepKind kind{StepKind::kWrite};
-    std::uint16_t index{0};
-    std::uint8_t sub{0};
-    std::uint8_t bytes{0};
-    std::uint32_t value{0};
-  };
-  static constexpr int kMaxSteps = 96;
+  using StepKind = StartupStepKind;
+  using Step = StartupStep;
+  static constexpr int kMaxSteps = kMaxStartupSteps;
   struct Axis {
     std::uint8_t node{0};
     SdoClient sdo{};
@@ -463,7 +564,41 @@ class CanopenMaster {
     std::int32_t target{0};
     std::int32_t enable_target{0};
     bool has_enable_target{false};
+    bool powered{false};          ///< homing may have it in Operation enabled (by SDO, before NMT start)
+    bool disable_pending{false};  ///< start-up failed while powered: Disable voltage by SDO, then re-read 0x6041
+    int disable_phase{0};
   };
+
+  /// A start-up that fails while homing has drives in Operation enabled (by
+  /// SDO, before any PDO runs) takes every such drive to Switch on disabled by
+  /// SDO — 0x6040 = Disable voltage, then 0x6041 read back so the wind-down
+  /// sees the state — each after its SDO client's transfer in flight ends.
+  void mark_powered_axes_for_disable() {
+    for (int i = 0; i < config_.drive_count; ++i)
+      if (axes_[i].powered) axes_[i].disable_pending = true;
+  }
+  void disable_powered_axes(TimeUs now) {
+    for (int i = 0; i < config_.drive_count; ++i) {
+      Axis& a = axes_[i];
+      if (!a.disable_pending) continue;
+      a.sdo.poll(now);
+      if (a.sdo.status() == SdoStatus::kBusy) continue;
+      if (a.disable_phase == 0) {
+        a.sdo.start_write(0x6040, 0, controlword::kDisableVoltage, 2, now);
+        a.disable_phase = 1;
+      } else if (a.disable_phase == 1) {
+        a.sdo.start_read(0x6041, 0, now);
+        a.disable_phase = 2;
+      } else {
+        if (a.sdo.status() == SdoStatus::kDone) {
+          a.fb.statusword = static_cast<std::uint16_t>(a.sdo.value());
+          a.powered = decode_statusword(a.fb.statusword) == Cia402State::kOperationEnabled;
+        }
+        a.disable_phase = a.powered ? 0 : 3;  // still enabled: try again
+        a.disable_pending = a.powered;
+      }
+    }
+  }
 
   std::int32_t clamp_target(int axis, std::int32_t v) const {
     const DriveConfig& d = config_.drives[axis];
@@ -542,79 +677,7 @@ class CanopenMaster {
     if (sink_->send(f) != TxStatus::kOk) ++counters_.tx_failures;
   }
 
-  void build_script(int i) {
-    Axis& a = axes_[i];
-    const DriveConfig& d = config_.drives[i];
-    auto w = [&a](std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t bytes) {
-      a.script[a.steps++] = Step{StepKind::kWrite, index, sub, bytes, value};
-    };
-    auto step = [&a](StepKind kind, std::uint16_t index, std::uint32_t value) {
-      a.script[a.steps++] = Step{kind, index, 0, 0, value};
-    };
-    const auto mode = static_cast<std::int8_t>(d.mode);
-    a.steps = 0;
-    step(StepKind::kCheckDeviceType, 0x1000, 0);
-    a.script[a.steps++] = Step{StepKind::kReadName, 0x1008, 0, 0, 0};
-    if (d.check_supported_modes)
-      step(StepKind::kCheckSupportedModes, 0x6502,
-           supported_mode_bit(mode) | (d.homing.method != 0 ? supported_mode_bit(kHomingModeOfOperation) : 0));
-    w(0x60C2, 1, 1, 1);                                      // interpolation period 1 · 10^−3 s
-    w(0x60C2, 2, static_cast<std::uint8_t>(-3), 1);
-    if (d.write_sync_period) w(0x1006, 0, config_.cycle_us, 4);
-    w(0x6072, 0, d.max_torque_permille, 2);
-    if (d.software_limits) {
-      w(0x607D, 1, static_cast<std::uint32_t>(d.min_position_counts), 4);
-      w(0x607D, 2, static_cast<std::uint32_t>(d.max_position_counts), 4);
-    }
-    if (d.max_motor_speed > 0) w(0x6080, 0, d.max_motor_speed, 4);
-    w(0x605A, 0, static_cast<std::uint16_t>(d.quick_stop_option), 2);
-    w(0x6007, 0, static_cast<std::uint16_t>(d.abort_connection_option), 2);
-    w(0x1017, 0, d.heartbeat_ms, 2);
-    w(0x1016, 1, (std::uint32_t(config_.master_node_id) << 16) | d.master_heartbeat_timeout_ms, 4);
-    for (int k = 0; k < d.sdo_write_count; ++k)
-      w(d.sdo_writes[k].index, d.sdo_writes[k].sub, d.sdo_writes[k].value, d.sdo_writes[k].bytes);
-    // PDOs: disable (COB-ID bit 31) → clear mapping (count 0) → entries →
-    // count → transmission type → enable (CANopenNode 301/CO_PDO.c order).
-    auto pdo = [&](std::uint16_t comm, std::uint32_t cob, const PdoMap& map, std::uint8_t transmission) {
-      const std::uint16_t mapping = static_cast<std::uint16_t>(comm + 0x200);
-      w(comm, 1, 0x80000000u | cob, 4);
-      if (map.count == 0) return;  // left disabled
-      w(mapping, 0, 0, 1);
-      for (std::uint8_t k = 0; k < map.count; ++k)
-        w(mapping, static_cast<std::uint8_t>(k + 1), map.entries[k].mapping_value(), 4);
-      w(mapping, 0, map.count, 1);
-      w(comm, 2, transmission, 1);
-      w(comm, 1, cob, 4);
-    };
-    pdo(0x1400, 0x200u + a.node, a.tx, 1);
-    pdo(0x1800, 0x180u + a.node, a.rx1, 1);
-    pdo(0x1801, 0x280u + a.node, a.rx2, d.tpdo2_transmission());
-    if (d.homing.method != 0) {
-      // CiA 402 §9 homing, by SDO before NMT start: mode 6, method, offset,
-      // speeds; to Operation enabled (each transition confirmed in 0x6041);
-      // bit 4 starts it; 0x6041 bits 12 + 10 say attained; back to Ready to
-      // switch on for the cyclic mode.
-      w(0x6060, 0, static_cast<std::uint8_t>(kHomingModeOfOperation), 1);
-      step(StepKind::kWaitMode, 0x6061, static_cast<std::uint8_t>(kHomingModeOfOperation));
-      w(0x6098, 0, static_cast<std::uint8_t>(d.homing.method), 1);
-      w(0x607C, 0, static_cast<std::uint32_t>(d.homing.home_offset_counts), 4);
-      if (d.homing.switch_speed > 0) w(0x6099, 1, d.homing.switch_speed, 4);
-      if (d.homing.zero_speed > 0) w(0x6099, 2, d.homing.zero_speed, 4);
-      if (d.homing.acceleration > 0) w(0x609A, 0, d.homing.acceleration, 4);
-      w(0x6040, 0, controlword::kShutdown, 2);
-      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x21);  // Ready to switch on
-      w(0x6040, 0, controlword::kSwitchOn, 2);
-      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x23);  // Switched on
-      w(0x6040, 0, controlword::kEnableOperation, 2);
-      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x27);  // Operation enabled
-      w(0x6040, 0, controlword::kEnableOperation | 0x10, 2);      // bit 4: homing operation start
-      step(StepKind::kWaitHoming, 0x6041, static_cast<std::uint8_t>(d.homing.method));
-      w(0x6040, 0, controlword::kShutdown, 2);
-      step(StepKind::kWaitStatus, 0x6041, (0x6Fu << 16) | 0x21);
-    }
-    w(0x6060, 0, static_cast<std::uint8_t>(mode), 1);
-    step(StepKind::kWaitMode, 0x6061, static_cast<std::uint8_t>(mode));
-  }
+  void build_script(int i) { axes_[i].steps = build_startup_script(config_, i, axes_[i].script); }
 
   void run_scripts(TimeUs now) {
     bool all_done = true;
@@ -646,6 +709,7 @@ class CanopenMaster {
     if (!a.step_started) {
       a.step_started = true;
       a.step_since_us = now;
+      if (s.flags & kStepPowersUp) a.powered = true;
       issue(a, s, now);
       return;
     }
@@ -721,16 +785,19 @@ class CanopenMaster {
       case StepKind::kWaitHoming: {
         const std::uint16_t sw = static_cast<std::uint16_t>(a.sdo.value());
         a.fb.statusword = sw;
-        const bool error = sw & (1u << 13), attained = (sw & (1u << 12)) && (sw & (1u << 10));
+        // Bit 13 homing error, or the drive left Operation enabled (a fault, a
+        // quick stop, a disable) while homing: an error at once, not a timeout.
+        const Cia402State st = decode_statusword(sw);
+        const bool error = (sw & (1u << 13)) || st != Cia402State::kOperationEnabled;
+        const bool attained = (sw & (1u << 12)) && (sw & (1u << 10));
         const bool late = now - a.step_since_us > config_.drives[i].homing.timeout_us;
         if (error || (!attained && late)) {
           MasterError& e = startup_error(i, error ? MasterErrorCode::kHomingError : MasterErrorCode::kHomingTimeout,
                                          s, 0, now);
           e.value = sw;
+          e.state = st;
           e.abort_code = s.value;  // the method
-          // Homing ran in Operation enabled: stop the axis before reporting.
-          a.sdo.start_write(0x6040, 0, controlword::kDisableVoltage, 2, now);
-          return;
+          return;  // startup_error disables every powered axis (disable_powered_axes)
         }
         if (!attained) {
           a.sdo.start_read(s.index, s.sub, now);
@@ -740,10 +807,12 @@ class CanopenMaster {
       }
       case StepKind::kWrite: break;
     }
+    if (s.flags & kStepPowersDown) a.powered = false;  // back at Ready to switch on
     next_step(a);
     if (a.step < a.steps) {  // issue the next request in the same cycle
       a.step_started = true;
       a.step_since_us = now;
+      if (a.script[a.step].flags & kStepPowersUp) a.powered = true;
       issue(a, a.script[a.step], now);
     } else {
       a.script_done = true;
@@ -814,6 +883,7 @@ class CanopenMaster {
       e.abort_code = abort_code;
     }
     phase_ = MasterPhase::kStartupFailed;
+    mark_powered_axes_for_disable();
     return e;
   }
   void stop_all(Cia402Target target, TimeUs now) {
@@ -831,6 +901,7 @@ class CanopenMaster {
     MasterError& e = record(code, axis, now);
     if (phase_ == MasterPhase::kConfiguring) {
       phase_ = MasterPhase::kStartupFailed;
+      mark_powered_axes_for_disable();
       return e;
     }
     if (phase_ == MasterPhase::kIdle) return e;

@@ -310,6 +310,15 @@ inline ConfigCheck validate(const MasterConfig& c) {
     if (d.heartbeat_ms == 0 || d.heartbeat_ms >= c.heartbeat_timeout_ms)
       return fail("drives[%d].heartbeat_ms %u: must be 1..heartbeat_timeout_ms-1 (%u)", i, d.heartbeat_ms,
                   c.heartbeat_timeout_ms);
+    // The drive watches the master's heartbeat (0x1016:1): it must come, and more often than that.
+    if (d.master_heartbeat_timeout_ms > 0 && (c.heartbeat_ms == 0 || d.master_heartbeat_timeout_ms <= c.heartbeat_ms))
+      return fail("drives[%d].master_heartbeat_timeout_ms %u: the master's heartbeat comes every %u ms%s; the drive "
+                  "would time out", i, d.master_heartbeat_timeout_ms, c.heartbeat_ms,
+                  c.heartbeat_ms == 0 ? " (never)" : "");
+    // A homing drive moves by itself before any PDO runs: it must stop when the master goes away.
+    if (d.homing.method != 0 && (d.master_heartbeat_timeout_ms == 0 || d.abort_connection_option == 0))
+      return fail("drives[%d]: homing needs the drive to watch the master (master_heartbeat_timeout_ms > 0) and to "
+                  "stop when it is lost (abort_connection_option 1, 2 or 3)", i);
     if (d.velocity_tpdo && (d.velocity_tpdo_every < 1 || d.velocity_tpdo_every > 240))
       return fail("drives[%d].velocity_tpdo_every %u: transmission type must be 1..240", i,
                   d.velocity_tpdo_every);

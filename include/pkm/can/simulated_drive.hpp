@@ -112,9 +112,11 @@ class SimulatedDrive {
   /// SYNC; EMCY `code` is sent. Cleared by a fault-reset edge unless persistent.
   void inject_fault(std::uint16_t code, bool persistent = false) {
     state_ = Cia402State::kFaultReactionActive;
+    homing_active_ = false;
     fault_persistent_ = persistent;
     set(0x603F, 0, code);
     set(0x1001, 0, 0x01);
+    update_statusword();  // an SDO read of 0x6041 sees it at once (homing polls by SDO)
     send_emcy(code, 0x01);
   }
   /// A local quick stop (the drive's own stop input held active; `pkm

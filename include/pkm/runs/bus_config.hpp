@@ -30,7 +30,8 @@ namespace pkm::runs {
 
 /// What a bus description is read against: the robot's actuator block (the
 /// default drive units), the loop's force limit (0x6072 `auto`) and period
-/// (the SYNC period).
+/// (the SYNC period; 0: no loop to match — `pkm drive-sim` —, the file's
+/// `sync_period_us` or 1000 µs).
 struct BusContext {
   ActuatorParameters<double> actuator{};
   double force_max_N{std::numeric_limits<double>::infinity()};

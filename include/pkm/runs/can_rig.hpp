@@ -56,11 +56,12 @@ can::StartupCheck prs3_startup_check(const prs3::Model<double>& model, const Vec
                                      const StartupPolicy& policy, const std::string& bus_source);
 
 /// Opens the link (`url`, else the bus's url), starts the drives of `bus`
-/// (NMT, SDO scripts, homing, the start-up `check`, CiA 402 enable with the
-/// `preload`; either may be empty) for the run `cfg`; returns the rig with
-/// every drive in Operation enabled.
-std::unique_ptr<CanRig> open_can_rig(const RunConfig& cfg, const BusDescription& bus, const can::HoldForce& preload,
-                                     const can::StartupCheck& check, const std::string& url, bool lockstep);
+/// (NMT, SDO scripts, homing, the start-up check prs3_startup_check against
+/// the run's initial pose, CiA 402 enable with the holding preload; both on
+/// `model`, the controller's) for the run `cfg`; returns the rig with every
+/// drive in Operation enabled. The policy is not optional.
+std::unique_ptr<CanRig> open_can_rig(const RunConfig& cfg, const BusDescription& bus, const prs3::Model<double>& model,
+                                     const std::string& url, bool lockstep);
 
 /// Quick stop on every drive (bounded: 1 s); true when every drive left
 /// Operation enabled. Never throws.
