@@ -183,6 +183,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pkmcoreConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/pkmcoreConfigVersion.cmake
         DESTINATION ${PKM_INSTALL_CMAKEDIR})
 install(DIRECTORY config/robots DESTINATION ${CMAKE_INSTALL_DATADIR}/pkmcore)
+# Bus descriptions and the EDS files they name (relative: ../eds/), as the source tree has them.
+install(DIRECTORY config/buses config/eds DESTINATION ${CMAKE_INSTALL_DATADIR}/pkmcore)
+install(FILES LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # Install into a scratch prefix, then build and run test/consumer against it
 # (scripts/check-package.sh; scripts/test.sh runs the same script as a stage).

@@ -155,3 +155,12 @@ add_test(NAME pkm_cli.firmware_header_up_to_date
 set_tests_properties(pkm_cli.firmware_header_up_to_date PROPERTIES LABELS "unit;cli")
 pkm_cli_test(pkm_cli.firmware_header_refuses_plant_friction 2 "plant.friction: slider friction"
   firmware-header --config ${PROJECT_SOURCE_DIR}/config/runs/huang2025-actual-ct.yaml)
+# `pkm check`: the shipped robot, run, bus and EDS files are valid; a broken bus file is refused
+# with its file:line and key, exit 1 (issue #16 `pkm check`, issue #17 bus files).
+pkm_cli_test(pkm_cli.check_shipped_files 0
+  "drive-sim-csp.yaml: ok: bus description, slider 0: node 11 csp, slider 1: node 12 csp, slider 2: node 13 csp.*huang2025-smc.yaml: ok: run file: robot huang2025.*pkm-sim-drive.eds: ok: EDS of"
+  check ${PROJECT_SOURCE_DIR}/config/buses/drive-sim-csp.yaml ${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml
+  ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml ${PROJECT_SOURCE_DIR}/config/eds/pkm-sim-drive.eds --robot huang2025)
+pkm_cli_test(pkm_cli.check_bad_bus_file 1
+  "bad-bus.yaml: not valid as a bus file: .*bad-bus.yaml:3: key 'axes': must list the three slider drives"
+  check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-bus.yaml ${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml)
