@@ -409,7 +409,7 @@ void check_force_through_inner_loop(DriveMode mode) {
   bus.set_drop_id(0xFFFFFFFFu);
   EXPECT_EQ(drives.master().phase(), MasterPhase::kRunning);
   EXPECT_GT(compared, 1000);
-  std::printf("%s: worst force error %.4f N (bound %.4f N), after a lost TPDO %.4f N (bound %.4f N)\n",
+  std::printf("%s: worst force error %.6f N (bound %.4f N), after a lost TPDO %.6f N (bound %.4f N)\n",
               std::string(to_string(mode)).c_str(), worst, rounding + fresh, worst_after_loss, rounding + 2 * fresh);
   EXPECT_LE(worst, rounding + fresh) << "worst force error " << worst << " N";
   EXPECT_LE(worst_after_loss, rounding + 2 * fresh) << "after a lost TPDO " << worst_after_loss << " N";
