@@ -19,6 +19,7 @@ option(PKM_CORE_ONLY "Build only the Eigen-only core (firmware check)" OFF)
 option(PKM_BUILD_IDENT "Build pkm::ident, parameter identification (docs/identification.md; needs Ceres)" ON)
 option(PKM_FIRMWARE_CHECK "Build pkm_core_firmware_check (all core headers, -fno-exceptions -fno-rtti)" OFF)
 option(PKM_BUILD_FUZZERS "Build only the libFuzzer targets in fuzz/ (clang only; docs/robustness.md, Fuzzing)" OFF)
+option(PKM_BUILD_PYTHON "Build the Python module pkmcore when pybind11 and Python are found (docs/python.md)" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -86,6 +87,11 @@ endif()
 if((PKM_BUILD_TESTS OR PKM_BUILD_BENCHMARKS) AND NOT PKM_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(test)
+endif()
+
+# Python bindings (python/; skipped with a message without pybind11-dev and python3-dev).
+if(PKM_BUILD_PYTHON AND NOT PKM_CORE_ONLY AND NOT PKM_BUILD_FUZZERS)
+  add_subdirectory(python)
 endif()
 
 # ---------------------------------------------------------------------------

@@ -1,0 +1,622 @@
+/// \file pkmcore.cpp
+/// The Python module `pkmcore` (docs/python.md): robot files, kinematics,
+/// Jacobians, workspace and ICI maps, inverse dynamics with reactions and
+/// friction, and a lock-step closed-loop run from a run file, NumPy in and
+/// out. Every batch goes through the library's own batch functions
+/// (io::compute_ik_table and friends, runs::assemble_run / execute_run), the
+/// ones `pkm ik`, `pkm id`, `pkm run` call, so the numbers equal the CLI's and
+/// C++'s bit for bit. The GIL is released while the library computes; library
+/// errors become pkmcore.Error subclasses carrying the library's message.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pkm/core/status.hpp"
+#include "pkm/delta/inverse_kinematics.hpp"
+#include "pkm/delta/velocity_kinematics.hpp"
+#include "pkm/io/csv.hpp"
+#include "pkm/io/dynamics_table.hpp"
+#include "pkm/io/kinematics_table.hpp"
+#include "pkm/io/robot_file.hpp"
+#include "pkm/prs3/inverse_kinematics.hpp"
+#include "pkm/prs3/velocity_kinematics.hpp"
+#include "pkm/rt/control_loop.hpp"
+#include "pkm/rt/cycle_record.hpp"
+#include "pkm/rt/session.hpp"
+#include "pkm/rt/telemetry_csv.hpp"
+#include "pkm/rt/tracking_summary.hpp"
+#include "pkm/runs/config_error.hpp"
+#include "pkm/runs/run_assembly.hpp"
+#include "pkm/runs/run_config.hpp"
+#include "pkm/runs/run_setup_error.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace pkm::python {
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// ---- exceptions ---------------------------------------------------------
+
+PyObject* g_error = nullptr;
+PyObject* g_robot_file_error = nullptr;
+PyObject* g_csv_error = nullptr;
+PyObject* g_run_config_error = nullptr;
+PyObject* g_run_setup_error = nullptr;
+
+PyObject* add_exception(py::module_& m, const char* name, PyObject* base, const char* doc) {
+  const std::string qualified = std::string("pkmcore.") + name;
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, base, nullptr);
+  if (type == nullptr) throw py::error_already_set();
+  m.add_object(name, py::handle(type));  // the module takes its own reference; ours stays for the translator
+  return type;
+}
+
+void translate_exceptions(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const io::RobotFileError& e) {
+    PyErr_SetString(g_robot_file_error, e.what());
+  } catch (const io::CsvError& e) {
+    PyErr_SetString(g_csv_error, e.what());
+  } catch (const runs::RunConfigError& e) {
+    PyErr_SetString(g_run_config_error, e.what());
+  } catch (const runs::RunSetupError& e) {
+    PyErr_SetString(g_run_setup_error, e.what());
+  } catch (const std::runtime_error& e) {
+    // pybind11's own error types (error_already_set, builtin_exception) are
+    // not runtime_errors of the library: they pass through.
+    if (dynamic_cast<const py::builtin_exception*>(&e) != nullptr) throw;
+    if (dynamic_cast<const py::error_already_set*>(&e) != nullptr) throw;
+    PyErr_SetString(g_error, e.what());
+  }
+}
+
+// ---- names --------------------------------------------------------------
+
+const char* mechanism_name(io::Mechanism mechanism) {
+  return mechanism == io::Mechanism::kLinearDelta3 ? "linear_delta3" : "prs3";
+}
+
+std::vector<std::string> axis_names(io::Mechanism mechanism) {
+  const rt::AxisNames a =
+      mechanism == io::Mechanism::kLinearDelta3 ? rt::delta_axis_names() : rt::prs3_axis_names();
+  return {a.begin(), a.end()};
+}
+
+std::vector<std::string> robot_directories() {
+  std::vector<std::string> d;
+  d.emplace_back(PKM_SOURCE_ROBOT_DIR);
+  d.emplace_back(PKM_INSTALL_ROBOT_DIR);
+  return d;
+}
+
+/// A path as given, or a robot name ("huang2025") looked up in the shipped robot
+/// directories, as the `pkm` command line resolves --robot.
+std::string resolve_robot_path(const std::string& robot) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(robot, ec) || robot.find('/') != std::string::npos) return robot;
+  const std::string file = robot.ends_with(".yaml") ? robot : robot + ".yaml";
+  for (const std::string& dir : robot_directories()) {
+    if (std::filesystem::is_regular_file(dir + "/" + file, ec)) return dir + "/" + file;
+  }
+  return robot;
+}
+
+// ---- NumPy ⇄ tables -----------------------------------------------------
+
+/// Rows of an (N, k) float64 array (a 1-D array of k values is one row);
+/// ValueError naming the argument and the shape otherwise.
+std::vector<std::vector<double>> rows_of(const Array& a, py::ssize_t k, const char* what) {
+  py::ssize_t n = 0;
+  if (a.ndim() == 1 && a.shape(0) == k) {
+    n = 1;
+  } else if (a.ndim() == 2 && a.shape(1) == k) {
+    n = a.shape(0);
+  } else {
+    std::ostringstream s;
+    s << what << ": expected an array of shape (N, " << k << ") or (" << k << ",), got shape (";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) s << (d ? ", " : "") << a.shape(d);
+    s << (a.ndim() == 1 ? ",)" : ")");
+    throw py::value_error(s.str());
+  }
+  const double* data = a.data();
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(k)));
+  for (py::ssize_t r = 0; r < n; ++r) {
+    std::copy(data + r * k, data + (r + 1) * k, rows[static_cast<std::size_t>(r)].begin());
+  }
+  return rows;
+}
+
+/// A finished table, column-major, ready to become NumPy arrays (built without the GIL).
+struct Columns {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;  ///< values[c][row]
+  std::vector<std::string> reasons;         ///< per row, "" when the row was solved
+  std::size_t rows{0};
+};
+
+Columns columns_of(const io::TableResult& result) {
+  Columns c;
+  const io::CsvTable& t = result.table;
+  c.names = t.columns;
+  c.rows = t.row_count();
+  c.values.assign(t.columns.size(), std::vector<double>(c.rows));
+  for (std::size_t r = 0; r < c.rows; ++r) {
+    for (std::size_t k = 0; k < t.columns.size(); ++k) c.values[k][r] = t.rows[r][k];
+  }
+  c.reasons.assign(c.rows, std::string());
+  for (const io::RowFailure& f : result.failures) {
+    if (f.row >= 1 && f.row <= c.rows) c.reasons[f.row - 1] = f.reason;
+  }
+  return c;
+}
+
+py::array_t<double> to_array(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// ---- results ------------------------------------------------------------
+
+/// A table result: named columns as 1-D float64 arrays, the per-row reasons,
+/// and groups of three columns as (N, 3) arrays (h, theta, q, force, ...).
+class Table {
+ public:
+  Table(Columns c, std::map<std::string, std::vector<std::string>> groups)
+      : names_(std::move(c.names)), reasons_(std::move(c.reasons)), groups_(std::move(groups)), rows_(c.rows) {
+    for (std::size_t k = 0; k < names_.size(); ++k) columns_[names_[k]] = to_array(c.values[k]);
+  }
+
+  std::size_t rows() const { return rows_; }
+  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<std::string>& reasons() const { return reasons_; }
+
+  py::dict columns() const {
+    py::dict d;
+    for (const std::string& n : names_) d[py::str(n)] = columns_.at(n);
+    return d;
+  }
+
+  bool has(const std::string& name) const { return columns_.count(name) != 0 || groups_.count(name) != 0; }
+
+  py::object get(const std::string& name) const {
+    if (name == "reachable" || name == "friction_converged") return as_bool(name);
+    if (auto it = columns_.find(name); it != columns_.end()) return it->second;
+    if (auto g = groups_.find(name); g != groups_.end()) return stack(g->second);
+    throw py::key_error(name);
+  }
+
+  py::array stack(const std::vector<std::string>& names) const {
+    py::array_t<double> out({static_cast<py::ssize_t>(rows_), static_cast<py::ssize_t>(names.size())});
+    auto o = out.mutable_unchecked<2>();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      auto it = columns_.find(names[k]);
+      if (it == columns_.end()) throw py::key_error(names[k]);
+      auto c = it->second.unchecked<1>();
+      for (std::size_t r = 0; r < rows_; ++r) o(r, k) = c(r);
+    }
+    return out;
+  }
+
+  py::array as_bool(const std::string& name) const {
+    auto it = columns_.find(name);
+    if (it == columns_.end()) throw py::key_error(name);
+    py::array_t<bool> out(static_cast<py::ssize_t>(rows_));
+    auto c = it->second.unchecked<1>();
+    bool* o = out.mutable_data();
+    for (std::size_t r = 0; r < rows_; ++r) o[r] = c(r) == 1.0;
+    return out;
+  }
+
+  std::vector<std::string> attributes() const {
+    std::vector<std::string> a = names_;
+    for (const auto& [g, _] : groups_) a.push_back(g);
+    return a;
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::string> reasons_;
+  std::map<std::string, std::vector<std::string>> groups_;
+  std::map<std::string, py::array_t<double>> columns_;
+  std::size_t rows_{0};
+};
+
+std::vector<std::string> numbered(const std::string& stem) { return {stem + "1", stem + "2", stem + "3"}; }
+
+// ---- robot --------------------------------------------------------------
+
+class Robot {
+ public:
+  explicit Robot(io::RobotDescription d) : d_(std::move(d)) {}
+
+  const io::RobotDescription& description() const { return d_; }
+  bool is_delta() const { return d_.mechanism == io::Mechanism::kLinearDelta3; }
+  const Limits<double>& limits() const { return is_delta() ? d_.delta.limits : d_.prs3.limits; }
+
+  /// `pkm ik` on the rows of q.
+  Table inverse_kinematics(const Array& q) const {
+    auto rows = rows_of(q, 3, "inverse_kinematics: q");
+    Columns c = compute(io::ik_input_columns(d_.mechanism), std::move(rows),
+                        [this](const io::CsvTable& t) { return io::compute_ik_table(d_, t); });
+    return Table(std::move(c), groups());
+  }
+
+  /// `pkm fk` on the rows of h.
+  Table forward_kinematics(const Array& h) const {
+    auto rows = rows_of(h, 3, "forward_kinematics: h");
+    Columns c = compute(io::fk_input_columns(d_.mechanism), std::move(rows),
+                        [this](const io::CsvTable& t) { return io::compute_fk_table(d_, t); });
+    return Table(std::move(c), groups());
+  }
+
+  /// `pkm id` on the rows of (q, qd, qdd).
+  Table inverse_dynamics(const Array& q, const Array& qd, const Array& qdd, bool friction,
+                         std::optional<double> payload_mass, int max_iterations, double tolerance) const {
+    if (is_delta()) throw py::value_error(d_.source_path + " is a linear_delta3: inverse_dynamics supports prs3 robots only");
+    auto rq = rows_of(q, 3, "inverse_dynamics: q");
+    auto rqd = rows_of(qd, 3, "inverse_dynamics: qd");
+    auto rqdd = rows_of(qdd, 3, "inverse_dynamics: qdd");
+    if (rq.size() != rqd.size() || rq.size() != rqdd.size()) {
+      throw py::value_error("inverse_dynamics: q, qd and qdd must have the same number of rows (" +
+                            std::to_string(rq.size()) + ", " + std::to_string(rqd.size()) + ", " +
+                            std::to_string(rqdd.size()) + ")");
+    }
+    std::vector<std::vector<double>> rows(rq.size());
+    for (std::size_t r = 0; r < rq.size(); ++r) {
+      rows[r] = rq[r];
+      rows[r].insert(rows[r].end(), rqd[r].begin(), rqd[r].end());
+      rows[r].insert(rows[r].end(), rqdd[r].begin(), rqdd[r].end());
+    }
+    io::InverseDynamicsOptions o;
+    o.friction = friction;
+    o.payload_mass_kg = payload_mass;
+    o.max_iterations = max_iterations;
+    o.tolerance_N = tolerance;
+    Columns c = compute(io::inverse_dynamics_input_columns(), std::move(rows), [this, &o](const io::CsvTable& t) {
+      return io::compute_inverse_dynamics_table(d_, t, o);
+    });
+    auto g = groups();
+    g["force"] = numbered("F");
+    g["torque"] = numbered("tau");
+    g["qd"] = {"dz", "dalpha", "dbeta"};
+    g["qdd"] = {"ddz", "ddalpha", "ddbeta"};
+    return Table(std::move(c), std::move(g));
+  }
+
+  /// `pkm workspace`: the map at height z over the grid (first, second).
+  Table workspace(std::optional<double> z, std::optional<std::tuple<double, double, int>> first,
+                  std::optional<std::tuple<double, double, int>> second) const {
+    io::WorkspaceScan scan = io::default_workspace_scan(d_);
+    if (z) scan.z_m = *z;
+    if (first) scan.first = {std::get<0>(*first), std::get<1>(*first), std::get<2>(*first)};
+    if (second) scan.second = {std::get<0>(*second), std::get<1>(*second), std::get<2>(*second)};
+    Columns c;
+    {
+      py::gil_scoped_release release;
+      c = columns_of(io::compute_workspace_map(d_, scan));
+    }
+    const auto index = [&c](const char* name) {
+      return static_cast<std::size_t>(std::find(c.names.begin(), c.names.end(), name) - c.names.begin());
+    };
+    const std::size_t reason = index("reason");
+    if (reason < c.names.size()) {
+      for (std::size_t r = 0; r < c.rows; ++r) {
+        const double code = c.values[reason][r];
+        if (code != 0.0) c.reasons[r] = io::reachability_name(d_.mechanism, static_cast<int>(code));
+      }
+    }
+    return Table(std::move(c), groups());
+  }
+
+  /// `pkm ici`: the inertia-coupling map over (alpha, beta, z).
+  Table ici(std::tuple<double, double, int> alpha, std::tuple<double, double, int> beta,
+            std::tuple<double, double, int> z) const {
+    io::IciScan scan;
+    scan.alpha = {std::get<0>(alpha), std::get<1>(alpha), std::get<2>(alpha)};
+    scan.beta = {std::get<0>(beta), std::get<1>(beta), std::get<2>(beta)};
+    scan.z = {std::get<0>(z), std::get<1>(z), std::get<2>(z)};
+    Columns c;
+    {
+      py::gil_scoped_release release;
+      c = columns_of(io::compute_ici_map(d_, scan));
+    }
+    auto g = groups();
+    g["ici"] = numbered("ici");
+    return Table(std::move(c), std::move(g));
+  }
+
+  /// ∂h/∂q (3-PRS, J_h_q) or ∂h/∂p (delta, J_h_p) at each row; NaN where the
+  /// inverse kinematics or the Jacobian fails (status says why).
+  py::tuple jacobian(const Array& q) const {
+    auto rows = rows_of(q, 3, "jacobian: q");
+    const std::size_t n = rows.size();
+    std::vector<double> J(n * 9, std::numeric_limits<double>::quiet_NaN());
+    std::vector<std::string> status(n);
+    {
+      py::gil_scoped_release release;
+      if (is_delta()) {
+        const delta::Model<double> model(d_.delta);
+        delta::Configuration<double> config;
+        delta::VelocityKinematics<double> vel;
+        for (std::size_t r = 0; r < n; ++r) {
+          const Vec3<double> p(rows[r][0], rows[r][1], rows[r][2]);
+          KinematicsStatus s = delta::compute_inverse_kinematics(model, p, config);
+          if (s == KinematicsStatus::kOk) s = delta::compute_velocity_kinematics(model, config, vel);
+          status[r] = std::string(to_string(s));
+          if (s == KinematicsStatus::kOk) store(vel.J_h_p, J.data() + 9 * r);
+        }
+      } else {
+        const prs3::Model<double> model(d_.prs3);
+        prs3::Configuration<double> config;
+        prs3::VelocityKinematics<double> vel;
+        for (std::size_t r = 0; r < n; ++r) {
+          const Vec3<double> qr(rows[r][0], rows[r][1], rows[r][2]);
+          KinematicsStatus s = prs3::compute_inverse_kinematics(model, qr, config);
+          if (s == KinematicsStatus::kOk) s = prs3::compute_velocity_kinematics(model, config, vel);
+          status[r] = std::string(to_string(s));
+          if (s == KinematicsStatus::kOk) store(vel.J_h_q, J.data() + 9 * r);
+        }
+      }
+    }
+    py::array_t<double> out({static_cast<py::ssize_t>(n), py::ssize_t{3}, py::ssize_t{3}});
+    std::copy(J.begin(), J.end(), out.mutable_data());
+    py::array_t<bool> ok(static_cast<py::ssize_t>(n));
+    for (std::size_t r = 0; r < n; ++r) ok.mutable_data()[r] = status[r] == to_string(KinematicsStatus::kOk);
+    return py::make_tuple(out, ok, status);
+  }
+
+  std::map<std::string, std::vector<std::string>> groups() const {
+    return {{"h", numbered("h")}, {"theta", numbered("theta")}, {"q", axis_names(d_.mechanism)}};
+  }
+
+ private:
+  static void store(const Mat3<double>& m, double* out) {
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) out[3 * i + k] = m(i, k);
+  }
+
+  template <class F>
+  Columns compute(std::vector<std::string> names, std::vector<std::vector<double>> rows, const F& f) const {
+    io::CsvTable t;
+    t.source = "<numpy>";
+    t.columns = std::move(names);
+    t.rows = std::move(rows);
+    py::gil_scoped_release release;
+    return columns_of(f(t));
+  }
+
+  io::RobotDescription d_;
+};
+
+Robot load_robot(const std::string& path_or_name) {
+  const std::string path = resolve_robot_path(path_or_name);
+  py::gil_scoped_release release;
+  return Robot(io::load_robot(path));
+}
+
+// ---- run ----------------------------------------------------------------
+
+/// The CSV columns of `pkm run --out`, in order, each with its value of a record.
+struct RecordColumn {
+  std::string name;
+  double (*value)(const rt::CycleRecord&);
+};
+
+std::vector<RecordColumn> record_columns(const rt::AxisNames& axes) {
+  using R = rt::CycleRecord;
+  std::vector<double (*)(const R&)> f = {
+      [](const R& r) { return r.t_s; },
+      [](const R& r) { return r.q_ref[0]; }, [](const R& r) { return r.q_ref[1]; }, [](const R& r) { return r.q_ref[2]; },
+      [](const R& r) { return r.q[0]; }, [](const R& r) { return r.q[1]; }, [](const R& r) { return r.q[2]; },
+      [](const R& r) { return r.h_m[0]; }, [](const R& r) { return r.h_m[1]; }, [](const R& r) { return r.h_m[2]; },
+      [](const R& r) { return r.force_N[0]; }, [](const R& r) { return r.force_N[1]; }, [](const R& r) { return r.force_N[2]; },
+      [](const R& r) { return r.wake_latency_us; }, [](const R& r) { return r.compute_us; },
+      [](const R& r) { return r.torque_Nm[0]; }, [](const R& r) { return r.torque_Nm[1]; }, [](const R& r) { return r.torque_Nm[2]; },
+      [](const R& r) { return r.error[0]; }, [](const R& r) { return r.error[1]; }, [](const R& r) { return r.error[2]; },
+      [](const R& r) { return r.surface[0]; }, [](const R& r) { return r.surface[1]; }, [](const R& r) { return r.surface[2]; },
+      [](const R& r) { return r.q_true[0]; }, [](const R& r) { return r.q_true[1]; }, [](const R& r) { return r.q_true[2]; },
+      [](const R& r) { return r.h_ref_m[0]; }, [](const R& r) { return r.h_ref_m[1]; }, [](const R& r) { return r.h_ref_m[2]; },
+      [](const R& r) { return double(r.limit_flags); }, [](const R& r) { return double(r.stop_reason); },
+      [](const R& r) { return double(r.late); }, [](const R& r) { return double(r.skipped_before); },
+      [](const R& r) { return double(r.cycle); },
+  };
+  std::vector<RecordColumn> out;
+  std::stringstream header(rt::telemetry_csv_header(axes));
+  std::string name;
+  std::size_t k = 0;
+  while (std::getline(header, name, ',')) {
+    if (k >= f.size()) throw std::logic_error("pkmcore: telemetry header has more columns than the bindings know");
+    out.push_back({name, f[k++]});
+  }
+  if (k != f.size()) throw std::logic_error("pkmcore: telemetry header has fewer columns than the bindings know");
+  return out;
+}
+
+py::array_t<double> vec3(const Vec3<double>& v) { return to_array({v[0], v[1], v[2]}); }
+
+py::dict run(const std::string& run_file, std::optional<double> duration, std::optional<std::string> plant) {
+  std::vector<rt::CycleRecord> records;
+  runs::RunConfig cfg;
+  rt::SessionResult session;
+  rt::TrackingSummary summary;
+  bool is_delta = false;
+  runs::RunOptions options;
+  if (plant) {
+    if (*plant == "ida") {
+      options.plant = runs::PlantChoice::kIda;
+    } else if (*plant == "ode") {
+      options.plant = runs::PlantChoice::kOde;
+    } else {
+      throw py::value_error("run: plant must be None (the run file's), 'ida' or 'ode', got '" + *plant + "'");
+    }
+  }
+  {
+    py::gil_scoped_release release;
+    cfg = runs::load_run_config(run_file, robot_directories());
+    if (duration) {
+      if (const std::string why = runs::run_length_problem(*duration, cfg.rate_hz); !why.empty()) {
+        throw py::value_error("run: duration: " + why);
+      }
+      cfg.duration_s = *duration;
+    }
+    is_delta = cfg.robot.mechanism == io::Mechanism::kLinearDelta3;
+    // As `pkm run`: a delta always runs on the run file's delta plant.
+    if (is_delta) options.plant = runs::PlantChoice::kFromRunFile;
+    if (is_delta) summary = rt::TrackingSummary(Vec3<double>::Constant(1e-5), 0.02);
+    const std::unique_ptr<runs::AssembledRun> assembled = runs::assemble_run(cfg, options);
+    const double expected = cfg.duration_s * cfg.rate_hz + 2;
+    if (expected > 0 && expected < 1e8) records.reserve(static_cast<std::size_t>(expected));
+    const runs::RunOutcome outcome = runs::execute_run(*assembled, [&](const rt::CycleRecord& r) {
+      summary.add(r);
+      records.push_back(r);
+    });
+    session = outcome.session;
+  }
+  const rt::AxisNames axes = is_delta ? rt::delta_axis_names() : rt::prs3_axis_names();
+  py::dict columns;
+  for (const RecordColumn& c : record_columns(axes)) {
+    py::array_t<double> a(static_cast<py::ssize_t>(records.size()));
+    double* o = a.mutable_data();
+    for (std::size_t r = 0; r < records.size(); ++r) o[r] = c.value(records[r]);
+    columns[py::str(c.name)] = a;
+  }
+  py::list stop_names;
+  for (std::uint16_t b = 1; b != 0 && b <= rt::kStopHighestBit; b = static_cast<std::uint16_t>(b << 1)) {
+    if (session.stop_reason & b) stop_names.append(std::string(rt::stop_reason_name(b)));
+  }
+  py::dict s("run"_a = cfg.name, "robot"_a = cfg.robot.name,
+             "controller"_a = std::string(rt::to_string(cfg.loop.controller)), "axes"_a = axis_names(cfg.robot.mechanism),
+             "cycles"_a = session.cycles, "rate_hz"_a = cfg.rate_hz, "duration_s"_a = cfg.duration_s,
+             "from_truth"_a = summary.from_truth(), "rms"_a = vec3(summary.rms()),
+             "max_abs"_a = vec3(summary.max_abs()), "initial_error"_a = vec3(summary.initial_error()),
+             "settling_time_s"_a = vec3(summary.settling_time()), "band"_a = vec3(summary.band()),
+             "peak_force_N"_a = summary.peak_force(), "peak_torque_Nm"_a = summary.peak_torque(),
+             "stop_reason"_a = session.stop_reason, "stop_reasons"_a = stop_names,
+             "stop_time_s"_a = session.stop_time_s, "plant_fault"_a = session.plant_fault,
+             "ring_drops"_a = session.ring_drops);
+  return py::dict("records"_a = columns, "summary"_a = s);
+}
+
+}  // namespace
+
+}  // namespace pkm::python
+
+PYBIND11_MODULE(pkmcore, m) {
+  using namespace pkm::python;
+  m.doc() =
+      "pkmcore: kinematics, dynamics and closed-loop simulation of parallel kinematic machines "
+      "(3-PRS and linear delta). NumPy in and out; results equal the C++ library and the `pkm` "
+      "command line bit for bit. See docs/python.md.";
+  m.attr("__version__") = PKM_VERSION;
+
+  g_error = add_exception(m, "Error", PyExc_RuntimeError, "Base class of the errors pkmcore raises from the library.");
+  g_robot_file_error = add_exception(m, "RobotFileError", g_error, "A malformed, inconsistent or missing robot file.");
+  g_csv_error = add_exception(m, "CsvError", g_error, "A missing column or malformed table.");
+  g_run_config_error = add_exception(m, "RunConfigError", g_error, "A malformed or inconsistent run file.");
+  g_run_setup_error = add_exception(m, "RunSetupError", g_error,
+                                    "A run that cannot be assembled (reference out of the workspace, ...).");
+  py::register_exception_translator(&translate_exceptions);
+
+  py::class_<Table>(m, "Table",
+                    "Rows of a batch result. Each column is a 1-D float64 array, as attribute or item "
+                    "(t.h1, t['h1']); groups of three columns are (N, 3) arrays (t.h, t.theta, t.q, and "
+                    "t.force, t.torque for inverse dynamics); reachable is a bool array; reason lists "
+                    "why each row failed ('' where it was solved).")
+      .def("__len__", &Table::rows)
+      .def_property_readonly("columns", &Table::columns, "dict column name -> 1-D float64 array, in the CLI's order")
+      .def_property_readonly("names", &Table::names, "column names, in the CLI's order")
+      .def_property_readonly("reason", &Table::reasons, "per row: why it was not solved, '' where it was")
+      .def("__getitem__", &Table::get)
+      .def("__contains__", &Table::has)
+      .def("__getattr__",
+           [](const Table& t, const std::string& name) -> py::object {
+             if (!t.has(name)) {
+               throw py::attribute_error("pkmcore.Table has no column or group '" + name + "'");
+             }
+             return t.get(name);
+           })
+      .def("__dir__", &Table::attributes)
+      .def("stack", &Table::stack, "names"_a, "the named columns as an (N, len(names)) array")
+      .def("__repr__", [](const Table& t) {
+        std::string s = "<pkmcore.Table " + std::to_string(t.rows()) + " rows: ";
+        for (std::size_t k = 0; k < t.names().size(); ++k) s += (k ? "," : "") + t.names()[k];
+        return s + ">";
+      });
+
+  py::class_<Robot>(m, "Robot", "A robot loaded from a robot file (docs/robot-format.md). Immutable.")
+      .def_property_readonly("name", [](const Robot& r) { return r.description().name; })
+      .def_property_readonly("mechanism", [](const Robot& r) { return mechanism_name(r.description().mechanism); },
+                             "'prs3' or 'linear_delta3'")
+      .def_property_readonly("source_path", [](const Robot& r) { return r.description().source_path; })
+      .def_property_readonly("urdf_path", [](const Robot& r) { return r.description().urdf_path; })
+      .def_property_readonly("axes", [](const Robot& r) { return axis_names(r.description().mechanism); },
+                             "task coordinates: ('z', 'alpha', 'beta') or ('x', 'y', 'z')")
+      .def_property_readonly("stroke", [](const Robot& r) {
+        return py::make_tuple(r.limits().slider_min_m, r.limits().slider_max_m);
+      }, "(slider_min, slider_max) in m (±inf when the file gives none)")
+      .def_property_readonly("home_height", [](const Robot& r) { return pkm::io::home_height_m(r.description()); },
+                             "platform z (m) when level, centred and the sliders at mid-stroke (0 for an infinite stroke)")
+      .def("inverse_kinematics", &Robot::inverse_kinematics, "q"_a,
+           "Inverse kinematics of each row of q: (N, 3) of (z, alpha, beta) [m, rad] for a 3-PRS, "
+           "(x, y, z) [m] for a delta. Returns a Table: h (N, 3) slider heights [m], theta (N, 3) rod "
+           "angles [rad], for a 3-PRS the parasitic x, y, gamma; reachable (N,) bool, reason. "
+           "As `pkm ik`.")
+      .def("forward_kinematics", &Robot::forward_kinematics, "h"_a,
+           "Forward kinematics of each row of h (N, 3) [m]. Returns a Table with q (N, 3), reachable, "
+           "reason, for a 3-PRS x, y, gamma and iterations, for a delta theta. A 3-PRS row starts from "
+           "the previous row's solution (the first one, and any after a failure, from the cold start). "
+           "As `pkm fk`.")
+      .def("jacobian", &Robot::jacobian, "q"_a,
+           "Actuation Jacobian of each row: dh/dq (3-PRS, q = z, alpha, beta) or dh/dp (delta). Returns "
+           "(J (N, 3, 3), ok (N,) bool, status list of str); J is NaN where ok is False.")
+      .def("inverse_dynamics", &Robot::inverse_dynamics, "q"_a, "qd"_a, "qdd"_a, py::kw_only(), "friction"_a = true,
+           "payload_mass"_a = py::none(), "max_iterations"_a = 30, "tolerance"_a = 1e-10,
+           "Inverse dynamics with joint reactions and friction (3-PRS) of each row of q, qd, qdd "
+           "(N, 3 each). Returns a Table: force (N, 3) drive forces [N], torque (N, 3) motor torques "
+           "[N m], the reactions P1..3, R1..3, S1..3, MP1..3, MR1..3, the friction terms fricP1..3, "
+           "fricR1..3, fricS1..3, friction_iterations, friction_converged, reachable, reason. As `pkm id`.")
+      .def("workspace", &Robot::workspace, py::kw_only(), "z"_a = py::none(), "first"_a = py::none(),
+           "second"_a = py::none(),
+           "Workspace map at height z (default home_height) over the grid first x second, each "
+           "(start, stop, count): (alpha, beta) [rad] for a 3-PRS, (x, y) [m] for a delta (default "
+           "±45 deg / ±l/2, 91 x 91). Returns a Table (z, alpha|x, beta|y, reachable, reason code, "
+           "rcond, h1..h3); Table.reason names the code. As `pkm workspace`.")
+      .def("ici", &Robot::ici, py::kw_only(), "alpha"_a, "beta"_a, "z"_a,
+           "Inertia-coupling indices (3-PRS) over the grid alpha x beta x z, each (start, stop, count). "
+           "Returns a Table (alpha, beta, z, ici1..3, reachable). As `pkm ici`.")
+      .def("__repr__", [](const Robot& r) {
+        return "<pkmcore.Robot " + r.description().name + " (" + mechanism_name(r.description().mechanism) + ")>";
+      });
+
+  m.def("load_robot", &load_robot, "path_or_name"_a,
+        "Loads a robot file (YAML, docs/robot-format.md). A name without '/' that is not a file "
+        "('huang2025') is looked up in the shipped config/robots. Raises pkmcore.RobotFileError.");
+  m.def("robot_directories", &robot_directories, "Where load_robot looks up robot names.");
+  m.def("run", &run, "run_file"_a, py::kw_only(), "duration"_a = py::none(), "plant"_a = py::none(),
+        "A lock-step closed-loop run from a run file (config/runs/*.yaml) on the simulated plant, as "
+        "`pkm run --lockstep`. duration overrides the run file's (s); plant 'ida' or 'ode' overrides a "
+        "3-PRS run file's plant.method. Returns {'records': dict of 1-D arrays with the columns of "
+        "`pkm run --out`, 'summary': dict (cycles, rms, max_abs, settling_time_s, peak_force_N, "
+        "stop_reasons, ...)}. The GIL is released while it runs.");
+}
