@@ -10,11 +10,14 @@
 
 # Build and test dependencies (gnuplot-nox draws the plots of `pkm ... --plot`;
 # libcsv-dev is what pkm::io reads CSV tables with, src/io/csv.cpp; libtinyxml-dev
-# is urdfdom's XML parser, which src/io/urdf.cpp uses for <loop_joint>).
+# is urdfdom's XML parser, which src/io/urdf.cpp uses for <loop_joint>;
+# pybind11-dev and python3-dev build the Python module, python/, whose tests
+# need python3-numpy and python3-pytest, docs/python.md).
 PKM_APT_PACKAGES=(
   libeigen3-dev libceres-dev libsundials-dev liburdfdom-dev libgtest-dev
   libbenchmark-dev libyaml-cpp-dev libcli11-dev cmake ninja-build g++ gnuplot-nox
   libcsv-dev libtinyxml-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # The CANopen interop test (ctest -L interop) runs python canopen from a venv
 # that test/interop/setup.sh makes with pip (PyPI).
