@@ -18,6 +18,7 @@ add_library(pkm_io
   io/output_file.cpp
   io/plot.cpp
   io/kinematics_table.cpp
+  io/robot_summary.cpp
   io/dynamics_table.cpp)
 add_library(pkm::io ALIAS pkm_io)
 set_target_properties(pkm_io PROPERTIES EXPORT_NAME io)

@@ -44,6 +44,7 @@ Command add_drive_sim_command(CLI::App& pkm);
 Command add_run_command(CLI::App& pkm);
 Command add_can_scan_command(CLI::App& pkm);        ///< can_scan.cpp
 Command add_check_command(CLI::App& pkm);           ///< check.cpp
+Command add_info_command(CLI::App& pkm);            ///< info.cpp
 Command add_firmware_header_command(CLI::App& pkm);  ///< firmware_header.cpp
 #ifdef PKM_HAVE_IDENT
 Command add_excite_command(CLI::App& pkm);    ///< ident.cpp

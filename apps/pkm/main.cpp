@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
       pkm::app::add_run_command(pkm),
       pkm::app::add_can_scan_command(pkm),
       pkm::app::add_check_command(pkm),
+      pkm::app::add_info_command(pkm),
       pkm::app::add_firmware_header_command(pkm)};
 #ifdef PKM_HAVE_IDENT
   commands.push_back(pkm::app::add_excite_command(pkm));

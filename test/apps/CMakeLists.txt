@@ -164,3 +164,9 @@ pkm_cli_test(pkm_cli.check_shipped_files 0
 pkm_cli_test(pkm_cli.check_bad_bus_file 1
   "bad-bus.yaml: not valid as a bus file: .*bad-bus.yaml:3: key 'axes': must list the three slider drives"
   check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-bus.yaml ${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml)
+# `pkm info`: the home pose at mid-stroke and the drive scale of huang2025 (io::summarize_robot; RobotSummaryOf.*
+# checks the numbers by inverse kinematics), a missing robot named with the exit code of an input error.
+pkm_cli_test(pkm_cli.info_huang2025 0
+  "home sliders +h = 0.4, 0.4, 0.4 m.*drive scale +tau/F = 0.000884194 m"
+  info --robot huang2025)
+pkm_cli_test(pkm_cli.info_missing_robot 2 "no_such_robot" info --robot no_such_robot)
