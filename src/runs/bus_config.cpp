@@ -415,16 +415,16 @@ BusDescription read_bus_description(const YAML::Node& root, const std::string& f
   // The master's own check: timeouts against producer times, the mapping per mode, the bus load.
   const can::ConfigCheck check = can::validate(m);
   if (!check.ok) {
-    // validate() names drives by slider ("drives[2]"): name the axis entry and its line instead.
+    // validate() names drives by slider (check.drive, "drives[2]…"): name the axis entry and its line instead.
     std::string msg = check.message;
     int line = line_of(root);
     std::string key = sect.empty() ? "(bus)" : sect;
-    if (msg.rfind("drives[", 0) == 0 && msg.size() > 9 && msg[8] == ']' && msg[7] >= '0' && msg[7] <= '2') {
-      const int slider = msg[7] - '0';
+    if (check.drive >= 0 && check.drive < 3) {
       for (std::size_t k = 0; k < 3; ++k)
-        if (line_of(axes[k]) == line_of_slider[slider]) key = prefix + "axes[" + std::to_string(k) + "]";
-      line = line_of_slider[slider];
-      msg = msg.substr(9);  // "drives[2].rpdo: …" → "rpdo: …" (the key names the axis)
+        if (line_of(axes[k]) == line_of_slider[check.drive]) key = prefix + "axes[" + std::to_string(k) + "]";
+      line = line_of_slider[check.drive];
+      const std::string head = "drives[" + std::to_string(check.drive) + "]";  // "drives[2].rpdo: …" → "rpdo: …"
+      if (msg.rfind(head, 0) == 0) msg.erase(0, head.size());
       while (!msg.empty() && (msg[0] == '.' || msg[0] == ' ' || msg[0] == ':')) msg.erase(0, 1);
     }
     throw RunConfigError(rd.file(), key, "the master cannot run this bus: " + msg, line);

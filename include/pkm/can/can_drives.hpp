@@ -68,6 +68,8 @@ class CanDrives {
         period_s_(config.cycle_us * 1e-6) {
     if (config.drive_count != kAxes) throw std::invalid_argument("CanDrives: drive_count must be 3");
     for (int i = 0; i < kAxes; ++i) {
+      const std::uint16_t limit = config.drives[i].max_torque_permille;  // 0x6072, ≤ 32767 (validate)
+      force_max_N_[i] = std::abs(units_[i].force_from_permille(static_cast<std::int16_t>(limit > 32767 ? 32767 : limit)));
       const DriveMode m = config.drives[i].mode;
       if (m == DriveMode::kCsp && !(loops_[i].kp_N_per_m > 0 && loops_[i].kd_N_s_per_m >= 0))
         throw std::invalid_argument("CanDrives: a CSP axis needs its drive's inner loop kp > 0, kd >= 0");
@@ -121,8 +123,7 @@ class CanDrives {
     const bool finite = std::isfinite(force_N);
     // No set-point asks for more than the drive may give (0x6072): a CSP
     // target stays within (F_max + kd |ḣ|)/kp of the predicted position.
-    const std::uint16_t limit = master_.config().drives[axis].max_torque_permille;
-    const double f_max = std::abs(u.force_from_permille(static_cast<std::int16_t>(limit > 32767 ? 32767 : limit)));
+    const double f_max = force_max_N_[axis];
     force_N = force_N > f_max ? f_max : (force_N < -f_max ? -f_max : force_N);
     switch (master_.config().drives[axis].mode) {
       case DriveMode::kCst: return u.permille_from_force(force_N);
@@ -233,6 +234,7 @@ class CanDrives {
   std::array<DriveUnits, 3> units_;
   std::array<InnerLoopModel, 3> loops_;
   double period_s_;
+  std::array<double, 3> force_max_N_{};  ///< the force 0x6072 allows, per axis (setpoint_for_force)
   std::array<double, 3> velocity_counts_per_s_{};
   std::array<double, 3> acceleration_counts_per_s2_{};
   std::array<int, 3> velocity_samples_{};

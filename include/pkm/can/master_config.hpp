@@ -257,6 +257,7 @@ inline BusTraffic bus_traffic(const MasterConfig& c) {
 
 struct [[nodiscard]] ConfigCheck {
   bool ok{true};
+  int drive{-1};  ///< the drive (index into MasterConfig::drives) the problem is of, or -1
   char message[192]{};
 };
 
@@ -298,6 +299,7 @@ inline ConfigCheck validate(const MasterConfig& c) {
   if (c.tpdo_timeout_cycles < 0) return fail("tpdo_timeout_cycles %d: must be >= 0", c.tpdo_timeout_cycles);
   if (c.stale_limit_cycles < 0) return fail("stale_limit_cycles %d: must be >= 0", c.stale_limit_cycles);
   for (int i = 0; i < c.drive_count; ++i) {
+    r.drive = i;  // every problem found in this iteration is drive i's
     const DriveConfig& d = c.drives[i];
     if (d.node_id < 1 || d.node_id > 127) return fail("drives[%d].node_id %d: must be 1..127", i, d.node_id);
     if (d.node_id == c.master_node_id) return fail("drives[%d].node_id %d: equals the master's", i, d.node_id);
@@ -350,6 +352,7 @@ inline ConfigCheck validate(const MasterConfig& c) {
                     w.sub, w.value, w.bytes);
     }
   }
+  r.drive = -1;
   const BusLoad load = compute_bus_load(bus_traffic(c));
   if (!load.fits)
     return fail("bus load %.1f %% (%.0f us of %u us worst case with bit stuffing, %u bit/s) exceeds %.0f %%",
