@@ -82,8 +82,12 @@ if wanted ci; then
   # dependencies its library declares (VERIFY_INTERFACE_HEADER_SETS; the core
   # headers are checked in the firmware stage, with -fno-exceptions -fno-rtti).
   verify_targets=()
+  # The target list is read once into a variable: `ninja … | grep -q` under pipefail fails
+  # when grep stops at its first match and ninja dies of SIGPIPE writing the rest (a race
+  # that grows with the number of targets).
+  ninja_targets=$(ninja -C "$ci_dir" -t targets all 2>/dev/null)
   for lib in io sim rt can runs ident; do
-    if ninja -C "$ci_dir" -t targets all 2>/dev/null | grep -q "^pkm_${lib}_verify_interface_header_sets:"; then
+    if grep -q "^pkm_${lib}_verify_interface_header_sets:" <<<"$ninja_targets"; then
       verify_targets+=("pkm_${lib}_verify_interface_header_sets")
     fi
   done
