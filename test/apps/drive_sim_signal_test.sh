@@ -24,9 +24,11 @@ for sig in INT TERM; do
   run_log="$work/run-$sig.txt"
   rc_run=0
   "$pkm" run --config "$run_file" --plant can --can "socketcand://127.0.0.1:$port" --lockstep \
-    --duration 30 >"$run_log" 2>&1 &
+    --duration 300 >"$run_log" 2>&1 &
   run_pid=$!
-  # Let the run get going (start-up takes milliseconds; lock-step runs ~20x real time), then stop the drives.
+  # Let the run get going (start-up takes milliseconds), then stop the drives. Lock-step
+  # runs 20-35x real time (9.5 s for these 300 s on 2026-12-22): a 30 s run once ended
+  # in 0.96 s on a CI machine, before the signal.
   sleep 1
   kill -0 "$run_pid" || { echo "SIG$sig: the run ended before the signal"; cat "$run_log"; exit 1; }
   kill -0 "$pid" || { echo "SIG$sig: drive-sim ended before the signal"; cat "$log"; exit 1; }
