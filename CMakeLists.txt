@@ -94,6 +94,11 @@ if(PKM_BUILD_PYTHON AND NOT PKM_CORE_ONLY AND NOT PKM_BUILD_FUZZERS)
   add_subdirectory(python)
 endif()
 
+# The Doxygen API reference: target `docs` (cmake/PkmApiDocs.cmake).
+if(NOT PKM_BUILD_FUZZERS)
+  include(cmake/PkmApiDocs.cmake)
+endif()
+
 # ---------------------------------------------------------------------------
 # Installation and the exported CMake package: find_package(pkmcore)
 #

@@ -22,6 +22,8 @@ PKM_APT_PACKAGES=(
 # The CANopen interop test (ctest -L interop) runs python canopen from a venv
 # that test/interop/setup.sh makes with pip (PyPI).
 PKM_APT_PACKAGES_CAN=(python3 python3-venv)
+# The API reference (target docs, the docs stage of scripts/test.sh).
+PKM_APT_PACKAGES_DOCS=(doxygen)
 # The libFuzzer targets (fuzz/, preset fuzz, scripts/fuzz.sh): clang 14 and its
 # runtime libraries (libFuzzer, ASan, UBSan).
 PKM_APT_PACKAGES_FUZZ=(clang-14 libclang-rt-14-dev)
@@ -48,9 +50,9 @@ pkm_install_deps() {
     return 1
   fi
   local missing
-  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}" "${PKM_APT_PACKAGES_FIRMWARE[@]}")
+  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}" "${PKM_APT_PACKAGES_FIRMWARE[@]}" "${PKM_APT_PACKAGES_DOCS[@]}")
   if [[ ${#missing[@]} -eq 0 ]]; then
-    echo "install-deps: all $((${#PKM_APT_PACKAGES[@]} + ${#PKM_APT_PACKAGES_CAN[@]} + ${#PKM_APT_PACKAGES_FUZZ[@]} + ${#PKM_APT_PACKAGES_FIRMWARE[@]})) packages present"
+    echo "install-deps: all $((${#PKM_APT_PACKAGES[@]} + ${#PKM_APT_PACKAGES_CAN[@]} + ${#PKM_APT_PACKAGES_FUZZ[@]} + ${#PKM_APT_PACKAGES_FIRMWARE[@]} + ${#PKM_APT_PACKAGES_DOCS[@]})) packages present"
     return 0
   fi
   local -a sudo=()
@@ -65,7 +67,7 @@ pkm_install_deps() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
     apt-get install -y --no-install-recommends "${missing[@]}"
-  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}" "${PKM_APT_PACKAGES_FIRMWARE[@]}")
+  mapfile -t missing < <(pkm_missing_packages "${PKM_APT_PACKAGES[@]}" "${PKM_APT_PACKAGES_CAN[@]}" "${PKM_APT_PACKAGES_FUZZ[@]}" "${PKM_APT_PACKAGES_FIRMWARE[@]}" "${PKM_APT_PACKAGES_DOCS[@]}")
   if [[ ${#missing[@]} -ne 0 ]]; then
     echo "install-deps: still missing after apt-get: ${missing[*]}" >&2
     return 1

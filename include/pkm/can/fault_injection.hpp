@@ -23,7 +23,7 @@ struct FaultInjection {
   std::uint16_t code{0x2310};     ///< 0x603F error code (default: continuous over-current)
 };
 
-/// Parses AXIS@SECONDS[:HEXCODE]; on failure `why` says what is wrong.
+/// Parses `AXIS@SECONDS[:HEXCODE]`; on failure `why` says what is wrong.
 inline std::optional<FaultInjection> parse_fault_injection(std::string_view text, std::string& why) {
   FaultInjection f;
   const auto at = text.find('@');

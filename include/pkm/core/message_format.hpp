@@ -72,7 +72,7 @@ namespace pkm {
 
 /// `text` fit to echo on a terminal in an error message: printable ASCII and
 /// valid UTF-8 kept; control characters (ESC, CR, …), DEL, C1 controls and
-/// invalid bytes written as \xHH; at most `max_chars` bytes of the result,
+/// invalid bytes written as `\xHH`; at most `max_chars` bytes of the result,
 /// then "…". Names, keys and values read from files or servers go through
 /// this before they reach a message (docs/robustness.md, "echoes").
 inline std::string printable(std::string_view text, std::size_t max_chars = 80) {

@@ -3,8 +3,8 @@
 /// The URDF route for a robot description (docs/robot-format.md §URDF):
 /// each leg an ordinary branch base → slider (prismatic) → rod (revolute) →
 /// massless cut link at the spherical joint, the platform hung from leg 1,
-/// each loop closure a top-level <loop_joint type="spherical"> element and the
-/// actuated joints marked by <transmission> elements.
+/// each loop closure a top-level `<loop_joint type="spherical">` element and the
+/// actuated joints marked by `<transmission>` elements.
 
 #include <string>
 

@@ -3,10 +3,10 @@
 /// CycleRecord → CSV, one row per cycle, for PlotJuggler / gnuplot / pandas:
 /// unique column names, the first column `t` strictly increasing. Runs in the
 /// non-real-time writer thread (session.hpp). Columns (docs/control.md):
-///   t, <a>_ref, <b>_ref, <c>_ref, <a>, <b>, <c>, h1..h3, F1..F3,
-///   wake_latency_us, compute_us, tau1..tau3, e_<a>, e_<b>, e_<c>, s1..s3,
-///   <a>_true, <b>_true, <c>_true, h1_ref..h3_ref, limit_flags, stop_reason,
-///   late, skipped_before, cycle
+///   `t, <a>_ref, <b>_ref, <c>_ref, <a>, <b>, <c>, h1..h3, F1..F3,`
+///   `wake_latency_us, compute_us, tau1..tau3, e_<a>, e_<b>, e_<c>, s1..s3,`
+///   `<a>_true, <b>_true, <c>_true, h1_ref..h3_ref, limit_flags, stop_reason,`
+///   `late, skipped_before, cycle`
 /// with (a, b, c) = (z, alpha, beta) for the 3-PRS and (x, y, z) for the delta.
 
 #include <array>
