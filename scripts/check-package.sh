@@ -7,7 +7,9 @@
 #   2. pkm_consumer_io — find_package(pkmcore COMPONENTS io), loads the
 #      installed huang2025.yaml; pkm_consumer_all — every installed component
 #      (io, sim, rt, …) found and linked (full builds only; a PKM_CORE_ONLY
-#      tree installs only the core).
+#      tree installs only the core);
+#   3. examples/cpp — the three C++ examples, built from the prefix and run
+#      (full builds only).
 # Each checks huang2025 inverse kinematics at the home pose (h = 0.2537715508 m).
 #
 #   scripts/check-package.sh BUILD_DIR [WORK_DIR]
@@ -88,6 +90,17 @@ if [[ $with_io == ON ]]; then
   cmake --build "$work/consumer-io" -j"$jobs" --target pkm_consumer_io pkm_consumer_all
   "$work/consumer-io/pkm_consumer_io"
   "$work/consumer-io/pkm_consumer_all"
+
+  # The C++ examples a user copies (examples/cpp/): built from the installed
+  # package only, and each run (each checks its own result and exits 1 otherwise).
+  echo "check-package: examples/cpp (ik_fk, inverse_dynamics, closed_loop_simulation)"
+  cmake -S "$repo/examples/cpp" -B "$work/examples" "${common[@]}" -DCMAKE_CXX_FLAGS="-Werror"
+  check_found_in_prefix "$work/examples"
+  cmake --build "$work/examples" -j"$jobs"
+  for example in ik_fk inverse_dynamics closed_loop_simulation; do
+    echo "check-package: running examples/cpp $example"
+    "$work/examples/$example"
+  done
 else
   echo "check-package: consumer 2/2 not applicable: PKM_CORE_ONLY build installs only pkm::core"
 fi

@@ -4,6 +4,8 @@
 #   1. ci        Release, warnings as errors, everything; every public header of
 #                the compiled libraries alone; ctest runs every test (unit,
 #                timing, …; the `package` test is stage 6)
+#   docs         the Doxygen API reference (target docs); a documentation error in a
+#                public header fails (cmake/PkmApiDocs.cmake)
 #   2. asan      AddressSanitizer + UndefinedBehaviorSanitizer build of the areas
 #                that handle raw memory, threads, sockets, C libraries; unit tests
 #   3. firmware  PKM_CORE_ONLY with -fno-exceptions -fno-rtti: every public core
@@ -19,7 +21,8 @@
 #                PKM_FUZZ_SECONDS (default 8) from its seed corpus; fails on any
 #                finding (scripts/fuzz.sh)
 #   6. package   install into a scratch prefix, build and run test/consumer
-#                (find_package(pkmcore)) — for the full and the core-only tree
+#                (find_package(pkmcore)) — for the full and the core-only tree —
+#                and the C++ examples (examples/cpp/) against the full tree's install
 # Exits non-zero on the first failure.
 #
 #   scripts/test.sh
@@ -27,7 +30,7 @@
 # PKM_BUILD_DIR_PREFIX (default <repo>/build-: build-ci, build-asan, build-firmware,
 # build-fuzz, build-fw-m7, …), PKM_FUZZ_SECONDS (per fuzz target, default 8),
 # PKM_FW_DURATION_S (simulated seconds of the firmware runs, default 2),
-# PKM_TEST_STAGES (default "ci asan firmware firmware-qemu fuzz package"; a subset for
+# PKM_TEST_STAGES (default "ci docs asan firmware firmware-qemu fuzz package"; a subset for
 # local runs — package installs the ci and firmware trees and firmware-qemu runs
 # the ci tree's pkm, so they must be built).
 set -euo pipefail
@@ -40,7 +43,7 @@ ci_dir=${build_prefix}ci
 asan_dir=${build_prefix}asan
 firmware_dir=${build_prefix}firmware
 fuzz_dir=${build_prefix}fuzz
-stages=" ${PKM_TEST_STAGES:-ci asan firmware firmware-qemu fuzz package} "
+stages=" ${PKM_TEST_STAGES:-ci docs asan firmware firmware-qemu fuzz package} "
 wanted() { [[ $stages == *" $1 "* ]]; }
 
 stage_name=setup
@@ -101,6 +104,16 @@ if wanted ci; then
   if [[ $timing_tests =~ Total\ Tests:\ [1-9] ]]; then
     ctest --test-dir "$ci_dir" --output-on-failure -L timing
   fi
+  stage_done
+fi
+
+if wanted docs; then
+  # The Doxygen API reference of the public headers; a documentation error fails
+  # (WARN_AS_ERROR, cmake/PkmApiDocs.cmake).
+  stage docs
+  cmake --preset ci -B "$ci_dir" >/dev/null
+  cmake --build "$ci_dir" --target docs
+  echo "API reference: $ci_dir/docs/api/html/index.html"
   stage_done
 fi
 
