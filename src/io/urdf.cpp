@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -226,6 +227,8 @@ class UrdfReader {
         const Mat3<double> R_L_I = R_rod_L.transpose() * T_rod_I.linear();
         rods[i].mass_kg = in.mass;
         rods[i].inertia_com_L = R_L_I * I_I * R_L_I.transpose();
+        // write_prs3_urdf lifts an axial moment below the negligible value to it.
+        if (rods[i].inertia_com_L(0, 0) == kUrdfNegligibleInertiaKgm2) rods[i].inertia_com_L(0, 0) = 0;
         const Vec3<double> com = T_rod_I.translation();
         rods[i].com_from_slider_m = com.dot(x_L);
         const double off_axis = (com - rods[i].com_from_slider_m * x_L).norm();
@@ -304,11 +307,23 @@ class UrdfReader {
     model_->getLinks(links);
     const std::set<std::string> bodies{"slider_1", "slider_2", "slider_3", "rod_1",    "rod_2",
                                        "rod_3",    "platform", "payload"};
+    // A link that is no body may carry the negligible inertia write_prs3_urdf
+    // gives the moving dummy links (for MuJoCo); it is dropped.
     for (const auto& l : links) {
-      if (l->inertial && l->inertial->mass != 0 && !bodies.contains(l->name))
-        fail("link '" + l->name + "'", "has mass " + fmt(l->inertial->mass) +
+      if (!l->inertial || bodies.contains(l->name)) continue;
+      const auto& in = *l->inertial;
+      if (std::abs(in.mass) > kUrdfNegligibleMassKg)
+        fail("link '" + l->name + "'", "has mass " + fmt(in.mass) +
                                            " kg but pkmcore's 3-PRS has no such body (cut links, dummy "
-                                           "links and the base are massless)");
+                                           "links and the base carry at most " +
+                                           fmt(kUrdfNegligibleMassKg) + " kg)");
+      const double largest = std::max({std::abs(in.ixx), std::abs(in.iyy), std::abs(in.izz), std::abs(in.ixy),
+                                       std::abs(in.ixz), std::abs(in.iyz)});
+      if (largest > kUrdfNegligibleInertiaKgm2)
+        fail("link '" + l->name + "'", "has inertia " + fmt(largest) +
+                                           " kg m² but pkmcore's 3-PRS has no such body (cut links, dummy "
+                                           "links and the base carry at most " +
+                                           fmt(kUrdfNegligibleInertiaKgm2) + " kg m²)");
     }
 
     // Actuation: exactly the three slider joints.
@@ -536,6 +551,70 @@ class UrdfReader {
 
 }  // namespace
 
+namespace {
+
+/// Sizes of the shapes written as <visual> and <collision> (docs/robot-format.md
+/// §Geometry), all scaled by the rod length l so that every robot is drawn in
+/// proportion; the collision shapes leave a clearance at every joint whose
+/// bodies MuJoCo would otherwise let collide (rod ends, slider and column).
+struct UrdfShapes {
+  double rod_radius_m;          ///< rod cylinder, l/40
+  double rod_end_clearance_m;   ///< rod cylinder stops this short of A and B, l/10
+  double slider_side_m;         ///< slider cube centred on A, l/8
+  double column_radius_m;       ///< column cylinder, slider side/4
+  double column_offset_m;       ///< column axis radially outward of A: side/2 + side/8 gap + radius
+  double column_bottom_m;       ///< column from slider_min − side/2 (−l without a finite stroke)
+  double column_top_m;          ///< to slider_max + side/2 (+l without a finite stroke)
+  double platform_radius_m;     ///< platform disc, 0.8 r
+  double platform_thickness_m;  ///< platform disc, 2 × rod radius
+};
+
+UrdfShapes shapes_for(const prs3::Parameters<double>& p) {
+  const double l = p.rod_length_m;
+  UrdfShapes s{};
+  s.rod_radius_m = l / 40;
+  s.rod_end_clearance_m = l / 10;
+  s.slider_side_m = l / 8;
+  s.column_radius_m = s.slider_side_m / 4;
+  s.column_offset_m = s.slider_side_m / 2 + s.slider_side_m / 8 + s.column_radius_m;
+  const bool stroke = std::isfinite(p.limits.slider_min_m) && std::isfinite(p.limits.slider_max_m);
+  s.column_bottom_m = stroke ? p.limits.slider_min_m - s.slider_side_m / 2 : -l;
+  s.column_top_m = stroke ? p.limits.slider_max_m + s.slider_side_m / 2 : l;
+  s.platform_radius_m = 0.8 * p.platform_radius_m;
+  s.platform_thickness_m = 2 * s.rod_radius_m;
+  return s;
+}
+
+/// One shape as a <visual> (coloured by a top-level material) and the same
+/// shape as a <collision>.
+void write_shape(std::ostringstream& out, const std::string& xyz, const std::string& rpy,
+                 const std::string& geometry, const std::string& material) {
+  const std::string origin = "<origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/>";
+  out << "    <visual>\n      " << origin << "\n      <geometry>" << geometry << "</geometry>\n"
+      << "      <material name=\"" << material << "\"/>\n    </visual>\n"
+      << "    <collision>\n      " << origin << "\n      <geometry>" << geometry << "</geometry>\n"
+      << "    </collision>\n";
+}
+
+std::string cylinder(double radius, double length) {
+  return "<cylinder radius=\"" + num(radius) + "\" length=\"" + num(length) + "\"/>";
+}
+
+std::string cube(double side) { return "<box size=\"" + triple(side, side, side) + "\"/>"; }
+
+/// Mass and inertia of a link that moves but is no body of pkmcore's model.
+void write_negligible_inertial(std::ostringstream& out) {
+  write_inertial(out, kUrdfNegligibleMassKg, Vec3<double>::Zero(),
+                 kUrdfNegligibleInertiaKgm2 * Mat3<double>::Identity());
+}
+
+std::string limit(double lower, double upper, double effort, double velocity) {
+  return "<limit lower=\"" + num(lower) + "\" upper=\"" + num(upper) + "\" effort=\"" + num(effort) +
+         "\" velocity=\"" + num(velocity) + "\"/>";
+}
+
+}  // namespace
+
 std::string write_prs3_urdf(const prs3::Parameters<double>& p, const std::string& robot_name) {
   const double R = p.base_radius_m, r = p.platform_radius_m, l = p.rod_length_m;
   const double s = p.slider_branch == prs3::SliderBranch::kAbove ? 1.0 : -1.0;
@@ -545,14 +624,52 @@ std::string write_prs3_urdf(const prs3::Parameters<double>& p, const std::string
   // = Ry(θ) e_x with θ = atan2(s √(l² − (R − r)²), r − R).
   const double vertical = std::sqrt(std::max(0.0, l * l - (R - r) * (R - r)));
   const double theta = std::atan2(s * vertical, r - R);
+  // Joint limits (docs/robot-format.md §Limits). Sliders: the stroke, the
+  // speed limit (kUrdfDefaultSliderSpeedMps without one) and the force limit
+  // (without one the rated screw force 2π η τ_rated / P, Huang 2025 eq. (56)).
+  // Rod joints: the rod angle limit, |θ| ≤ θ_max with θ = s (θ_h + q) − π/2
+  // (compute_rod_angles; θ_h = the home pitch above). Passive joints carry no
+  // actuator; their effort and speed are the nominal F·l and v/l.
+  const double speed_mps = finite_or(p.limits.slider_speed_max_m_s, kUrdfDefaultSliderSpeedMps);
+  const double force_N = finite_or(p.limits.force_max_N, 2 * std::numbers::pi * p.actuator.efficiency *
+                                                             p.actuator.rated_torque_Nm / p.actuator.screw_lead_m);
+  const double rod_angle_max = std::min(finite_or(p.limits.rod_angle_max_rad, std::numbers::pi), std::numbers::pi);
+  const double rod_centre = s * std::numbers::pi / 2 - theta;
+  const std::string slider_limit = limit(finite_or(p.limits.slider_min_m, -1000),
+                                         finite_or(p.limits.slider_max_m, 1000), force_N, speed_mps);
+  const std::string rod_limit = limit(rod_centre - rod_angle_max, rod_centre + rod_angle_max, force_N * l, speed_mps / l);
+  const std::string sphere_limit =
+      "<limit effort=\"" + num(force_N * l) + "\" velocity=\"" + num(speed_mps / l) + "\"/>";
+  const UrdfShapes shape = shapes_for(p);
+  // MuJoCo needs a positive definite inertia. A slender rod's axial moment
+  // (x of L) may be 0; the rod turns only about its hinge (y of L), so that
+  // moment enters no dynamics: below the negligible value it is written as it
+  // (and read back as 0, docs/robot-format.md §Negligible inertia).
+  Mat3<double> rod_inertia = p.rod.inertia_com_L;
+  if (rod_inertia(0, 0) < kUrdfNegligibleInertiaKgm2) rod_inertia(0, 0) = kUrdfNegligibleInertiaKgm2;
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n"
       << "<!-- 3-PRS '" << robot_name << "' written by pkmcore (write_prs3_urdf); convention:\n"
       << "     docs/robot-format.md §URDF. Zero configuration = home pose (sliders at h = 0, platform\n"
       << "     level at z = " << num(-s * vertical) << " m). Joint <limit>s and transmission reductions are\n"
-      << "     informational: the robot YAML's limits/actuator keys are authoritative. -->\n"
-      << "<robot name=\"" << robot_name << "\">\n";
-  write_link(out, "base", "base frame W: origin at the centre of the column circle, Z up");
+      << "     informational: the robot YAML's limits/actuator keys are authoritative. Links that move\n"
+      << "     but are no body of the model carry a negligible " << num(kUrdfNegligibleMassKg) << " kg and "
+      << num(kUrdfNegligibleInertiaKgm2) << " kg m²\n"
+      << "     (sliders: that rotational inertia; a slider only translates) so MuJoCo loads the file. -->\n"
+      << "<robot name=\"" << robot_name << "\">\n"
+      << "  <material name=\"column\"><color rgba=\"0.6 0.6 0.6 1\"/></material>\n"
+      << "  <material name=\"slider\"><color rgba=\"0.2 0.4 0.8 1\"/></material>\n"
+      << "  <material name=\"rod\"><color rgba=\"0.9 0.6 0.1 1\"/></material>\n"
+      << "  <material name=\"platform\"><color rgba=\"0.3 0.7 0.3 1\"/></material>\n\n";
+  out << "  <!-- base frame W: origin at the centre of the column circle, Z up; the three columns -->\n"
+      << "  <link name=\"base\">\n";
+  for (int i = 0; i < 3; ++i) {
+    const double phi = p.column_azimuth_rad[i], at = R + shape.column_offset_m;
+    write_shape(out, triple(at * std::cos(phi), at * std::sin(phi), (shape.column_bottom_m + shape.column_top_m) / 2),
+                "0 0 0", cylinder(shape.column_radius_m, shape.column_top_m - shape.column_bottom_m), "column");
+  }
+  out << "  </link>\n";
+  const double rod_cylinder = l - 2 * shape.rod_end_clearance_m;
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
     const double phi = p.column_azimuth_rad[i];
@@ -560,19 +677,18 @@ std::string write_prs3_urdf(const prs3::Parameters<double>& p, const std::string
     std::snprintf(degrees, sizeof degrees, "%.10g", phi * 180 / std::numbers::pi);
     out << "\n  <!-- leg " << n << ": column at azimuth " << degrees << " deg -->\n";
     out << "  <link name=\"slider_" << n << "\">\n";
-    write_inertial(out, p.slider_mass_kg, Vec3<double>::Zero(), Mat3<double>::Zero());
+    write_inertial(out, p.slider_mass_kg, Vec3<double>::Zero(), kUrdfNegligibleInertiaKgm2 * Mat3<double>::Identity());
+    write_shape(out, "0 0 0", "0 0 0", cube(shape.slider_side_m), "slider");
     out << "  </link>\n";
     write_joint(out, "slider_" + n + "_joint", "prismatic", "base", "slider_" + n,
-                triple(R * std::cos(phi), R * std::sin(phi), 0), triple(0, 0, phi), "0 0 1",
-                "<limit lower=\"" + num(finite_or(p.limits.slider_min_m, -1000)) + "\" upper=\"" +
-                    num(finite_or(p.limits.slider_max_m, 1000)) + "\" effort=\"" +
-                    num(finite_or(p.limits.force_max_N, 0)) + "\" velocity=\"0\"/>");
+                triple(R * std::cos(phi), R * std::sin(phi), 0), triple(0, 0, phi), "0 0 1", slider_limit);
     out << "  <link name=\"rod_" << n << "\">\n";
-    write_inertial(out, p.rod.mass_kg, Vec3<double>(p.rod.com_from_slider_m, 0, 0), p.rod.inertia_com_L);
+    write_inertial(out, p.rod.mass_kg, Vec3<double>(p.rod.com_from_slider_m, 0, 0), rod_inertia);
+    write_shape(out, triple(l / 2, 0, 0), triple(0, std::numbers::pi / 2, 0),
+                cylinder(shape.rod_radius_m, rod_cylinder), "rod");
     out << "  </link>\n";
     write_joint(out, "rod_" + n + "_joint", "revolute", "slider_" + n, "rod_" + n, "0 0 0", triple(0, theta, 0),
-                "0 1 0", "<limit lower=\"" + num(-std::numbers::pi) + "\" upper=\"" + num(std::numbers::pi) +
-                             "\" effort=\"0\" velocity=\"0\"/>");
+                "0 1 0", rod_limit);
     write_link(out, "rod_" + n + "_tip", "massless cut link at the spherical joint of leg " + n);
     write_joint(out, "rod_" + n + "_tip_joint", "fixed", "rod_" + n, "rod_" + n + "_tip", triple(l, 0, 0),
                 triple(0, -theta, 0));
@@ -580,19 +696,23 @@ std::string write_prs3_urdf(const prs3::Parameters<double>& p, const std::string
   // The platform hangs from leg 1 through a spherical joint written as three
   // revolute joints about x, y, z of the base frame (at the home pose).
   const double phi1 = p.column_azimuth_rad[0];
-  out << "\n  <!-- spherical joint of leg 1 as three revolute joints through one point -->\n";
+  out << "\n  <!-- spherical joint of leg 1 as three revolute joints through one point; their links\n"
+      << "       carry the negligible inertia -->\n";
   const char* axes[3] = {"1 0 0", "0 1 0", "0 0 1"};
   std::string parent = "rod_1_tip";
   for (int k = 0; k < 3; ++k) {
     const std::string child = std::string("rod_1_sphere_") + "xyz"[k];
-    write_link(out, child);
+    out << "  <link name=\"" << child << "\">\n";
+    write_negligible_inertial(out);
+    out << "  </link>\n";
     write_joint(out, "rod_1_sphere_" + std::string(1, "xyz"[k]) + "_joint", "continuous", parent, child, "0 0 0",
-                k == 0 ? triple(0, 0, -phi1) : "0 0 0", axes[k]);
+                k == 0 ? triple(0, 0, -phi1) : "0 0 0", axes[k], sphere_limit);
     parent = child;
   }
   const double psi1 = p.platform_joint_azimuth_rad[0];
   out << "  <link name=\"platform\">\n";
   write_inertial(out, p.platform.mass_kg, p.platform.com_B_m, p.platform.inertia_com_B);
+  write_shape(out, "0 0 0", "0 0 0", cylinder(shape.platform_radius_m, shape.platform_thickness_m), "platform");
   out << "  </link>\n";
   write_joint(out, "platform_joint", "fixed", parent, "platform",
               triple(-r * std::cos(psi1), -r * std::sin(psi1), 0), "0 0 0");

@@ -170,3 +170,6 @@ pkm_cli_test(pkm_cli.info_huang2025 0
   "home sliders +h = 0.4, 0.4, 0.4 m.*drive scale +tau/F = 0.000884194 m"
   info --robot huang2025)
 pkm_cli_test(pkm_cli.info_missing_robot 2 "no_such_robot" info --robot no_such_robot)
+
+# `pkm urdf` loaded by MuJoCo and Pinocchio (label interop; test/interop/urdf_interop.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/urdf_interop.cmake)

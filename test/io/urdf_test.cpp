@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/inverse_kinematics.hpp"
@@ -200,6 +201,95 @@ TEST(Urdf, ShippedUrdfIsWhatTheWriterProduces) {
   EXPECT_EQ(text.str(), write_prs3_urdf(robot.prs3, "huang2025"));
 }
 
+std::string huang_urdf_for_shapes() {
+  return write_prs3_urdf(load_robot(test::source_path("config/robots/huang2025.yaml")).prs3, "huang2025");
+}
+
+TEST(Urdf, EveryMovingLinkHasMassAndInertiaMuJoCoAccepts) {
+  // MuJoCo: "mass and inertia of moving bodies must be larger than mjMINVAL"
+  // (1e-15); the fixed links are merged into their parents first.
+  for (const char* name : {"huang2025", "wang2016", "chen2021", "huang2025-actual"}) {
+    SCOPED_TRACE(name);
+    const prs3::Parameters<double> p = load_robot(test::source_path(std::string("config/robots/") + name + ".yaml")).prs3;
+    const auto model = urdf::parseURDF(write_prs3_urdf(p, name));
+    ASSERT_TRUE(model);
+    std::vector<urdf::LinkSharedPtr> links;
+    model->getLinks(links);
+    int moving = 0;
+    for (const auto& link : links) {
+      if (!link->parent_joint || link->parent_joint->type == urdf::Joint::FIXED) continue;
+      SCOPED_TRACE(link->name);
+      ++moving;
+      ASSERT_TRUE(link->inertial);
+      EXPECT_GT(link->inertial->mass, 1e-15);
+      EXPECT_GT(link->inertial->ixx + link->inertial->iyy + link->inertial->izz, 1e-15);
+      const bool dummy = link->name.starts_with("rod_1_sphere_");
+      if (dummy) {
+        EXPECT_EQ(link->inertial->mass, kUrdfNegligibleMassKg);
+        EXPECT_EQ(link->inertial->ixx, kUrdfNegligibleInertiaKgm2);
+      }
+    }
+    EXPECT_EQ(moving, 9);  // three sliders, three rods, three dummy links
+  }
+}
+
+TEST(Urdf, JointLimitsAreNonZeroAndTheRobots) {
+  for (const char* name : {"huang2025", "wang2016", "chen2021"}) {
+    SCOPED_TRACE(name);
+    const prs3::Parameters<double> p = load_robot(test::source_path(std::string("config/robots/") + name + ".yaml")).prs3;
+    const auto model = urdf::parseURDF(write_prs3_urdf(p, name));
+    ASSERT_TRUE(model);
+    // Independent of the writer's fallbacks: the rated screw force by hand.
+    const double force = std::isfinite(p.limits.force_max_N)
+                             ? p.limits.force_max_N
+                             : 2 * std::numbers::pi * p.actuator.efficiency * p.actuator.rated_torque_Nm /
+                                   p.actuator.screw_lead_m;
+    const double s = p.slider_branch == prs3::SliderBranch::kAbove ? 1 : -1;
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      const auto slider = model->getJoint("slider_" + n + "_joint");
+      ASSERT_TRUE(slider && slider->limits);
+      EXPECT_EQ(slider->limits->lower, p.limits.slider_min_m);
+      EXPECT_EQ(slider->limits->upper, p.limits.slider_max_m);
+      EXPECT_NEAR(slider->limits->effort, force, 1e-9 * force);
+      EXPECT_EQ(slider->limits->velocity, kUrdfDefaultSliderSpeedMps);  // no shipped robot sets a speed limit
+      const auto rod = model->getJoint("rod_" + n + "_joint");
+      ASSERT_TRUE(rod && rod->limits);
+      EXPECT_GT(rod->limits->effort, 0);
+      EXPECT_GT(rod->limits->velocity, 0);
+      // At either end of its range the rod leans ±rod_angle_max from its column,
+      // measured as compute_rod_angles does: θ = atan2(−u·d, −s d_z).
+      const Eigen::Isometry3d T_W_rod = world_pose(*model, "rod_" + n);
+      const Vec3<double> u(std::cos(p.column_azimuth_rad[i]), std::sin(p.column_azimuth_rad[i]), 0);
+      for (const double q : {rod->limits->lower, rod->limits->upper}) {
+        const Vec3<double> d = T_W_rod.linear() * Eigen::AngleAxisd(q, Vec3<double>::UnitY()) * Vec3<double>::UnitX();
+        const double angle = std::atan2(-u.dot(d), -s * d.z());
+        EXPECT_NEAR(std::abs(angle), p.limits.rod_angle_max_rad, 1e-12) << "leg " << n << " q " << q;
+      }
+      for (const char* axis : {"x", "y", "z"}) {
+        if (i > 0) break;
+        const auto sphere = model->getJoint(std::string("rod_1_sphere_") + axis + "_joint");
+        ASSERT_TRUE(sphere && sphere->limits);
+        EXPECT_GT(sphere->limits->effort, 0);
+        EXPECT_GT(sphere->limits->velocity, 0);
+      }
+    }
+  }
+}
+
+TEST(Urdf, EveryBodyHasAVisualAndACollisionShape) {
+  const auto model = urdf::parseURDF(huang_urdf_for_shapes());
+  ASSERT_TRUE(model);
+  for (const char* name : {"base", "slider_1", "slider_2", "slider_3", "rod_1", "rod_2", "rod_3", "platform"}) {
+    SCOPED_TRACE(name);
+    const auto link = model->getLink(name);
+    ASSERT_TRUE(link);
+    EXPECT_FALSE(link->visual_array.empty());
+    EXPECT_EQ(link->visual_array.size(), link->collision_array.size());
+  }
+  EXPECT_EQ(model->getLink("base")->visual_array.size(), 3u);  // the columns
+}
+
 // ---------------------------------------------------------------------------
 // Malformed URDFs
 
@@ -338,6 +428,17 @@ TEST(UrdfErrors, MassOnACutLink) {
                             "<link name=\"rod_3_tip\"><inertial><mass value=\"0.1\"/>"
                             "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>"),
                     "link 'rod_3_tip'", "has mass 0.1 kg");
+}
+
+TEST(UrdfErrors, InertiaOnACutLink) {
+  // A mass within the negligible one but a real inertia is still refused.
+  expect_urdf_error(replace(huang_urdf(), "<link name=\"rod_3_tip\"/>",
+                            "<link name=\"rod_3_tip\"><inertial><mass value=\"1e-10\"/>"
+                            "<inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>"),
+                    "link 'rod_3_tip'", "has inertia 0.001 kg m²");
+  // Twice the negligible mass is refused too.
+  expect_urdf_error(replace(huang_urdf(), "<mass value=\"1e-09\"/>", "<mass value=\"2e-09\"/>"),
+                    "link 'rod_1_sphere_x'", "has mass 2e-09 kg");
 }
 
 TEST(UrdfErrors, LegsThatDiffer) {

@@ -12,6 +12,20 @@
 
 namespace pkm::io {
 
+/// Mass that write_prs3_urdf gives the links that move but are no body of
+/// pkmcore's model (the dummy links rod_1_sphere_{x,y,z} of leg 1's spherical
+/// joint), kg: MuJoCo refuses a moving body without mass and inertia (above
+/// its mjMINVAL = 1e-15). read_prs3_urdf drops a mass up to this on a link that
+/// is no body (docs/robot-format.md §Negligible inertia).
+inline constexpr double kUrdfNegligibleMassKg = 1e-9;
+/// Principal moments written with kUrdfNegligibleMassKg, and the rotational
+/// inertia written for the sliders (a slider only translates, so the model has
+/// none), kg m². read_prs3_urdf drops it likewise.
+inline constexpr double kUrdfNegligibleInertiaKgm2 = 1e-12;
+/// Slider speed limit written as the prismatic joints' <limit velocity> when
+/// the robot has no limits.slider_speed_max, m/s.
+inline constexpr double kUrdfDefaultSliderSpeedMps = 1.0;
+
 /// URDF text for a parametric 3-PRS (what `pkm urdf --robot X` writes).
 std::string write_prs3_urdf(const prs3::Parameters<double>& parameters,
                             const std::string& robot_name);

@@ -1,0 +1,288 @@
+#!/usr/bin/env python3
+"""Interop test of `pkm urdf` (ctest label `interop`, docs/robot-format.md
+§Loading the URDF in other tools): for every shipped prs3 robot, write its URDF
+with `pkm urdf` and
+
+* load it in MuJoCo (PyPI `mujoco`): bodies, joints, joint ranges and body
+  masses against the robot file, no contact at the home pose;
+* load it in Pinocchio (PyPI `pin`) with the loop constraints built from its
+  <loop_joint> elements by the snippet in docs/robot-format.md (run from the
+  document itself): the joint tree, per-joint masses and rod inertia against
+  the robot file, non-zero limits; then for a few poses, fix the sliders at the
+  heights `pkm ik` gives, close the loops in Pinocchio (Newton over the passive
+  joints) and compare Pinocchio's platform pose with pkmcore's full pose
+  (x, y, z and the rotation of alpha, beta, gamma in the robot's chart), to 1e-9;
+  at that configuration MuJoCo's body poses must equal Pinocchio's, to 1e-9.
+
+usage: urdf_interop.py PKM SOURCE_DIR WORK_DIR
+"""
+import csv
+import math
+import pathlib
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+KINEMATICS_TOL = 1e-9  # m and rotation-matrix entries (the issue's bound)
+MASS_TOL = 1e-12       # kg, kg m²: the values are printed to round-trip exactly
+NEGLIGIBLE_MASS = 1e-9  # kg, docs/robot-format.md §Negligible inertia
+NEGLIGIBLE_INERTIA = 1e-12  # kg m², the same section: also a rod's least axial moment
+# Poses relative to the home pose at mid-stroke: (dz m, alpha rad, beta rad).
+POSES = [(0.0, 0.0, 0.0), (0.02, 0.05, -0.03), (-0.03, -0.1, 0.08), (0.01, 0.15, 0.1), (0.0, -0.2, -0.15)]
+
+failures = []
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+        print("FAIL:", message)
+    return condition
+
+
+def doc_snippet(doc):
+    """The python block under '### Loading in Pinocchio with the loop constraints'."""
+    text = doc.read_text()
+    at = text.index("### Loading in Pinocchio with the loop constraints")
+    match = re.search(r"```python\n(.*?)```", text[at:], re.S)
+    namespace = {}
+    exec(compile(match.group(1), f"{doc} (Pinocchio snippet)", "exec"), namespace)
+    return namespace
+
+
+def read_yaml(path):
+    """The two levels of a robot file that this test needs (scalars, flow lists)."""
+    out, section = {}, None
+    for raw in path.read_text().splitlines():
+        line = raw.split("#", 1)[0].rstrip()
+        if not line.strip():
+            continue
+        m = re.match(r"^(\s*)([A-Za-z_0-9]+):\s*(.*)$", line)
+        if not m:
+            continue
+        indent, key, value = m.groups()
+        if not indent:
+            section = key
+            out[key] = value if value else {}
+        elif isinstance(out.get(section), dict) and len(indent) == 2:
+            out[section][key] = value
+    return out
+
+
+def number_list(text):
+    return [float(v) for v in text.strip("[] ").split(",")]
+
+
+def inertia_matrix(six):
+    xx, yy, zz, xy, xz, yz = six
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+
+
+def expected_bodies(robot_path):
+    """Masses and rod inertia from the robot file (from its URDF on the URDF route)."""
+    robot = read_yaml(robot_path)
+    e = {"chart": robot["rotation_chart"], "payload_mass": 0.0}
+    if "urdf" in robot:
+        links = {l.get("name"): l for l in ET.parse(robot_path.parent / robot["urdf"]).getroot().iter("link")}
+
+        def inertial(name):
+            i = links[name].find("inertial")
+            six = [float(i.find("inertia").get(k)) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")]
+            com = [float(v) for v in i.find("origin").get("xyz").split()]
+            return float(i.find("mass").get("value")), com, six
+
+        e["slider_mass"] = inertial("slider_1")[0]
+        e["rod_mass"], com, six = inertial("rod_1")
+        e["rod_com"], e["rod_inertia"] = com[0], inertia_matrix(six)
+        e["platform_mass"] = inertial("platform")[0]
+        if "payload" in links:
+            e["payload_mass"] = inertial("payload")[0]
+    else:
+        e["slider_mass"] = float(robot["slider"]["mass"])
+        e["rod_mass"] = float(robot["rod"]["mass"])
+        e["rod_com"] = float(robot["rod"]["com_from_slider"])
+        e["rod_inertia"] = inertia_matrix(number_list(robot["rod"]["inertia"]))
+        e["platform_mass"] = float(robot["platform"]["mass"])
+        if isinstance(robot.get("payload"), dict) and "mass" in robot["payload"]:
+            e["payload_mass"] = float(robot["payload"]["mass"])
+    limits = robot.get("limits", {})
+    e["slider_min"] = float(limits.get("slider_min", "-1000"))
+    e["slider_max"] = float(limits.get("slider_max", "1000"))
+    return e
+
+
+def rotation(chart, alpha, beta, gamma):
+    """pkmcore's charts (docs/kinematics.md): zyx R = Rz(γ)Ry(β)Rx(α), xyz R = Rx(α)Ry(β)Rz(γ)."""
+    def rx(a):
+        return np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+
+    def ry(a):
+        return np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+
+    def rz(a):
+        return np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+
+    if chart == "zyx":
+        return rz(gamma) @ ry(beta) @ rx(alpha)
+    if chart == "xyz":
+        return rx(alpha) @ ry(beta) @ rz(gamma)
+    raise ValueError(f"unknown rotation_chart {chart}")
+
+
+def run(*args):
+    return subprocess.run(args, check=True, capture_output=True, text=True).stdout
+
+
+def check_mujoco(name, urdf, e):
+    model = mujoco.MjModel.from_xml_path(str(urdf))
+    # Static links are fused: world (+ base), slider_i, rod_i (+ tip), the three
+    # sphere links (the last + platform + payload).
+    check(model.nbody == 10, f"{name} MuJoCo: nbody {model.nbody}, expected 10")
+    check(model.njnt == 9, f"{name} MuJoCo: njnt {model.njnt}, expected 9")
+    # Collision shapes: three columns, three sliders, three rods, the platform.
+    check(model.ngeom == 10, f"{name} MuJoCo: ngeom {model.ngeom}, expected 10")
+    mass = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b): model.body_mass[b] for b in range(model.nbody)}
+    expected = {"rod_1_sphere_x": NEGLIGIBLE_MASS, "rod_1_sphere_y": NEGLIGIBLE_MASS,
+                "rod_1_sphere_z": NEGLIGIBLE_MASS + e["platform_mass"] + e["payload_mass"]}
+    for i in (1, 2, 3):
+        expected[f"slider_{i}"] = e["slider_mass"]
+        expected[f"rod_{i}"] = e["rod_mass"]
+    for body, m in expected.items():
+        check(abs(mass.get(body, -1) - m) <= MASS_TOL, f"{name} MuJoCo: body {body} mass {mass.get(body)}, expected {m}")
+    for j in range(model.njnt):
+        joint = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
+        slide = joint.startswith("slider_")
+        check(model.jnt_type[j] == (mujoco.mjtJoint.mjJNT_SLIDE if slide else mujoco.mjtJoint.mjJNT_HINGE),
+              f"{name} MuJoCo: joint {joint} type {model.jnt_type[j]}")
+        if slide:
+            check(np.allclose(model.jnt_range[j], [e["slider_min"], e["slider_max"]], rtol=0, atol=1e-12),
+                  f"{name} MuJoCo: joint {joint} range {model.jnt_range[j]}")
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    check(data.ncon == 0, f"{name} MuJoCo: {data.ncon} contacts at the home pose (collision shapes overlap)")
+    return model
+
+
+def check_pinocchio_tree(name, model, loops, e):
+    expected = {}
+    for i in (1, 2, 3):
+        expected[f"slider_{i}_joint"] = ("universe", "JointModelPZ", e["slider_mass"])
+        expected[f"rod_{i}_joint"] = (f"slider_{i}_joint", "JointModelRY", e["rod_mass"])
+    expected["rod_1_sphere_x_joint"] = ("rod_1_joint", "JointModelRUBX", NEGLIGIBLE_MASS)
+    expected["rod_1_sphere_y_joint"] = ("rod_1_sphere_x_joint", "JointModelRUBY", NEGLIGIBLE_MASS)
+    expected["rod_1_sphere_z_joint"] = ("rod_1_sphere_y_joint", "JointModelRUBZ",
+                                        NEGLIGIBLE_MASS + e["platform_mass"] + e["payload_mass"])
+    names = list(model.names)[1:]
+    check(sorted(names) == sorted(expected), f"{name} Pinocchio: joints {names}")
+    for joint, (parent, kind, mass) in expected.items():
+        if joint not in names:
+            continue
+        j = model.getJointId(joint)
+        check(model.names[model.parents[j]] == parent,
+              f"{name} Pinocchio: {joint} parent {model.names[model.parents[j]]}, expected {parent}")
+        check(model.joints[j].shortname() == kind, f"{name} Pinocchio: {joint} is {model.joints[j].shortname()}")
+        check(abs(model.inertias[j].mass - mass) <= MASS_TOL,
+              f"{name} Pinocchio: {joint} body mass {model.inertias[j].mass}, expected {mass}")
+    rod = model.inertias[model.getJointId("rod_2_joint")]
+    rod_inertia = e["rod_inertia"].copy()
+    rod_inertia[0, 0] = max(rod_inertia[0, 0], NEGLIGIBLE_INERTIA)  # the written axial moment
+    check(np.abs(rod.lever - [e["rod_com"], 0, 0]).max() <= MASS_TOL, f"{name} Pinocchio: rod COM {rod.lever}")
+    check(np.abs(rod.inertia - rod_inertia).max() <= MASS_TOL, f"{name} Pinocchio: rod inertia {rod.inertia}")
+    total = 3 * (e["slider_mass"] + e["rod_mass"]) + e["platform_mass"] + e["payload_mass"] + 3 * NEGLIGIBLE_MASS
+    check(abs(pin.computeTotalMass(model) - total) <= 1e-9, f"{name} Pinocchio: total mass {pin.computeTotalMass(model)}")
+    for what, values in (("velocity", model.velocityLimit), ("effort", model.effortLimit)):
+        check(np.all(values > 0) and np.all(np.isfinite(values)), f"{name} Pinocchio: {what} limits {values}")
+    check(len(loops) == 2, f"{name} Pinocchio: {len(loops)} loop constraints, expected 2")
+
+
+def mujoco_matches_pinocchio(mj_model, model, q):
+    """Largest difference of MuJoCo's body poses from Pinocchio's joint frames
+    at Pinocchio's configuration q (each MuJoCo body is the child link of the
+    joint of the same name + '_joint')."""
+    mj_data = mujoco.MjData(mj_model)
+    data = model.createData()
+    pin.forwardKinematics(model, data, q)
+    for j in range(mj_model.njnt):
+        joint = model.joints[model.getJointId(mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, j))]
+        value = q[joint.idx_q] if joint.nq == 1 else math.atan2(q[joint.idx_q + 1], q[joint.idx_q])
+        mj_data.qpos[mj_model.jnt_qposadr[j]] = value
+    mujoco.mj_kinematics(mj_model, mj_data)
+    worst = 0.0
+    for b in range(1, mj_model.nbody):
+        frame = data.oMi[model.getJointId(mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_BODY, b) + "_joint")]
+        worst = max(worst, np.abs(mj_data.xpos[b] - frame.translation).max(),
+                    np.abs(mj_data.xmat[b].reshape(3, 3) - frame.rotation).max())
+    return worst
+
+
+def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, work, mj_model):
+    info = run(pkm, "info", "--robot", str(robot_path))
+    z_home = float(re.search(r"home pose\s+z\s+(\S+)", info).group(1))
+    poses = work / f"{name}-poses.csv"
+    poses.write_text("z,alpha,beta\n" + "".join(f"{z_home + dz!r},{a!r},{b!r}\n" for dz, a, b in POSES))
+    ik = work / f"{name}-ik.csv"
+    run(pkm, "ik", "--robot", str(robot_path), "--in", str(poses), "--out", str(ik))
+    rows = list(csv.DictReader(ik.open()))
+    data = model.createData()
+    platform = model.getFrameId("platform")
+    sliders = [f"slider_{i}_joint" for i in (1, 2, 3)]
+    worst = worst_mj = 0.0
+    for row in rows:
+        check(row["reachable"] == "1", f"{name}: pose {row} unreachable for pkm ik")
+        h = [float(row[f"h{i}"]) for i in (1, 2, 3)]
+        # Start assembled: all sliders at their mean height is the home pose raised.
+        q = pin.neutral(model)
+        for joint, value in zip(sliders, [np.mean(h)] * 3):
+            q[model.joints[model.getJointId(joint)].idx_q] = value
+        q = close_loops(model, loops, q, sliders)
+        for joint, value in zip(sliders, h):
+            q[model.joints[model.getJointId(joint)].idx_q] = value
+        q = close_loops(model, loops, q, sliders)
+        pin.framesForwardKinematics(model, data, q)
+        pose = data.oMf[platform]
+        ours_p = np.array([float(row[k]) for k in ("x", "y", "z")])
+        ours_R = rotation(e["chart"], float(row["alpha"]), float(row["beta"]), float(row["gamma"]))
+        error = max(np.abs(pose.translation - ours_p).max(), np.abs(pose.rotation - ours_R).max())
+        worst = max(worst, error)
+        check(error <= KINEMATICS_TOL, f"{name}: Pinocchio's closed-loop platform pose differs from pkm ik's by "
+                                       f"{error:.3g} at z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}")
+        mj_error = mujoco_matches_pinocchio(mj_model, model, q)
+        check(mj_error <= KINEMATICS_TOL, f"{name}: MuJoCo's body poses differ from Pinocchio's by {mj_error:.3g}")
+        worst_mj = max(worst_mj, mj_error)
+    return worst, worst_mj, len(rows)
+
+
+def main():
+    pkm, source, work = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
+    work.mkdir(parents=True, exist_ok=True)
+    snippet = doc_snippet(source / "docs/robot-format.md")
+    robots = sorted(p for p in (source / "config/robots").glob("*.yaml")
+                    if re.search(r"^mechanism:\s*prs3\b", p.read_text(), re.M))
+    check(len(robots) >= 4, f"only {len(robots)} prs3 robots found in {source}/config/robots")
+    print(f"mujoco {mujoco.__version__}, pinocchio {pin.__version__}")
+    for robot_path in robots:
+        name = robot_path.stem
+        urdf = work / f"{name}.urdf"
+        run(pkm, "urdf", "--robot", str(robot_path), "--out", str(urdf))
+        e = expected_bodies(robot_path)
+        mj_model = check_mujoco(name, urdf, e)
+        model, loops = snippet["load_prs3_pinocchio"](str(urdf))
+        check_pinocchio_tree(name, model, loops, e)
+        worst, worst_mj, n = check_kinematics(name, urdf, robot_path, pkm, model, loops, snippet["close_loops"], e, work,
+                                    mj_model)
+        print(f"{name}: MuJoCo and Pinocchio load it; {n} poses, max |error| of the "
+              f"closed-loop platform pose vs pkm ik {worst:.3g}, of MuJoCo's body poses vs Pinocchio's {worst_mj:.3g}")
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        return 1
+    print("all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
