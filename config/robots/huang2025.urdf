@@ -4,7 +4,8 @@
      level at z = -0.2537715508089904 m). Joint <limit>s and transmission reductions are
      informational: the robot YAML's limits/actuator keys are authoritative. Links that move
      but are no body of the model carry a negligible 1e-09 kg and 1e-12 kg m²
-     (sliders: that rotational inertia; a slider only translates) so MuJoCo loads the file. -->
+     (sliders: that rotational inertia, a slider only translates; rods: at least that axial
+     moment, which enters no dynamics) so MuJoCo loads the file. -->
 <robot name="huang2025">
   <material name="column"><color rgba="0.6 0.6 0.6 1"/></material>
   <material name="slider"><color rgba="0.2 0.4 0.8 1"/></material>

@@ -8,11 +8,12 @@ with `pkm urdf` and
 * load it in Pinocchio (PyPI `pin`) with the loop constraints built from its
   <loop_joint> elements by the snippet in docs/robot-format.md (run from the
   document itself): the joint tree, per-joint masses and rod inertia against
-  the robot file, non-zero limits; then for a few poses, fix the sliders at the
-  heights `pkm ik` gives, close the loops in Pinocchio (Newton over the passive
-  joints) and compare Pinocchio's platform pose with pkmcore's full pose
-  (x, y, z and the rotation of alpha, beta, gamma in the robot's chart), to 1e-9;
-  at that configuration MuJoCo's body poses must equal Pinocchio's, to 1e-9.
+  the robot file, non-zero limits, the visual and collision shapes; then for a
+  few poses, fix the sliders at the heights `pkm ik` gives, close the loops in
+  Pinocchio (Newton over the passive joints) and compare Pinocchio's platform
+  pose with pkmcore's full pose (x, y, z and the rotation of alpha, beta, gamma
+  in the robot's chart), to 1e-9; at that configuration MuJoCo's body poses
+  must equal Pinocchio's, to 1e-9.
 
 usage: urdf_interop.py PKM SOURCE_DIR WORK_DIR
 """
@@ -220,6 +221,20 @@ def mujoco_matches_pinocchio(mj_model, model, q):
     return worst
 
 
+def check_pinocchio_geometry(name, urdf):
+    """The <visual> and <collision> shapes as Pinocchio's viewers get them."""
+    _, collision, visual = pin.buildModelsFromUrdf(str(urdf))
+    expected = {"base": ["Cylinder"] * 3, "platform": ["Cylinder"]}
+    for i in (1, 2, 3):
+        expected[f"slider_{i}"] = ["Box"]
+        expected[f"rod_{i}"] = ["Cylinder"]
+    for kind, geometry in (("visual", visual), ("collision", collision)):
+        shapes = {}
+        for g in geometry.geometryObjects:
+            shapes.setdefault(g.name.rsplit("_", 1)[0], []).append(type(g.geometry).__name__)
+        check(shapes == expected, f"{name} Pinocchio: {kind} shapes {shapes}")
+
+
 def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, work, mj_model):
     info = run(pkm, "info", "--robot", str(robot_path))
     z_home = float(re.search(r"home pose\s+z\s+(\S+)", info).group(1))
@@ -273,6 +288,7 @@ def main():
         mj_model = check_mujoco(name, urdf, e)
         model, loops = snippet["load_prs3_pinocchio"](str(urdf))
         check_pinocchio_tree(name, model, loops, e)
+        check_pinocchio_geometry(name, urdf)
         worst, worst_mj, n = check_kinematics(name, urdf, robot_path, pkm, model, loops, snippet["close_loops"], e, work,
                                     mj_model)
         print(f"{name}: MuJoCo and Pinocchio load it; {n} poses, max |error| of the "
