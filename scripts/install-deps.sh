@@ -19,8 +19,9 @@ PKM_APT_PACKAGES=(
   libcsv-dev libtinyxml-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
-# The CANopen interop test (ctest -L interop) runs python canopen from a venv
-# that test/interop/setup.sh makes with pip (PyPI).
+# The interop tests (ctest -L interop: CANopen, and the URDF in MuJoCo and
+# Pinocchio) run python canopen, mujoco and pin from a venv that
+# test/interop/setup.sh makes with pip (PyPI).
 PKM_APT_PACKAGES_CAN=(python3 python3-venv)
 # The libFuzzer targets (fuzz/, preset fuzz, scripts/fuzz.sh): clang 14 and its
 # runtime libraries (libFuzzer, ASan, UBSan).

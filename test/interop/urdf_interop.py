@@ -13,7 +13,7 @@ with `pkm urdf` and
   Pinocchio (Newton over the passive joints) and compare Pinocchio's platform
   pose with pkmcore's full pose (x, y, z and the rotation of alpha, beta, gamma
   in the robot's chart), to 1e-9; at that configuration MuJoCo's body poses
-  must equal Pinocchio's, to 1e-9.
+  must equal Pinocchio's, to 1e-9, with no contact between the shapes.
 
 usage: urdf_interop.py PKM SOURCE_DIR WORK_DIR
 """
@@ -204,7 +204,7 @@ def check_pinocchio_tree(name, model, loops, e):
 def mujoco_matches_pinocchio(mj_model, model, q):
     """Largest difference of MuJoCo's body poses from Pinocchio's joint frames
     at Pinocchio's configuration q (each MuJoCo body is the child link of the
-    joint of the same name + '_joint')."""
+    joint of the same name + '_joint'), and MuJoCo's number of contacts there."""
     mj_data = mujoco.MjData(mj_model)
     data = model.createData()
     pin.forwardKinematics(model, data, q)
@@ -212,13 +212,13 @@ def mujoco_matches_pinocchio(mj_model, model, q):
         joint = model.joints[model.getJointId(mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, j))]
         value = q[joint.idx_q] if joint.nq == 1 else math.atan2(q[joint.idx_q + 1], q[joint.idx_q])
         mj_data.qpos[mj_model.jnt_qposadr[j]] = value
-    mujoco.mj_kinematics(mj_model, mj_data)
+    mujoco.mj_forward(mj_model, mj_data)
     worst = 0.0
     for b in range(1, mj_model.nbody):
         frame = data.oMi[model.getJointId(mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_BODY, b) + "_joint")]
         worst = max(worst, np.abs(mj_data.xpos[b] - frame.translation).max(),
                     np.abs(mj_data.xmat[b].reshape(3, 3) - frame.rotation).max())
-    return worst
+    return worst, mj_data.ncon
 
 
 def check_pinocchio_geometry(name, urdf):
@@ -266,8 +266,9 @@ def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, 
         worst = max(worst, error)
         check(error <= KINEMATICS_TOL, f"{name}: Pinocchio's closed-loop platform pose differs from pkm ik's by "
                                        f"{error:.3g} at z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}")
-        mj_error = mujoco_matches_pinocchio(mj_model, model, q)
+        mj_error, contacts = mujoco_matches_pinocchio(mj_model, model, q)
         check(mj_error <= KINEMATICS_TOL, f"{name}: MuJoCo's body poses differ from Pinocchio's by {mj_error:.3g}")
+        check(contacts == 0, f"{name}: {contacts} MuJoCo contacts at z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}")
         worst_mj = max(worst_mj, mj_error)
     return worst, worst_mj, len(rows)
 
