@@ -637,7 +637,8 @@ std::string write_prs3_urdf(const prs3::Parameters<double>& p, const std::string
   const double rod_centre = s * std::numbers::pi / 2 - theta;
   const std::string slider_limit = limit(finite_or(p.limits.slider_min_m, -1000),
                                          finite_or(p.limits.slider_max_m, 1000), force_N, speed_mps);
-  const std::string rod_limit = limit(rod_centre - rod_angle_max, rod_centre + rod_angle_max, force_N * l, speed_mps / l);
+  const std::string rod_limit =
+      limit(rod_centre - rod_angle_max, rod_centre + rod_angle_max, force_N * l, speed_mps / l);
   const std::string sphere_limit =
       "<limit effort=\"" + num(force_N * l) + "\" velocity=\"" + num(speed_mps / l) + "\"/>";
   const UrdfShapes shape = shapes_for(p);

@@ -7,18 +7,20 @@ with `pkm urdf` and
   masses against the robot file, no contact at the home pose;
 * load it in Pinocchio (PyPI `pin`) with the loop constraints built from its
   <loop_joint> elements by the snippet in docs/robot-format.md (run from the
-  document itself): the joint tree, per-joint masses and rod inertia against
-  the robot file, non-zero limits, the visual and collision shapes; then for a
-  few poses, fix the sliders at the heights `pkm ik` gives, close the loops in
-  Pinocchio (Newton over the passive joints) and compare Pinocchio's platform
-  pose with pkmcore's full pose (x, y, z and the rotation of alpha, beta, gamma
-  in the robot's chart), to 1e-9; at that configuration MuJoCo's body poses
-  must equal Pinocchio's, to 1e-9, with no contact between the shapes.
+  document itself, as is its usage block): the joint tree, per-joint masses
+  and rod inertia against the robot file, non-zero limits, the visual and
+  collision shapes; then for a few poses, fix the sliders at the heights
+  `pkm ik` gives, close the loops in Pinocchio (Newton over the passive joints)
+  and compare Pinocchio's platform pose with pkmcore's full pose (x, y, z and
+  the rotation of alpha, beta, gamma in the robot's chart), to 1e-9; at that
+  configuration MuJoCo's body poses must equal Pinocchio's, to 1e-9, with no
+  contact between the shapes.
 
 usage: urdf_interop.py PKM SOURCE_DIR WORK_DIR
 """
 import csv
 import math
+import os
 import pathlib
 import re
 import subprocess
@@ -46,14 +48,43 @@ def check(condition, message):
     return condition
 
 
-def doc_snippet(doc):
-    """The python block under '### Loading in Pinocchio with the loop constraints'."""
+def doc_blocks(doc):
+    """The python blocks under '### Loading in Pinocchio with the loop constraints':
+    the functions, and their use."""
     text = doc.read_text()
     at = text.index("### Loading in Pinocchio with the loop constraints")
-    match = re.search(r"```python\n(.*?)```", text[at:], re.S)
+    blocks = re.findall(r"```python\n(.*?)```", text[at:], re.S)
+    return blocks[0], blocks[1]
+
+
+def doc_snippet(doc):
+    """The functions of the document's Pinocchio block, defined by running it."""
     namespace = {}
-    exec(compile(match.group(1), f"{doc} (Pinocchio snippet)", "exec"), namespace)
+    exec(compile(doc_blocks(doc)[0], f"{doc} (Pinocchio snippet)", "exec"), namespace)
     return namespace
+
+
+def check_doc_usage(doc, snippet, pkm, robot_path, work):
+    """The document's usage block, run as it stands in WORK (where huang2025.urdf
+    was written) with h from `pkm ik`, gives pkm ik's platform pose."""
+    poses = work / "doc-usage-poses.csv"
+    poses.write_text("z,alpha,beta\n0.16,0.1,-0.05\n")
+    ik = work / "doc-usage-ik.csv"
+    run(pkm, "ik", "--robot", str(robot_path), "--in", str(poses), "--out", str(ik))
+    row = next(csv.DictReader(ik.open()))
+    namespace = dict(snippet, h=[float(row[f"h{i}"]) for i in (1, 2, 3)])
+    cwd = pathlib.Path.cwd()
+    os.chdir(work)
+    try:
+        exec(compile(doc_blocks(doc)[1], f"{doc} (Pinocchio usage)", "exec"), namespace)
+    finally:
+        os.chdir(cwd)
+    pose = namespace["platform_pose"]
+    ours_p = np.array([float(row[k]) for k in ("x", "y", "z")])
+    ours_R = rotation("zyx", float(row["alpha"]), float(row["beta"]), float(row["gamma"]))
+    error = max(np.abs(pose.translation - ours_p).max(), np.abs(pose.rotation - ours_R).max())
+    check(error <= KINEMATICS_TOL, f"the document's usage block: platform pose off pkm ik's by {error:.3g}")
+    return error
 
 
 def read_yaml(path):
@@ -294,6 +325,8 @@ def main():
                                     mj_model)
         print(f"{name}: MuJoCo and Pinocchio load it; {n} poses, max |error| of the "
               f"closed-loop platform pose vs pkm ik {worst:.3g}, of MuJoCo's body poses vs Pinocchio's {worst_mj:.3g}")
+    error = check_doc_usage(source / "docs/robot-format.md", snippet, pkm, source / "config/robots/huang2025.yaml", work)
+    print(f"docs/robot-format.md's usage block on huang2025: platform pose vs pkm ik {error:.3g}")
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1
