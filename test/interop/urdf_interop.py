@@ -14,7 +14,10 @@ with `pkm urdf` and
   and compare Pinocchio's platform pose with pkmcore's full pose (x, y, z and
   the rotation of alpha, beta, gamma in the robot's chart), to 1e-9; at that
   configuration MuJoCo's body poses must equal Pinocchio's, to 1e-9, with no
-  contact between the shapes.
+  contact between the shapes, and the holding forces of `pkm id` must keep
+  Pinocchio's constrained model (pin.constraintDynamics with the loop
+  constraints) at rest: to 1e-9 m/s² without the negligible inertia, to 1e-6
+  with it.
 
 usage: urdf_interop.py PKM SOURCE_DIR WORK_DIR
 """
@@ -32,6 +35,12 @@ import numpy as np
 import pinocchio as pin
 
 KINEMATICS_TOL = 1e-9  # m and rotation-matrix entries (the issue's bound)
+# Static hold under pkm id's forces. Without the negligible inertia the model
+# is pkmcore's and stays at rest to rounding (1e-13 measured); with it, the
+# negligible bodies that pkmcore does not hold leave ~1e-7 (measured), far
+# below what a 1 % force error gives (0.1 m/s²).
+HOLD_ACCELERATION_TOL = 1e-9           # m/s², rad/s², negligible inertia removed
+HOLD_ACCELERATION_NEGLIGIBLE_TOL = 1e-6  # m/s², rad/s², the model as loaded
 MASS_TOL = 1e-12       # kg, kg m²: the values are printed to round-trip exactly
 NEGLIGIBLE_MASS = 1e-9  # kg, docs/robot-format.md §Negligible inertia
 NEGLIGIBLE_INERTIA = 1e-12  # kg m², the same section: also a rod's least axial moment
@@ -274,11 +283,38 @@ def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, 
     ik = work / f"{name}-ik.csv"
     run(pkm, "ik", "--robot", str(robot_path), "--in", str(poses), "--out", str(ik))
     rows = list(csv.DictReader(ik.open()))
-    data = model.createData()
-    platform = model.getFrameId("platform")
+    # Holding forces at rest from pkmcore's inverse dynamics (frictionless).
+    trajectory = work / f"{name}-rest.csv"
+    trajectory.write_text("z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta\n" +
+                          "".join(f"{row['z']},{row['alpha']},{row['beta']},0,0,0,0,0,0\n" for row in rows))
+    id_out = work / f"{name}-rest-id.csv"
+    run(pkm, "id", "--robot", str(robot_path), "--in", str(trajectory), "--out", str(id_out), "--friction", "off")
+    holding = [[float(r[f"F{i}"]) for i in (1, 2, 3)] for r in csv.DictReader(id_out.open())]
     sliders = [f"slider_{i}_joint" for i in (1, 2, 3)]
+    data = model.createData()
+    constraints = pin.StdVec_RigidConstraintModel()
+    for c in loops:
+        constraints.append(c)
+    constraint_datas = pin.StdVec_RigidConstraintData()
+    for c in loops:
+        constraint_datas.append(c.createData())
+    pin.initConstraintDynamics(model, data, constraints, constraint_datas)
+    # The same model without the negligible inertia (docs/robot-format.md
+    # §Negligible inertia): pkmcore's bodies only.
+    stripped = pin.Model(model)
+    for joint in ("rod_1_sphere_x_joint", "rod_1_sphere_y_joint", "rod_1_sphere_z_joint"):
+        j = stripped.getJointId(joint)
+        stripped.inertias[j] = stripped.inertias[j] - pin.Inertia(NEGLIGIBLE_MASS, np.zeros(3),
+                                                                  NEGLIGIBLE_INERTIA * np.eye(3))
+    for joint in sliders:
+        j = stripped.getJointId(joint)
+        stripped.inertias[j] = pin.Inertia(stripped.inertias[j].mass, stripped.inertias[j].lever, np.zeros((3, 3)))
+    stripped_data = stripped.createData()
+    pin.initConstraintDynamics(stripped, stripped_data, constraints, constraint_datas)
+    worst_hold = worst_hold_negligible = 0.0
+    platform = model.getFrameId("platform")
     worst = worst_mj = 0.0
-    for row in rows:
+    for row, forces in zip(rows, holding):
         check(row["reachable"] == "1", f"{name}: pose {row} unreachable for pkm ik")
         h = [float(row[f"h{i}"]) for i in (1, 2, 3)]
         # Start assembled: all sliders at their mean height is the home pose raised.
@@ -297,11 +333,27 @@ def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, 
         worst = max(worst, error)
         check(error <= KINEMATICS_TOL, f"{name}: Pinocchio's closed-loop platform pose differs from pkm ik's by "
                                        f"{error:.3g} at z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}")
+        # pkmcore's holding forces keep Pinocchio's closed-loop model at rest.
+        tau = np.zeros(model.nv)
+        for joint, force in zip(sliders, forces):
+            tau[model.joints[model.getJointId(joint)].idx_v] = force
+        at = f"z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}"
+        for m, d, tol, label in ((model, data, HOLD_ACCELERATION_NEGLIGIBLE_TOL, "as loaded"),
+                                 (stripped, stripped_data, HOLD_ACCELERATION_TOL, "without the negligible inertia")):
+            ddq = pin.constraintDynamics(m, d, q, np.zeros(m.nv), tau, constraints, constraint_datas,
+                                         pin.ProximalSettings(1e-14, 1e-12, 20))
+            hold = np.abs(ddq).max()
+            check(hold <= tol, f"{name}: under pkm id's holding forces {forces} Pinocchio's model ({label}) "
+                               f"accelerates by {hold:.3g} at {at}")
+            if m is model:
+                worst_hold_negligible = max(worst_hold_negligible, hold)
+            else:
+                worst_hold = max(worst_hold, hold)
         mj_error, contacts = mujoco_matches_pinocchio(mj_model, model, q)
         check(mj_error <= KINEMATICS_TOL, f"{name}: MuJoCo's body poses differ from Pinocchio's by {mj_error:.3g}")
         check(contacts == 0, f"{name}: {contacts} MuJoCo contacts at z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}")
         worst_mj = max(worst_mj, mj_error)
-    return worst, worst_mj, len(rows)
+    return worst, worst_mj, worst_hold, worst_hold_negligible, len(rows)
 
 
 def main():
@@ -321,10 +373,12 @@ def main():
         model, loops = snippet["load_prs3_pinocchio"](str(urdf))
         check_pinocchio_tree(name, model, loops, e)
         check_pinocchio_geometry(name, urdf)
-        worst, worst_mj, n = check_kinematics(name, urdf, robot_path, pkm, model, loops, snippet["close_loops"], e, work,
+        worst, worst_mj, worst_hold, worst_hold_negligible, n = check_kinematics(name, urdf, robot_path, pkm, model, loops, snippet["close_loops"], e, work,
                                     mj_model)
         print(f"{name}: MuJoCo and Pinocchio load it; {n} poses, max |error| of the "
-              f"closed-loop platform pose vs pkm ik {worst:.3g}, of MuJoCo's body poses vs Pinocchio's {worst_mj:.3g}")
+              f"closed-loop platform pose vs pkm ik {worst:.3g}, of MuJoCo's body poses vs Pinocchio's {worst_mj:.3g}; "
+              f"Pinocchio's acceleration under pkm id's holding forces {worst_hold:.3g} "
+              f"({worst_hold_negligible:.3g} with the negligible inertia)")
     error = check_doc_usage(source / "docs/robot-format.md", snippet, pkm, source / "config/robots/huang2025.yaml", work)
     print(f"docs/robot-format.md's usage block on huang2025: platform pose vs pkm ik {error:.3g}")
     if failures:
