@@ -194,7 +194,8 @@ def check_mujoco(name, urdf, e):
         expected[f"slider_{i}"] = e["slider_mass"]
         expected[f"rod_{i}"] = e["rod_mass"]
     for body, m in expected.items():
-        check(abs(mass.get(body, -1) - m) <= MASS_TOL, f"{name} MuJoCo: body {body} mass {mass.get(body)}, expected {m}")
+        check(abs(mass.get(body, -1) - m) <= MASS_TOL,
+              f"{name} MuJoCo: body {body} mass {mass.get(body)}, expected {m}")
     for j in range(model.njnt):
         joint = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
         slide = joint.startswith("slider_")
@@ -235,7 +236,9 @@ def check_pinocchio_tree(name, model, loops, e):
     check(np.abs(rod.lever - [e["rod_com"], 0, 0]).max() <= MASS_TOL, f"{name} Pinocchio: rod COM {rod.lever}")
     check(np.abs(rod.inertia - rod_inertia).max() <= MASS_TOL, f"{name} Pinocchio: rod inertia {rod.inertia}")
     total = 3 * (e["slider_mass"] + e["rod_mass"]) + e["platform_mass"] + e["payload_mass"] + 3 * NEGLIGIBLE_MASS
-    check(abs(pin.computeTotalMass(model) - total) <= 1e-9, f"{name} Pinocchio: total mass {pin.computeTotalMass(model)}")
+    # 1e-11 kg: rounding of a sum up to 1100 kg, and below the 3e-9 kg of negligible masses.
+    check(abs(pin.computeTotalMass(model) - total) <= 1e-11,
+          f"{name} Pinocchio: total mass {pin.computeTotalMass(model)}, expected {total}")
     for what, values in (("velocity", model.velocityLimit), ("effort", model.effortLimit)):
         check(np.all(values > 0) and np.all(np.isfinite(values)), f"{name} Pinocchio: {what} limits {values}")
     check(len(loops) == 2, f"{name} Pinocchio: {len(loops)} loop constraints, expected 2")
@@ -275,7 +278,7 @@ def check_pinocchio_geometry(name, urdf):
         check(shapes == expected, f"{name} Pinocchio: {kind} shapes {shapes}")
 
 
-def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, work, mj_model):
+def check_closed_loop(name, robot_path, pkm, model, loops, close_loops, e, work, mj_model):
     info = run(pkm, "info", "--robot", str(robot_path))
     z_home = float(re.search(r"home pose\s+z\s+(\S+)", info).group(1))
     poses = work / f"{name}-poses.csv"
@@ -339,7 +342,8 @@ def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, 
             tau[model.joints[model.getJointId(joint)].idx_v] = force
         at = f"z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}"
         for m, d, tol, label in ((model, data, HOLD_ACCELERATION_NEGLIGIBLE_TOL, "as loaded"),
-                                 (stripped, stripped_data, HOLD_ACCELERATION_TOL, "without the negligible inertia")):
+                                 (stripped, stripped_data, HOLD_ACCELERATION_TOL,
+                                  "without the negligible inertia")):
             ddq = pin.constraintDynamics(m, d, q, np.zeros(m.nv), tau, constraints, constraint_datas,
                                          pin.ProximalSettings(1e-14, 1e-12, 20))
             hold = np.abs(ddq).max()
@@ -351,7 +355,7 @@ def check_kinematics(name, urdf, robot_path, pkm, model, loops, close_loops, e, 
                 worst_hold = max(worst_hold, hold)
         mj_error, contacts = mujoco_matches_pinocchio(mj_model, model, q)
         check(mj_error <= KINEMATICS_TOL, f"{name}: MuJoCo's body poses differ from Pinocchio's by {mj_error:.3g}")
-        check(contacts == 0, f"{name}: {contacts} MuJoCo contacts at z,alpha,beta = {row['z']},{row['alpha']},{row['beta']}")
+        check(contacts == 0, f"{name}: {contacts} MuJoCo contacts at {at}")
         worst_mj = max(worst_mj, mj_error)
     return worst, worst_mj, worst_hold, worst_hold_negligible, len(rows)
 
@@ -373,13 +377,14 @@ def main():
         model, loops = snippet["load_prs3_pinocchio"](str(urdf))
         check_pinocchio_tree(name, model, loops, e)
         check_pinocchio_geometry(name, urdf)
-        worst, worst_mj, worst_hold, worst_hold_negligible, n = check_kinematics(name, urdf, robot_path, pkm, model, loops, snippet["close_loops"], e, work,
-                                    mj_model)
-        print(f"{name}: MuJoCo and Pinocchio load it; {n} poses, max |error| of the "
-              f"closed-loop platform pose vs pkm ik {worst:.3g}, of MuJoCo's body poses vs Pinocchio's {worst_mj:.3g}; "
-              f"Pinocchio's acceleration under pkm id's holding forces {worst_hold:.3g} "
-              f"({worst_hold_negligible:.3g} with the negligible inertia)")
-    error = check_doc_usage(source / "docs/robot-format.md", snippet, pkm, source / "config/robots/huang2025.yaml", work)
+        worst, worst_mj, worst_hold, worst_hold_negligible, n = check_closed_loop(
+            name, robot_path, pkm, model, loops, snippet["close_loops"], e, work, mj_model)
+        print(f"{name}: MuJoCo and Pinocchio load it; {n} poses, max |error| of the closed-loop platform pose "
+              f"vs pkm ik {worst:.3g}, of MuJoCo's body poses vs Pinocchio's {worst_mj:.3g}; Pinocchio's "
+              f"acceleration under pkm id's holding forces {worst_hold:.3g} ({worst_hold_negligible:.3g} with "
+              f"the negligible inertia)")
+    error = check_doc_usage(source / "docs/robot-format.md", snippet, pkm, source / "config/robots/huang2025.yaml",
+                            work)
     print(f"docs/robot-format.md's usage block on huang2025: platform pose vs pkm ik {error:.3g}")
     if failures:
         print(f"{len(failures)} check(s) failed")
