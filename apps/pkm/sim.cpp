@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
+#include "pkm/sim/force_table.hpp"
 #include "pkm/sim/open_loop.hpp"
 
 namespace pkm::app {
@@ -38,43 +39,29 @@ struct SimOptions {
   std::string plot;
 };
 
-/// F(t) from a t,F1,F2,F3 table: linear interpolation, held at the ends.
-struct ForceTable {
-  std::vector<double> t;
-  std::vector<Vec3<double>> F;
-};
-
-ForceTable read_force_table(const std::string& path) {
+/// F(t) from a t,F1,F2,F3 table (sim/force_table.hpp: linear interpolation, held at the ends).
+sim::ForceTable read_force_table(const std::string& path) {
   const io::CsvTable table = io::read_csv(path);
   const std::vector<std::size_t> cols = table.columns_of({"t", "F1", "F2", "F3"});
-  ForceTable out;
+  sim::ForceTable out;
   for (std::size_t k = 0; k < table.row_count(); ++k) {
     const auto& row = table.rows[k];
     if (!std::isfinite(row[cols[0]])) {
       throw io::CsvError(path, "row " + std::to_string(k + 1) + ": column 't' is not finite");
     }
-    if (!out.t.empty() && !(row[cols[0]] > out.t.back())) {
+    if (!out.t_s.empty() && !(row[cols[0]] > out.t_s.back())) {
       throw io::CsvError(path, "row " + std::to_string(k + 1) + ": column 't' must increase strictly (got " +
                                    io::format_csv_number(row[cols[0]]) + " after " +
-                                   io::format_csv_number(out.t.back()) + ")");
+                                   io::format_csv_number(out.t_s.back()) + ")");
     }
-    out.t.push_back(row[cols[0]]);
-    out.F.emplace_back(row[cols[1]], row[cols[2]], row[cols[3]]);
-    if (!out.F.back().allFinite()) {
+    out.t_s.push_back(row[cols[0]]);
+    out.force_N.emplace_back(row[cols[1]], row[cols[2]], row[cols[3]]);
+    if (!out.force_N.back().allFinite()) {
       throw io::CsvError(path, "row " + std::to_string(k + 1) + ": non-finite force");
     }
   }
-  if (out.t.empty()) throw io::CsvError(path, "no rows");
+  if (out.t_s.empty()) throw io::CsvError(path, "no rows");
   return out;
-}
-
-Vec3<double> interpolate(const ForceTable& table, double t) {
-  if (t <= table.t.front()) return table.F.front();
-  if (t >= table.t.back()) return table.F.back();
-  const auto it = std::upper_bound(table.t.begin(), table.t.end(), t);
-  const std::size_t k = static_cast<std::size_t>(it - table.t.begin());
-  const double a = (t - table.t[k - 1]) / (table.t[k] - table.t[k - 1]);
-  return (1 - a) * table.F[k - 1] + a * table.F[k];
 }
 
 Vec3<double> three(const std::vector<double>& v, const char* option) {
@@ -133,8 +120,8 @@ Command add_sim_command(CLI::App& pkm) {
             }
             sim::ForceFunction force_fn;
             if (!o->force_csv.empty()) {
-              auto table = std::make_shared<ForceTable>(read_force_table(o->force_csv));
-              force_fn = [table](double t) { return interpolate(*table, t); };
+              auto table = std::make_shared<sim::ForceTable>(read_force_table(o->force_csv));
+              force_fn = [table](double t) { return sim::interpolate_force(*table, t); };
             } else {
               const Vec3<double> F = o->force.empty() ? Vec3<double>::Zero() : three(o->force, "--force");
               force_fn = [F](double) { return F; };
