@@ -25,7 +25,9 @@ message(STATUS "pkmcore Python bindings: Python ${Python3_VERSION}, pybind11 ${p
 set_property(TARGET pkm_io pkm_sim pkm_rt pkm_can pkm_runs PROPERTY POSITION_INDEPENDENT_CODE ON)
 
 # NO_EXTRAS: no LTO (compile time) and no strip; hidden visibility set below.
-pybind11_add_module(pkmcore_python MODULE NO_EXTRAS src/pkmcore.cpp)
+# One file per concept (python/src/bindings.hpp lists them); identification
+# only when pkm::ident is built (PKM_BUILD_IDENT).
+pybind11_add_module(pkmcore_python MODULE NO_EXTRAS src/pkmcore.cpp src/dynamics.cpp src/simulation.cpp)
 set_target_properties(pkmcore_python PROPERTIES
   OUTPUT_NAME pkmcore
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
@@ -37,6 +39,12 @@ target_compile_definitions(pkmcore_python PRIVATE
   PKM_SOURCE_ROBOT_DIR="${PROJECT_SOURCE_DIR}/config/robots"
   PKM_INSTALL_ROBOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/pkmcore/robots")
 pkm_set_warnings(pkmcore_python)
+if(TARGET pkm_ident)
+  set_property(TARGET pkm_ident PROPERTY POSITION_INDEPENDENT_CODE ON)
+  target_sources(pkmcore_python PRIVATE src/identification.cpp)
+  target_link_libraries(pkmcore_python PRIVATE pkm_ident)
+  target_compile_definitions(pkmcore_python PRIVATE PKM_PYTHON_IDENT=1)
+endif()
 
 # Debian's python3 has /usr/lib/python3/dist-packages on sys.path; for another
 # prefix add <prefix>/${PKM_PYTHON_INSTALL_DIR} to PYTHONPATH.
@@ -48,7 +56,11 @@ if(PKM_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   # A C++ reference the tests compare the module against bit for bit: the
   # same library calls, results as shortest round-trip CSV / %.17g.
   add_executable(pkmcore_python_reference tests/reference.cpp)
-  target_link_libraries(pkmcore_python_reference PRIVATE pkm::core pkm_io pkm_runs pkm_rt)
+  target_link_libraries(pkmcore_python_reference PRIVATE pkm::core pkm_io pkm_runs pkm_rt pkm_sim)
+  if(TARGET pkm_ident)
+    target_link_libraries(pkmcore_python_reference PRIVATE pkm_ident)
+    target_compile_definitions(pkmcore_python_reference PRIVATE PKM_PYTHON_IDENT=1)
+  endif()
   target_compile_definitions(pkmcore_python_reference PRIVATE
     PKM_SOURCE_ROBOT_DIR="${PROJECT_SOURCE_DIR}/config/robots")
   pkm_set_warnings(pkmcore_python_reference)

@@ -12,6 +12,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "bindings.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -33,6 +35,7 @@
 #include "pkm/io/dynamics_table.hpp"
 #include "pkm/io/kinematics_table.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/io/robot_writer.hpp"
 #include "pkm/prs3/inverse_kinematics.hpp"
 #include "pkm/prs3/velocity_kinematics.hpp"
 #include "pkm/rt/control_loop.hpp"
@@ -51,8 +54,6 @@ using namespace pybind11::literals;
 namespace pkm::python {
 
 namespace {
-
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // ---- exceptions ---------------------------------------------------------
 
@@ -90,25 +91,6 @@ void translate_exceptions(std::exception_ptr p) {
   }
 }
 
-// ---- names --------------------------------------------------------------
-
-const char* mechanism_name(io::Mechanism mechanism) {
-  return mechanism == io::Mechanism::kLinearDelta3 ? "linear_delta3" : "prs3";
-}
-
-std::vector<std::string> axis_names(io::Mechanism mechanism) {
-  const rt::AxisNames a =
-      mechanism == io::Mechanism::kLinearDelta3 ? rt::delta_axis_names() : rt::prs3_axis_names();
-  return {a.begin(), a.end()};
-}
-
-std::vector<std::string> robot_directories() {
-  std::vector<std::string> d;
-  d.emplace_back(PKM_SOURCE_ROBOT_DIR);
-  d.emplace_back(PKM_INSTALL_ROBOT_DIR);
-  return d;
-}
-
 /// A path as given, or a robot name ("huang2025") looked up in the shipped robot
 /// directories, as the `pkm` command line resolves --robot.
 std::string resolve_robot_path(const std::string& robot) {
@@ -121,293 +103,175 @@ std::string resolve_robot_path(const std::string& robot) {
   return robot;
 }
 
-// ---- NumPy ⇄ tables -----------------------------------------------------
+}  // namespace
 
-/// Rows of an (N, k) float64 array (a 1-D array of k values is one row);
-/// ValueError naming the argument and the shape otherwise.
-std::vector<std::vector<double>> rows_of(const Array& a, py::ssize_t k, const char* what) {
-  py::ssize_t n = 0;
-  if (a.ndim() == 1 && a.shape(0) == k) {
-    n = 1;
-  } else if (a.ndim() == 2 && a.shape(1) == k) {
-    n = a.shape(0);
-  } else {
-    std::ostringstream s;
-    s << what << ": expected an array of shape (N, " << k << ") or (" << k << ",), got shape (";
-    for (py::ssize_t d = 0; d < a.ndim(); ++d) s << (d ? ", " : "") << a.shape(d);
-    s << (a.ndim() == 1 ? ",)" : ")");
-    throw py::value_error(s.str());
+// ---- robot --------------------------------------------------------------
+
+/// `pkm ik` on the rows of q.
+Table Robot::inverse_kinematics(const Array& q) const {
+  auto rows = rows_of(q, 3, "inverse_kinematics: q");
+  Columns c = compute(io::ik_input_columns(d_.mechanism), std::move(rows),
+                      [this](const io::CsvTable& t) { return io::compute_ik_table(d_, t); });
+  return Table(std::move(c), groups());
+}
+
+/// `pkm fk` on the rows of h.
+Table Robot::forward_kinematics(const Array& h) const {
+  auto rows = rows_of(h, 3, "forward_kinematics: h");
+  Columns c = compute(io::fk_input_columns(d_.mechanism), std::move(rows),
+                      [this](const io::CsvTable& t) { return io::compute_fk_table(d_, t); });
+  return Table(std::move(c), groups());
+}
+
+/// `pkm id` on the rows of (q, qd, qdd).
+Table Robot::inverse_dynamics(const Array& q, const Array& qd, const Array& qdd, bool friction,
+                       std::optional<double> payload_mass, int max_iterations, double tolerance) const {
+  if (is_delta()) throw py::value_error(d_.source_path + " is a linear_delta3: inverse_dynamics supports prs3 robots only");
+  auto rq = rows_of(q, 3, "inverse_dynamics: q");
+  auto rqd = rows_of(qd, 3, "inverse_dynamics: qd");
+  auto rqdd = rows_of(qdd, 3, "inverse_dynamics: qdd");
+  if (rq.size() != rqd.size() || rq.size() != rqdd.size()) {
+    throw py::value_error("inverse_dynamics: q, qd and qdd must have the same number of rows (" +
+                          std::to_string(rq.size()) + ", " + std::to_string(rqd.size()) + ", " +
+                          std::to_string(rqdd.size()) + ")");
   }
-  const double* data = a.data();
-  std::vector<std::vector<double>> rows(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(k)));
-  for (py::ssize_t r = 0; r < n; ++r) {
-    std::copy(data + r * k, data + (r + 1) * k, rows[static_cast<std::size_t>(r)].begin());
+  std::vector<std::vector<double>> rows(rq.size());
+  for (std::size_t r = 0; r < rq.size(); ++r) {
+    rows[r] = rq[r];
+    rows[r].insert(rows[r].end(), rqd[r].begin(), rqd[r].end());
+    rows[r].insert(rows[r].end(), rqdd[r].begin(), rqdd[r].end());
+  }
+  io::InverseDynamicsOptions o;
+  o.friction = friction;
+  o.payload_mass_kg = payload_mass;
+  o.max_iterations = max_iterations;
+  o.tolerance_N = tolerance;
+  Columns c = compute(io::inverse_dynamics_input_columns(), std::move(rows), [this, &o](const io::CsvTable& t) {
+    return io::compute_inverse_dynamics_table(d_, t, o);
+  });
+  auto g = groups();
+  g["force"] = numbered("F");
+  g["torque"] = numbered("tau");
+  g["qd"] = {"dz", "dalpha", "dbeta"};
+  g["qdd"] = {"ddz", "ddalpha", "ddbeta"};
+  return Table(std::move(c), std::move(g));
+}
+
+/// `pkm workspace`: the map at height z over the grid (first, second).
+Table Robot::workspace(std::optional<double> z, std::optional<std::tuple<double, double, int>> first,
+                std::optional<std::tuple<double, double, int>> second) const {
+  io::WorkspaceScan scan = io::default_workspace_scan(d_);
+  if (z) scan.z_m = *z;
+  if (first) scan.first = {std::get<0>(*first), std::get<1>(*first), std::get<2>(*first)};
+  if (second) scan.second = {std::get<0>(*second), std::get<1>(*second), std::get<2>(*second)};
+  Columns c;
+  {
+    py::gil_scoped_release release;
+    c = columns_of(io::compute_workspace_map(d_, scan));
+  }
+  const auto index = [&c](const char* name) {
+    return static_cast<std::size_t>(std::find(c.names.begin(), c.names.end(), name) - c.names.begin());
+  };
+  const std::size_t reason = index("reason");
+  if (reason < c.names.size()) {
+    for (std::size_t r = 0; r < c.rows; ++r) {
+      const double code = c.values[reason][r];
+      if (code != 0.0) c.reasons[r] = io::reachability_name(d_.mechanism, static_cast<int>(code));
+    }
+  }
+  return Table(std::move(c), groups());
+}
+
+/// `pkm ici`: the inertia-coupling map over (alpha, beta, z).
+Table Robot::ici(std::tuple<double, double, int> alpha, std::tuple<double, double, int> beta,
+          std::tuple<double, double, int> z) const {
+  io::IciScan scan;
+  scan.alpha = {std::get<0>(alpha), std::get<1>(alpha), std::get<2>(alpha)};
+  scan.beta = {std::get<0>(beta), std::get<1>(beta), std::get<2>(beta)};
+  scan.z = {std::get<0>(z), std::get<1>(z), std::get<2>(z)};
+  Columns c;
+  {
+    py::gil_scoped_release release;
+    c = columns_of(io::compute_ici_map(d_, scan));
+  }
+  auto g = groups();
+  g["ici"] = numbered("ici");
+  return Table(std::move(c), std::move(g));
+}
+
+/// ∂h/∂q (3-PRS, J_h_q) or ∂h/∂p (delta, J_h_p) at each row; NaN where the
+/// inverse kinematics or the Jacobian fails (status says why).
+py::tuple Robot::jacobian(const Array& q) const {
+  auto rows = rows_of(q, 3, "jacobian: q");
+  const std::size_t n = rows.size();
+  std::vector<double> J(n * 9, std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::string> status(n);
+  {
+    py::gil_scoped_release release;
+    if (is_delta()) {
+      const delta::Model<double> model(d_.delta);
+      delta::Configuration<double> config;
+      delta::VelocityKinematics<double> vel;
+      for (std::size_t r = 0; r < n; ++r) {
+        const Vec3<double> p(rows[r][0], rows[r][1], rows[r][2]);
+        KinematicsStatus s = delta::compute_inverse_kinematics(model, p, config);
+        if (s == KinematicsStatus::kOk) s = delta::compute_velocity_kinematics(model, config, vel);
+        status[r] = std::string(to_string(s));
+        if (s == KinematicsStatus::kOk) store(vel.J_h_p, J.data() + 9 * r);
+      }
+    } else {
+      const prs3::Model<double> model(d_.prs3);
+      prs3::Configuration<double> config;
+      prs3::VelocityKinematics<double> vel;
+      for (std::size_t r = 0; r < n; ++r) {
+        const Vec3<double> qr(rows[r][0], rows[r][1], rows[r][2]);
+        KinematicsStatus s = prs3::compute_inverse_kinematics(model, qr, config);
+        if (s == KinematicsStatus::kOk) s = prs3::compute_velocity_kinematics(model, config, vel);
+        status[r] = std::string(to_string(s));
+        if (s == KinematicsStatus::kOk) store(vel.J_h_q, J.data() + 9 * r);
+      }
+    }
+  }
+  py::array_t<double> out({static_cast<py::ssize_t>(n), py::ssize_t{3}, py::ssize_t{3}});
+  std::copy(J.begin(), J.end(), out.mutable_data());
+  py::array_t<bool> ok(static_cast<py::ssize_t>(n));
+  for (std::size_t r = 0; r < n; ++r) ok.mutable_data()[r] = status[r] == to_string(KinematicsStatus::kOk);
+  return py::make_tuple(out, ok, status);
+}
+
+py::object make_robot(io::RobotDescription description) { return py::cast(Robot(std::move(description))); }
+
+void require_prs3(const Robot& robot, const char* method) {
+  if (robot.is_delta()) {
+    throw py::value_error(robot.description().source_path + " is a linear_delta3: " + method +
+                          " supports prs3 robots only");
+  }
+}
+
+std::vector<std::vector<std::vector<double>>> same_length_rows(
+    const char* method, const std::vector<std::pair<const Array*, const char*>>& arrays) {
+  std::vector<std::vector<std::vector<double>>> rows;
+  for (const auto& [a, name] : arrays) rows.push_back(rows_of(*a, 3, (std::string(method) + ": " + name).c_str()));
+  for (const auto& r : rows) {
+    if (r.size() == rows.front().size()) continue;
+    std::string names, counts;
+    for (std::size_t k = 0; k < arrays.size(); ++k) {
+      names += std::string(k == 0 ? "" : k + 1 == arrays.size() ? " and " : ", ") + arrays[k].second;
+      counts += (k == 0 ? "" : ", ") + std::to_string(rows[k].size());
+    }
+    throw py::value_error(std::string(method) + ": " + names + " must have the same number of rows (" + counts + ")");
   }
   return rows;
 }
 
-/// A finished table, column-major, ready to become NumPy arrays (built without the GIL).
-struct Columns {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> values;  ///< values[c][row]
-  std::vector<std::string> reasons;         ///< per row, "" when the row was solved
-  std::size_t rows{0};
-};
-
-Columns columns_of(const io::TableResult& result) {
-  Columns c;
-  const io::CsvTable& t = result.table;
-  c.names = t.columns;
-  c.rows = t.row_count();
-  c.values.assign(t.columns.size(), std::vector<double>(c.rows));
-  for (std::size_t r = 0; r < c.rows; ++r) {
-    for (std::size_t k = 0; k < t.columns.size(); ++k) c.values[k][r] = t.rows[r][k];
-  }
-  c.reasons.assign(c.rows, std::string());
-  for (const io::RowFailure& f : result.failures) {
-    if (f.row >= 1 && f.row <= c.rows) c.reasons[f.row - 1] = f.reason;
-  }
-  return c;
+/// Writes a 3-PRS robot file (io::save_robot: re-loaded before it replaces path).
+void save_robot(const Robot& robot, const std::string& path, const std::string& comment) {
+  require_prs3(robot, "save");
+  py::gil_scoped_release release;
+  io::save_robot(robot.description().prs3, path, comment);
 }
 
-py::array_t<double> to_array(const std::vector<double>& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
-// ---- results ------------------------------------------------------------
-
-/// A table result: named columns as 1-D float64 arrays, the per-row reasons,
-/// and groups of three columns as (N, 3) arrays (h, theta, q, force, ...).
-class Table {
- public:
-  Table(Columns c, std::map<std::string, std::vector<std::string>> groups)
-      : names_(std::move(c.names)), reasons_(std::move(c.reasons)), groups_(std::move(groups)), rows_(c.rows) {
-    for (std::size_t k = 0; k < names_.size(); ++k) columns_[names_[k]] = to_array(c.values[k]);
-  }
-
-  std::size_t rows() const { return rows_; }
-  const std::vector<std::string>& names() const { return names_; }
-  const std::vector<std::string>& reasons() const { return reasons_; }
-
-  py::dict columns() const {
-    py::dict d;
-    for (const std::string& n : names_) d[py::str(n)] = columns_.at(n);
-    return d;
-  }
-
-  bool has(const std::string& name) const { return columns_.count(name) != 0 || groups_.count(name) != 0; }
-
-  py::object get(const std::string& name) const {
-    if (name == "reachable" || name == "friction_converged") return as_bool(name);
-    if (auto it = columns_.find(name); it != columns_.end()) return it->second;
-    if (auto g = groups_.find(name); g != groups_.end()) return stack(g->second);
-    throw py::key_error(name);
-  }
-
-  py::array stack(const std::vector<std::string>& names) const {
-    py::array_t<double> out({static_cast<py::ssize_t>(rows_), static_cast<py::ssize_t>(names.size())});
-    auto o = out.mutable_unchecked<2>();
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      auto it = columns_.find(names[k]);
-      if (it == columns_.end()) throw py::key_error(names[k]);
-      auto c = it->second.unchecked<1>();
-      for (std::size_t r = 0; r < rows_; ++r) o(r, k) = c(r);
-    }
-    return out;
-  }
-
-  py::array as_bool(const std::string& name) const {
-    auto it = columns_.find(name);
-    if (it == columns_.end()) throw py::key_error(name);
-    py::array_t<bool> out(static_cast<py::ssize_t>(rows_));
-    auto c = it->second.unchecked<1>();
-    bool* o = out.mutable_data();
-    for (std::size_t r = 0; r < rows_; ++r) o[r] = c(r) == 1.0;
-    return out;
-  }
-
-  std::vector<std::string> attributes() const {
-    std::vector<std::string> a = names_;
-    for (const auto& [g, _] : groups_) a.push_back(g);
-    return a;
-  }
-
- private:
-  std::vector<std::string> names_;
-  std::vector<std::string> reasons_;
-  std::map<std::string, std::vector<std::string>> groups_;
-  std::map<std::string, py::array_t<double>> columns_;
-  std::size_t rows_{0};
-};
-
-std::vector<std::string> numbered(const std::string& stem) { return {stem + "1", stem + "2", stem + "3"}; }
-
-// ---- robot --------------------------------------------------------------
-
-class Robot {
- public:
-  explicit Robot(io::RobotDescription d) : d_(std::move(d)) {}
-
-  const io::RobotDescription& description() const { return d_; }
-  bool is_delta() const { return d_.mechanism == io::Mechanism::kLinearDelta3; }
-  const Limits<double>& limits() const { return is_delta() ? d_.delta.limits : d_.prs3.limits; }
-
-  /// `pkm ik` on the rows of q.
-  Table inverse_kinematics(const Array& q) const {
-    auto rows = rows_of(q, 3, "inverse_kinematics: q");
-    Columns c = compute(io::ik_input_columns(d_.mechanism), std::move(rows),
-                        [this](const io::CsvTable& t) { return io::compute_ik_table(d_, t); });
-    return Table(std::move(c), groups());
-  }
-
-  /// `pkm fk` on the rows of h.
-  Table forward_kinematics(const Array& h) const {
-    auto rows = rows_of(h, 3, "forward_kinematics: h");
-    Columns c = compute(io::fk_input_columns(d_.mechanism), std::move(rows),
-                        [this](const io::CsvTable& t) { return io::compute_fk_table(d_, t); });
-    return Table(std::move(c), groups());
-  }
-
-  /// `pkm id` on the rows of (q, qd, qdd).
-  Table inverse_dynamics(const Array& q, const Array& qd, const Array& qdd, bool friction,
-                         std::optional<double> payload_mass, int max_iterations, double tolerance) const {
-    if (is_delta()) throw py::value_error(d_.source_path + " is a linear_delta3: inverse_dynamics supports prs3 robots only");
-    auto rq = rows_of(q, 3, "inverse_dynamics: q");
-    auto rqd = rows_of(qd, 3, "inverse_dynamics: qd");
-    auto rqdd = rows_of(qdd, 3, "inverse_dynamics: qdd");
-    if (rq.size() != rqd.size() || rq.size() != rqdd.size()) {
-      throw py::value_error("inverse_dynamics: q, qd and qdd must have the same number of rows (" +
-                            std::to_string(rq.size()) + ", " + std::to_string(rqd.size()) + ", " +
-                            std::to_string(rqdd.size()) + ")");
-    }
-    std::vector<std::vector<double>> rows(rq.size());
-    for (std::size_t r = 0; r < rq.size(); ++r) {
-      rows[r] = rq[r];
-      rows[r].insert(rows[r].end(), rqd[r].begin(), rqd[r].end());
-      rows[r].insert(rows[r].end(), rqdd[r].begin(), rqdd[r].end());
-    }
-    io::InverseDynamicsOptions o;
-    o.friction = friction;
-    o.payload_mass_kg = payload_mass;
-    o.max_iterations = max_iterations;
-    o.tolerance_N = tolerance;
-    Columns c = compute(io::inverse_dynamics_input_columns(), std::move(rows), [this, &o](const io::CsvTable& t) {
-      return io::compute_inverse_dynamics_table(d_, t, o);
-    });
-    auto g = groups();
-    g["force"] = numbered("F");
-    g["torque"] = numbered("tau");
-    g["qd"] = {"dz", "dalpha", "dbeta"};
-    g["qdd"] = {"ddz", "ddalpha", "ddbeta"};
-    return Table(std::move(c), std::move(g));
-  }
-
-  /// `pkm workspace`: the map at height z over the grid (first, second).
-  Table workspace(std::optional<double> z, std::optional<std::tuple<double, double, int>> first,
-                  std::optional<std::tuple<double, double, int>> second) const {
-    io::WorkspaceScan scan = io::default_workspace_scan(d_);
-    if (z) scan.z_m = *z;
-    if (first) scan.first = {std::get<0>(*first), std::get<1>(*first), std::get<2>(*first)};
-    if (second) scan.second = {std::get<0>(*second), std::get<1>(*second), std::get<2>(*second)};
-    Columns c;
-    {
-      py::gil_scoped_release release;
-      c = columns_of(io::compute_workspace_map(d_, scan));
-    }
-    const auto index = [&c](const char* name) {
-      return static_cast<std::size_t>(std::find(c.names.begin(), c.names.end(), name) - c.names.begin());
-    };
-    const std::size_t reason = index("reason");
-    if (reason < c.names.size()) {
-      for (std::size_t r = 0; r < c.rows; ++r) {
-        const double code = c.values[reason][r];
-        if (code != 0.0) c.reasons[r] = io::reachability_name(d_.mechanism, static_cast<int>(code));
-      }
-    }
-    return Table(std::move(c), groups());
-  }
-
-  /// `pkm ici`: the inertia-coupling map over (alpha, beta, z).
-  Table ici(std::tuple<double, double, int> alpha, std::tuple<double, double, int> beta,
-            std::tuple<double, double, int> z) const {
-    io::IciScan scan;
-    scan.alpha = {std::get<0>(alpha), std::get<1>(alpha), std::get<2>(alpha)};
-    scan.beta = {std::get<0>(beta), std::get<1>(beta), std::get<2>(beta)};
-    scan.z = {std::get<0>(z), std::get<1>(z), std::get<2>(z)};
-    Columns c;
-    {
-      py::gil_scoped_release release;
-      c = columns_of(io::compute_ici_map(d_, scan));
-    }
-    auto g = groups();
-    g["ici"] = numbered("ici");
-    return Table(std::move(c), std::move(g));
-  }
-
-  /// ∂h/∂q (3-PRS, J_h_q) or ∂h/∂p (delta, J_h_p) at each row; NaN where the
-  /// inverse kinematics or the Jacobian fails (status says why).
-  py::tuple jacobian(const Array& q) const {
-    auto rows = rows_of(q, 3, "jacobian: q");
-    const std::size_t n = rows.size();
-    std::vector<double> J(n * 9, std::numeric_limits<double>::quiet_NaN());
-    std::vector<std::string> status(n);
-    {
-      py::gil_scoped_release release;
-      if (is_delta()) {
-        const delta::Model<double> model(d_.delta);
-        delta::Configuration<double> config;
-        delta::VelocityKinematics<double> vel;
-        for (std::size_t r = 0; r < n; ++r) {
-          const Vec3<double> p(rows[r][0], rows[r][1], rows[r][2]);
-          KinematicsStatus s = delta::compute_inverse_kinematics(model, p, config);
-          if (s == KinematicsStatus::kOk) s = delta::compute_velocity_kinematics(model, config, vel);
-          status[r] = std::string(to_string(s));
-          if (s == KinematicsStatus::kOk) store(vel.J_h_p, J.data() + 9 * r);
-        }
-      } else {
-        const prs3::Model<double> model(d_.prs3);
-        prs3::Configuration<double> config;
-        prs3::VelocityKinematics<double> vel;
-        for (std::size_t r = 0; r < n; ++r) {
-          const Vec3<double> qr(rows[r][0], rows[r][1], rows[r][2]);
-          KinematicsStatus s = prs3::compute_inverse_kinematics(model, qr, config);
-          if (s == KinematicsStatus::kOk) s = prs3::compute_velocity_kinematics(model, config, vel);
-          status[r] = std::string(to_string(s));
-          if (s == KinematicsStatus::kOk) store(vel.J_h_q, J.data() + 9 * r);
-        }
-      }
-    }
-    py::array_t<double> out({static_cast<py::ssize_t>(n), py::ssize_t{3}, py::ssize_t{3}});
-    std::copy(J.begin(), J.end(), out.mutable_data());
-    py::array_t<bool> ok(static_cast<py::ssize_t>(n));
-    for (std::size_t r = 0; r < n; ++r) ok.mutable_data()[r] = status[r] == to_string(KinematicsStatus::kOk);
-    return py::make_tuple(out, ok, status);
-  }
-
-  std::map<std::string, std::vector<std::string>> groups() const {
-    return {{"h", numbered("h")}, {"theta", numbered("theta")}, {"q", axis_names(d_.mechanism)}};
-  }
-
- private:
-  static void store(const Mat3<double>& m, double* out) {
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) out[3 * i + k] = m(i, k);
-  }
-
-  template <class F>
-  Columns compute(std::vector<std::string> names, std::vector<std::vector<double>> rows, const F& f) const {
-    io::CsvTable t;
-    t.source = "<numpy>";
-    t.columns = std::move(names);
-    t.rows = std::move(rows);
-    py::gil_scoped_release release;
-    return columns_of(f(t));
-  }
-
-  io::RobotDescription d_;
-};
+namespace {
 
 Robot load_robot(const std::string& path_or_name) {
   const std::string path = resolve_robot_path(path_or_name);
@@ -558,14 +422,39 @@ PYBIND11_MODULE(pkmcore, m) {
            })
       .def("__dir__", &Table::attributes)
       .def("stack", &Table::stack, "names"_a, "the named columns as an (N, len(names)) array")
+      .def_property_readonly("summary", &Table::summary,
+                             "dict of what is not per row (simulate, excitation); {} for the batch tables")
       .def("__repr__", [](const Table& t) {
         std::string s = "<pkmcore.Table " + std::to_string(t.rows()) + " rows: ";
         for (std::size_t k = 0; k < t.names().size(); ++k) s += (k ? "," : "") + t.names()[k];
         return s + ">";
       });
 
-  py::class_<Robot>(m, "Robot", "A robot loaded from a robot file (docs/robot-format.md). Immutable.")
-      .def_property_readonly("name", [](const Robot& r) { return r.description().name; })
+  py::class_<Result>(m, "Result",
+                     "Values of a result that are not rows of a table (dynamics terms, identification): by "
+                     "attribute or item (r.M, r['M']); keys() lists them.")
+      .def("keys", &Result::keys)
+      .def("__getitem__", &Result::get)
+      .def("__contains__", &Result::has)
+      .def("__getattr__",
+           [](const Result& r, const std::string& name) -> py::object {
+             if (!r.has(name)) throw py::attribute_error("pkmcore.Result has no '" + name + "'");
+             return r.get(name);
+           })
+      .def("__dir__", [](const Result& r) { return r.keys(); })
+      .def("as_dict", [](const Result& r) { return py::dict(r.values()); }, "a copy of the values as a dict")
+      .def("__repr__", [](const Result& r) {
+        std::string s = "<pkmcore.Result " + r.kind() + ": ";
+        bool first = true;
+        for (auto item : r.values()) {
+          s += (first ? "" : ", ") + py::str(item.first).cast<std::string>();
+          first = false;
+        }
+        return s + ">";
+      });
+
+  py::class_<Robot> robot(m, "Robot", "A robot loaded from a robot file (docs/robot-format.md). Immutable.");
+  robot.def_property_readonly("name", [](const Robot& r) { return r.description().name; })
       .def_property_readonly("mechanism", [](const Robot& r) { return mechanism_name(r.description().mechanism); },
                              "'prs3' or 'linear_delta3'")
       .def_property_readonly("source_path", [](const Robot& r) { return r.description().source_path; })
@@ -605,9 +494,17 @@ PYBIND11_MODULE(pkmcore, m) {
       .def("ici", &Robot::ici, py::kw_only(), "alpha"_a, "beta"_a, "z"_a,
            "Inertia-coupling indices (3-PRS) over the grid alpha x beta x z, each (start, stop, count). "
            "Returns a Table (alpha, beta, z, ici1..3, reachable). As `pkm ici`.")
+      .def("save", &save_robot, "path"_a, "comment"_a = "",
+           "Writes this 3-PRS as a robot file (YAML, 17 digits; docs/robot-format.md), e.g. an identified one; "
+           "the file is loaded back before it replaces path (raises RobotFileError when it does not load).")
       .def("__repr__", [](const Robot& r) {
         return "<pkmcore.Robot " + r.description().name + " (" + mechanism_name(r.description().mechanism) + ")>";
       });
+  add_dynamics(m, robot);
+  add_simulation(m, robot);
+#ifdef PKM_PYTHON_IDENT
+  add_identification(m, robot);
+#endif
 
   m.def("load_robot", &load_robot, "path_or_name"_a,
         "Loads a robot file (YAML, docs/robot-format.md). A name without '/' that is not a file "
