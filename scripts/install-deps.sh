@@ -12,12 +12,13 @@
 # libcsv-dev is what pkm::io reads CSV tables with, src/io/csv.cpp; libtinyxml-dev
 # is urdfdom's XML parser, which src/io/urdf.cpp uses for <loop_joint>;
 # pybind11-dev and python3-dev build the Python module, python/, whose tests
-# need python3-numpy and python3-pytest, docs/python.md).
+# need python3-numpy and python3-pytest, and whose examples, examples/python/,
+# draw with python3-matplotlib; docs/python.md).
 PKM_APT_PACKAGES=(
   libeigen3-dev libceres-dev libsundials-dev liburdfdom-dev libgtest-dev
   libbenchmark-dev libyaml-cpp-dev libcli11-dev cmake ninja-build g++ gnuplot-nox
   libcsv-dev libtinyxml-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # The CANopen interop test (ctest -L interop) runs python canopen from a venv
 # that test/interop/setup.sh makes with pip (PyPI).

@@ -2,11 +2,13 @@
 /// The Python module `pkmcore` (docs/python.md): robot files, kinematics,
 /// Jacobians, workspace and ICI maps, inverse dynamics with reactions and
 /// friction, and a lock-step closed-loop run from a run file, NumPy in and
-/// out. Every batch goes through the library's own batch functions
-/// (io::compute_ik_table and friends, runs::assemble_run / execute_run), the
-/// ones `pkm ik`, `pkm id`, `pkm run` call, so the numbers equal the CLI's and
-/// C++'s bit for bit. The GIL is released while the library computes; library
-/// errors become pkmcore.Error subclasses carrying the library's message.
+/// out; dynamics.cpp, simulation.cpp and identification.cpp add the dynamics
+/// terms, open-loop simulation and identification (bindings.hpp). Every batch
+/// goes through the library's own batch functions (io::compute_ik_table and
+/// friends, runs::assemble_run / execute_run), the ones `pkm ik`, `pkm id`,
+/// `pkm run` call, so the numbers equal the CLI's and C++'s bit for bit. The
+/// GIL is released while the library computes; library errors become
+/// pkmcore.Error subclasses carrying the library's message.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -389,9 +391,9 @@ py::dict run(const std::string& run_file, std::optional<double> duration, std::o
 PYBIND11_MODULE(pkmcore, m) {
   using namespace pkm::python;
   m.doc() =
-      "pkmcore: kinematics, dynamics and closed-loop simulation of parallel kinematic machines "
-      "(3-PRS and linear delta). NumPy in and out; results equal the C++ library and the `pkm` "
-      "command line bit for bit. See docs/python.md.";
+      "pkmcore: kinematics, dynamics, forward simulation, closed-loop runs and identification of "
+      "parallel kinematic machines (3-PRS and linear delta). NumPy in and out; results equal the C++ "
+      "library and the `pkm` command line bit for bit. See docs/python.md.";
   m.attr("__version__") = PKM_VERSION;
 
   g_error = add_exception(m, "Error", PyExc_RuntimeError, "Base class of the errors pkmcore raises from the library.");

@@ -9,6 +9,7 @@ if(TARGET pkm_sim)
     delta_plant_test.cpp
     end_stop_test.cpp
     allocation_test.cpp
+    force_table_test.cpp
     LIBS pkm_sim pkm_io LABELS sim)
   target_include_directories(pkm_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../prs3
     $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
