@@ -140,15 +140,12 @@ Command add_sim_command(CLI::App& pkm) {
 
             io::CsvTable table;
             table.source = o->out;
-            table.columns = {"t",   "z",   "alpha", "beta", "x",  "y",  "gamma", "h1", "h2", "h3",
-                             "dh1", "dh2", "dh3",   "constraint_residual", "kinetic_energy",
-                             "potential_energy", "work"};
+            table.columns = sim::open_loop_columns();
             table.rows.reserve(static_cast<std::size_t>(o->duration_s / 1e-3) + 2);
             const sim::OpenLoopSummary sum =
                 sim::simulate_open_loop(p, opt, force_fn, [&](const sim::MechanismState& s, double work) {
-                  table.rows.push_back({s.t_s, s.q[0], s.q[1], s.q[2], s.x_m, s.y_m, s.gamma_rad, s.h_m[0],
-                                        s.h_m[1], s.h_m[2], s.hd_m_s[0], s.hd_m_s[1], s.hd_m_s[2],
-                                        s.constraint_residual_m, s.kinetic_J, s.potential_J, work});
+                  const auto row = sim::open_loop_row(s, work);
+                  table.rows.emplace_back(row.begin(), row.end());
                 });
             write_table(table, o->out);
             std::ostream& info = (o->out == "-" ? std::cerr : std::cout);

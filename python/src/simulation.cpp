@@ -31,12 +31,10 @@ using namespace pybind11::literals;
 
 namespace {
 
-/// The columns of `pkm sim --out`, in its order, then the task rates and the velocity-level residual.
-const std::vector<std::string>& simulation_columns() {
-  static const std::vector<std::string> names = {
-      "t",   "z",   "alpha", "beta", "x",  "y",  "gamma", "h1", "h2", "h3", "dh1", "dh2", "dh3",
-      "constraint_residual", "kinetic_energy", "potential_energy", "work", "dz", "dalpha", "dbeta",
-      "velocity_residual"};
+/// The columns of `pkm sim --out` (sim::open_loop_columns), then the task rates and the velocity-level residual.
+std::vector<std::string> simulation_columns() {
+  std::vector<std::string> names = sim::open_loop_columns();
+  names.insert(names.end(), {"dz", "dalpha", "dbeta", "velocity_residual"});
   return names;
 }
 
@@ -101,7 +99,7 @@ Table simulate(const Robot& robot, double duration, const std::optional<Array>& 
   opt.plant.encoder_noise = false;
   opt.plant.clamp_force = false;  // open loop: the forces as given (as `pkm sim`)
 
-  const std::vector<std::string>& names = simulation_columns();
+  const std::vector<std::string> names = simulation_columns();
   Columns c;
   c.names = names;
   c.values.assign(names.size(), {});
@@ -111,11 +109,10 @@ Table simulate(const Robot& robot, double duration, const std::optional<Array>& 
     const std::size_t expected = static_cast<std::size_t>(duration / dt) + 2;
     for (auto& v : c.values) v.reserve(expected);
     sum = sim::simulate_open_loop(p, opt, force_fn, [&c](const sim::MechanismState& s, double work) {
-      const double row[] = {s.t_s,     s.q[0],     s.q[1],     s.q[2],     s.x_m,    s.y_m,  s.gamma_rad,
-                            s.h_m[0],  s.h_m[1],   s.h_m[2],   s.hd_m_s[0], s.hd_m_s[1], s.hd_m_s[2],
-                            s.constraint_residual_m, s.kinetic_J, s.potential_J, work, s.qd[0], s.qd[1], s.qd[2],
-                            s.velocity_residual_m_s};
-      for (std::size_t k = 0; k < std::size(row); ++k) c.values[k].push_back(row[k]);
+      const auto row = sim::open_loop_row(s, work);
+      for (std::size_t k = 0; k < row.size(); ++k) c.values[k].push_back(row[k]);
+      const double rates[] = {s.qd[0], s.qd[1], s.qd[2], s.velocity_residual_m_s};
+      for (std::size_t k = 0; k < std::size(rates); ++k) c.values[row.size() + k].push_back(rates[k]);
     });
   }
   c.rows = c.values[0].size();

@@ -139,14 +139,12 @@ int simulate(char** argv) {
   opt.plant.encoder_noise = false;
   opt.plant.clamp_force = false;
   io::CsvTable out;
-  out.columns = {"t", "z", "alpha", "beta", "x", "y", "gamma", "h1", "h2", "h3", "dh1", "dh2", "dh3",
-                 "constraint_residual", "kinetic_energy", "potential_energy", "work"};
+  out.columns = sim::open_loop_columns();
   const sim::OpenLoopSummary sum = sim::simulate_open_loop(
       robot.prs3, opt, [table](double t) { return sim::interpolate_force(*table, t); },
       [&](const sim::MechanismState& s, double work) {
-        out.rows.push_back({s.t_s, s.q[0], s.q[1], s.q[2], s.x_m, s.y_m, s.gamma_rad, s.h_m[0], s.h_m[1], s.h_m[2],
-                            s.hd_m_s[0], s.hd_m_s[1], s.hd_m_s[2], s.constraint_residual_m, s.kinetic_J,
-                            s.potential_J, work});
+        const auto row = sim::open_loop_row(s, work);
+        out.rows.emplace_back(row.begin(), row.end());
       });
   io::write_csv(out, std::string(argv[4]));
   std::printf("periods %ld\nmax_energy_drift %.17g\n", sum.periods, sum.max_energy_drift_J);

@@ -8,6 +8,17 @@
 
 namespace pkm::sim {
 
+std::vector<std::string> open_loop_columns() {
+  return {"t",   "z",   "alpha", "beta", "x",  "y",  "gamma", "h1", "h2", "h3",
+          "dh1", "dh2", "dh3",   "constraint_residual", "kinetic_energy", "potential_energy", "work"};
+}
+
+std::array<double, kOpenLoopColumnCount> open_loop_row(const MechanismState& s, double work_J) {
+  return {s.t_s,      s.q[0],     s.q[1],     s.q[2], s.x_m,  s.y_m, s.gamma_rad, s.h_m[0], s.h_m[1],
+          s.h_m[2],   s.hd_m_s[0], s.hd_m_s[1], s.hd_m_s[2], s.constraint_residual_m, s.kinetic_J,
+          s.potential_J, work_J};
+}
+
 OpenLoopSummary simulate_open_loop(const prs3::Parameters<double>& parameters, const OpenLoopOptions& options,
                                    const ForceFunction& force, const SampleCallback& on_sample) {
   if (!(options.dt_s > 0) || !(options.duration_s > 0)) {

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "sim_fixtures.hpp"
@@ -71,6 +73,35 @@ TEST(OpenLoop, StopsAtTheFirstFailure) {
   EXPECT_EQ(s.status, SimStatus::kInconsistentStart);
   EXPECT_EQ(s.periods, 0);
   EXPECT_THROW(simulate_open_loop(p, o, ForceFunction{}), std::invalid_argument);
+}
+
+TEST(OpenLoop, TableRowHoldsEachColumnsValue) {
+  const std::vector<std::string> names = open_loop_columns();
+  ASSERT_EQ(names.size(), kOpenLoopColumnCount);
+  MechanismState st;
+  st.t_s = 0.25;
+  st.q = Vec3<double>(0.1, 0.2, 0.3);
+  st.x_m = 1e-4, st.y_m = 2e-4, st.gamma_rad = 3e-4;
+  st.h_m = Vec3<double>(0.4, 0.5, 0.6);
+  st.hd_m_s = Vec3<double>(-1, -2, -3);
+  st.constraint_residual_m = 1e-13;
+  st.kinetic_J = 7;
+  st.potential_J = 8;
+  const auto row = open_loop_row(st, 9.0);
+  const auto value = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << name;
+    return row[static_cast<std::size_t>(it - names.begin())];
+  };
+  EXPECT_EQ(value("t"), 0.25);
+  EXPECT_EQ(value("alpha"), 0.2);
+  EXPECT_EQ(value("gamma"), 3e-4);
+  EXPECT_EQ(value("h3"), 0.6);
+  EXPECT_EQ(value("dh2"), -2);
+  EXPECT_EQ(value("constraint_residual"), 1e-13);
+  EXPECT_EQ(value("kinetic_energy"), 7);
+  EXPECT_EQ(value("potential_energy"), 8);
+  EXPECT_EQ(value("work"), 9);
 }
 
 }  // namespace

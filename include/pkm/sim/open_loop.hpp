@@ -6,7 +6,11 @@
 /// largest loop-closure residual, energy drift where the run is
 /// conservative, wall time and real-time factor. Setup-level code.
 
+#include <array>
+#include <cstddef>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "pkm/core/types.hpp"
 #include "pkm/prs3/model.hpp"
@@ -49,6 +53,15 @@ struct OpenLoopSummary {
   double wall_time_s{0};
   double real_time_factor{0};           ///< simulated time / wall time
 };
+
+/// The columns of an open-loop trajectory table, in order (`pkm sim --out`):
+/// t, z, alpha, beta, x, y, gamma, h1..h3, dh1..dh3, constraint_residual,
+/// kinetic_energy, potential_energy, work (s, m, rad, m/s, m, J).
+inline constexpr std::size_t kOpenLoopColumnCount = 17;
+std::vector<std::string> open_loop_columns();
+
+/// One row of open_loop_columns() for a sample (SampleCallback's arguments).
+std::array<double, kOpenLoopColumnCount> open_loop_row(const MechanismState& state, double work_J);
 
 /// Runs the open loop; throws only for bad options (from Plant's constructor).
 OpenLoopSummary simulate_open_loop(const prs3::Parameters<double>& parameters, const OpenLoopOptions& options,
