@@ -122,3 +122,33 @@ def test_simulate_errors(huang):
     # An unreachable start is a failed run (rows up to it), not an exception, as `pkm sim`.
     s = huang.simulate(0.1, start=[huang.home_height, 0.0, 2.5])
     assert not s.summary["ok"] and s.summary["status"] != "ok" and len(s) == 0
+
+
+def test_gil_released_while_simulating(huang):
+    # A simulation in another thread must leave this thread running: with the
+    # GIL held for the whole call (about 0.5 s of RK4) this loop would stall
+    # for its length.
+    import threading
+    import time
+
+    q0 = start(huang)
+    F = huang.holding_forces(q0).force[0]
+    done = {}
+
+    def work():
+        t0 = time.perf_counter()
+        done["sim"] = huang.simulate(10.0, force=F, start=q0, method="ode", substeps=8)
+        done["seconds"] = time.perf_counter() - t0
+
+    worker = threading.Thread(target=work)
+    last, gaps = time.perf_counter(), []
+    worker.start()
+    while worker.is_alive():
+        now = time.perf_counter()
+        gaps.append(now - last)
+        last = now
+        time.sleep(0.001)
+    worker.join()
+    assert done["sim"].summary["ok"] and done["seconds"] > 0.1
+    assert len(gaps) > 10
+    assert max(gaps) < 0.5 * done["seconds"], (max(gaps), done["seconds"])
