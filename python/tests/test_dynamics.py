@@ -95,10 +95,10 @@ def test_terms_agree_with_newton_euler_inverse_dynamics(huang):
     lhs = np.einsum("nki,nk->ni", t.J_h, ne.force)  # J_h^T F
     rhs = np.einsum("nij,nj->ni", t.M, qdd) + t.C_qd + t.G
     scale = np.abs(rhs).max()
-    assert np.abs(lhs - rhs).max() < 1e-9 * scale
+    assert np.abs(lhs - rhs).max() < 1e-12 * scale  # measured 2e-16
     # Forward dynamics of those forces gives the accelerations back.
     fd = huang.forward_dynamics(q, qd, ne.force)
-    assert np.abs(fd.qdd - qdd).max() < 1e-8 * np.abs(qdd).max()
+    assert np.abs(fd.qdd - qdd).max() < 1e-11 * np.abs(qdd).max()  # measured 2e-13
     # At rest: C q' = 0 exactly, and the holding forces are the inverse dynamics at rest.
     rest = huang.dynamics_terms(q)
     assert np.all(rest.C_qd == 0) and np.all(rest.kinetic_energy == 0)

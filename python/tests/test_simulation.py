@@ -77,7 +77,7 @@ def test_work_energy_balance_from_the_rows(huang):
         E = s.kinetic_energy + s.potential_energy - s.work
         assert s.summary["conservative"]
         assert s.kinetic_energy.max() > 1e-3  # it moves
-        assert np.abs(E - E[0]).max() < 1e-6 * s.kinetic_energy.max(), method
+        assert np.abs(E - E[0]).max() < 1e-7 * s.kinetic_energy.max(), method  # measured 5e-9 (IDA), 3e-13 (RK4)
         # T from the rows equals 1/2 qd^T M qd of dynamics_terms at the rows' states.
         T = huang.dynamics_terms(s.q, s.qd).kinetic_energy
         np.testing.assert_allclose(s.kinetic_energy, T, rtol=1e-9, atol=1e-15)
@@ -93,15 +93,15 @@ def test_inverse_dynamics_of_the_simulated_motion_returns_the_forces(huang):
     qdd = (s.qd[2:] - s.qd[:-2]) / (2 * dt)
     idd = huang.inverse_dynamics(s.q[1:-1], s.qd[1:-1], qdd, friction=False)
     assert idd.reachable.all()
-    assert np.abs(idd.force - F).max() < 1e-4 * np.abs(F).max()
+    assert np.abs(idd.force - F).max() < 2e-5 * np.abs(F).max()  # measured 6e-7: the O(dt^2) of the difference
 
 
 def test_ida_and_rk4_agree(huang):
     times, forces = force_table(huang)
     a = huang.simulate(0.2, force=forces, force_times=times, start=start(huang), method="ida")
     b = huang.simulate(0.2, force=forces, force_times=times, start=start(huang), method="ode", substeps=8)
-    assert np.abs(a.q - b.q).max() < 1e-7
-    assert np.abs(a.h - b.h).max() < 1e-7
+    assert np.abs(a.q - b.q).max() < 1e-9  # measured 2e-11
+    assert np.abs(a.h - b.h).max() < 1e-9
     assert a.summary["ida"]["steps"] > 0 and "ida" not in b.summary
 
 
