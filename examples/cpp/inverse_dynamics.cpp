@@ -10,7 +10,9 @@
 /// Prints the forces every 0.1 s and two checks, exit 0 when both hold:
 ///   - the two formulations agree without friction (≤ 1e-9 of the peak force);
 ///   - work-energy: over a rest-to-rest move the frictionless forces do work
-///     Σ ∫ Fᵢ ḣᵢ dt equal to the change of potential energy (trapezoid rule, ≤ 1e-4 relative).
+///     Σ ∫ Fᵢ ḣᵢ dt equal to the change of potential energy (≤ 1e-8 relative: the
+///     trapezoid rule's error terms are the power's odd derivatives at the ends
+///     (Euler–Maclaurin), which a rest-to-rest quintic nearly zeroes: 1e-12 measured).
 
 #include <algorithm>
 #include <cmath>
@@ -96,7 +98,7 @@ int main(int argc, char** argv) {
               peak_mismatch, peak_F);
   std::printf("work-energy: work %.6f J, change of potential energy %.6f J (relative difference %.1e)\n",
               work_J, delta_potential_J, energy_error);
-  const bool ok = peak_mismatch <= 1e-9 * peak_F && energy_error <= 1e-4;
+  const bool ok = peak_mismatch <= 1e-9 * peak_F && energy_error <= 1e-8;
   std::puts(ok ? "inverse_dynamics: OK" : "inverse_dynamics: FAILED");
   return ok ? 0 : 1;
 }

@@ -22,7 +22,7 @@ inline constexpr double kUrdfNegligibleMassKg = 1e-9;
 /// inertia written for the sliders (a slider only translates, so the model has
 /// none), kg m². read_prs3_urdf drops it likewise.
 inline constexpr double kUrdfNegligibleInertiaKgm2 = 1e-12;
-/// Slider speed limit written as the prismatic joints' <limit velocity> when
+/// Slider speed limit written as the prismatic joints' `<limit velocity>` when
 /// the robot has no limits.slider_speed_max, m/s.
 inline constexpr double kUrdfDefaultSliderSpeedMps = 1.0;
 
