@@ -8,6 +8,15 @@
 set -euo pipefail
 pkm=$1 run_file=$2 work=$3
 mkdir -p "$work"
+log= run_log=
+# A failure prints its reason and both processes' output so far.
+fail() {
+  echo "$1"
+  for f in "$log" "$run_log"; do
+    [[ -n $f && -f $f ]] && { echo "--- $f"; cat "$f"; }
+  done
+  exit 1
+}
 for sig in INT TERM; do
   log="$work/drive-sim-$sig.txt"
   rm -f "$log"  # the port is read from it: no earlier run's
@@ -20,7 +29,7 @@ for sig in INT TERM; do
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.1
   done
-  [[ -n $port ]] || { echo "SIG$sig: drive-sim did not start"; cat "$log"; exit 1; }
+  [[ -n $port ]] || fail "SIG$sig: drive-sim did not start"
   run_log="$work/run-$sig.txt"
   rc_run=0
   "$pkm" run --config "$run_file" --plant can --can "socketcand://127.0.0.1:$port" --lockstep \
@@ -30,19 +39,19 @@ for sig in INT TERM; do
   # runs 20-35x real time (9.5 s for these 300 s on 2026-12-22): a 30 s run once ended
   # in 0.96 s on a CI machine, before the signal.
   sleep 1
-  kill -0 "$run_pid" || { echo "SIG$sig: the run ended before the signal"; cat "$run_log"; exit 1; }
-  kill -0 "$pid" || { echo "SIG$sig: drive-sim ended before the signal"; cat "$log"; exit 1; }
+  kill -0 "$run_pid" || fail "SIG$sig: the run ended before the signal (port $port)"
+  kill -0 "$pid" || fail "SIG$sig: drive-sim ended before the signal"
   kill -"$sig" "$pid"
   rc=0
   wait "$pid" || rc=$?
   expected=$((128 + $(kill -l "$sig")))
-  [[ $rc -eq $expected ]] || { echo "SIG$sig: drive-sim exit $rc, expected $expected"; cat "$log"; exit 1; }
+  [[ $rc -eq $expected ]] || fail "SIG$sig: drive-sim exit $rc, expected $expected"
   line=$(grep "pkm drive-sim: stopped by signal $(kill -l "$sig"): drives quick-stopped and held off, torque 0" "$log") \
-    || { cat "$log"; exit 1; }
+    || fail "SIG$sig: no stop summary from drive-sim"
   # No drive enabled again by the master's RPDOs after the stop.
-  [[ $line != *"Operation enabled"* ]] || { echo "SIG$sig: $line"; exit 1; }
+  [[ $line != *"Operation enabled"* ]] || fail "SIG$sig: $line"
   wait "$run_pid" || rc_run=$?
-  [[ $rc_run -eq 1 ]] || { echo "SIG$sig: pkm run exit $rc_run, expected 1 (safe stop)"; cat "$run_log"; exit 1; }
-  grep -q "SAFE STOP" "$run_log" || { cat "$run_log"; exit 1; }
+  [[ $rc_run -eq 1 ]] || fail "SIG$sig: pkm run exit $rc_run, expected 1 (safe stop)"
+  grep -q "SAFE STOP" "$run_log" || fail "SIG$sig: no SAFE STOP in the run's output"
 done
 echo "drive-sim signal stop: ok"
