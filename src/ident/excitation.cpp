@@ -122,6 +122,7 @@ ExcitationResult optimise_excitation(const prs3::Model<double>& model, const Bas
       step *= std::pow(1.5, -0.25);
     }
     step = std::clamp(step, 1e-3, 1.0);
+    if (options.progress) options.progress(it + 1, options.iterations);
   }
   ExcitationResult result;
   result.trajectory = best;

@@ -1100,6 +1100,10 @@ class LevenbergMarquardt {
     so_.parameter_tolerance = 1e-15;
     so_.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     so_.minimizer_progress_to_stdout = options.verbose;
+    if (options.progress) {
+      progress_ = std::make_unique<ProgressCallback>(options.progress, iterations_);
+      so_.callbacks.push_back(progress_.get());
+    }
   }
 
   /// Each later solve starts from the previous one's trust radius: π has
@@ -1120,6 +1124,22 @@ class LevenbergMarquardt {
   [[nodiscard]] int iterations() const { return iterations_; }
 
  private:
+  /// Reports each LM iteration to IdentificationOptions::progress (stage 2 of 5).
+  class ProgressCallback : public ceres::IterationCallback {
+   public:
+    ProgressCallback(std::function<void(double, const std::string&)> report, const int& done)
+        : report_(std::move(report)), done_(done) {}
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+      report_(0.4, "stage 2: Ceres, " + std::to_string(done_ + summary.iteration) + " iterations");
+      return ceres::SOLVER_CONTINUE;
+    }
+
+   private:
+    std::function<void(double, const std::string&)> report_;
+    const int& done_;  ///< iterations of the earlier solves
+  };
+
+  std::unique_ptr<ProgressCallback> progress_;
   ceres::Solver::Options so_;
   ceres::Solver::Summary summary_;
   int iterations_{0};
@@ -1490,13 +1510,22 @@ IdentificationResult identify(const prs3::Parameters<double>& robot_in, const st
 IdentificationResult identify(const prs3::Parameters<double>& robot, const std::vector<Experiment>& experiments,
                               const IdentificationOptions& options) {
   const Clock::time_point t_start = Clock::now();
+  auto report = [&options](double fraction, const char* stage) {
+    if (options.progress) options.progress(fraction, stage);
+  };
+  report(0.0, "reading the logs");
   const IdentificationData data = prepare_data(robot, experiments, options);
+  report(0.2, "stage 1: linear WLS");
   const LinearEstimate linear = estimate_base_parameters(data, options);
+  report(0.4, "stage 2: Ceres");
   const FullModelFit fit = fit_full_model(data, linear, options);
+  report(0.6, "covariance");
   const CovarianceEstimate covariance = estimate_covariance(data, linear, fit, options);
+  report(0.8, "consistent bodies");
   const ConsistentBodies bodies = fit_consistent_bodies(data, linear, fit, covariance);
   IdentificationResult result = make_report(data, linear, fit, covariance, bodies, options);
   result.total_seconds = seconds_since(t_start);
+  report(1.0, "done");
   return result;
 }
 

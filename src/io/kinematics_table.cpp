@@ -106,8 +106,16 @@ TableResult compute_ik_table(const RobotDescription& robot, const CsvTable& pose
   return result;
 }
 
-TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& sliders) {
+TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& sliders,
+                             const FkTableOptions& options) {
   require_known(robot);
+  if (options.guess && robot.mechanism != Mechanism::kPrs3) {
+    throw std::invalid_argument(robot.source_path +
+                                ": a linear_delta3's forward kinematics is closed form: it takes no guess");
+  }
+  if (options.guess && !options.guess->allFinite()) {
+    throw std::invalid_argument("forward kinematics guess: z, alpha, beta must be finite");
+  }
   const std::vector<std::size_t> in = sliders.columns_of(fk_input_columns(robot.mechanism));
   TableResult result;
   result.table = sliders;
@@ -127,7 +135,9 @@ TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& slid
     for (std::size_t k = 0; k < out.rows.size(); ++k) {
       std::vector<double>& row = out.rows[k];
       const Vec3<double> h = row_vector(row, in);
-      const Vec3<double> guess = warm ? q_previous : prs3::forward_kinematics_cold_start(model, h);
+      const Vec3<double> guess = warm          ? q_previous
+                                 : options.guess ? *options.guess
+                                                 : prs3::forward_kinematics_cold_start(model, h);
       const prs3::ForwardKinematicsReport report =
           prs3::compute_forward_kinematics(model, h, guess, config, J_h_q);
       row[iterations_column] = report.iterations;

@@ -42,5 +42,25 @@ TEST(TrackingSummary, FallsBackToTheEstimateWithoutTruth) {
   EXPECT_DOUBLE_EQ(s.initial_error()[2], -0.4);
 }
 
+// Issue #16: an error that never comes back into its band has no settling
+// time; settled() says so instead of a settling time equal to the run length.
+TEST(TrackingSummary, SaysWhenAnAxisHasNotSettled) {
+  const Vec3<double> nan = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
+  TrackingSummary s(Vec3<double>::Constant(1e-3), 0.02);  // band: max(2 % |e(0)|, 1 mm)
+  // Axis 0 decays into its band at t = 0.002 and stays; axis 1 leaves its band
+  // and is still outside at the end; axis 2 never leaves it.
+  s.add(record(0.000, Vec3<double>(1.0, 0.0, 0.0), nan));
+  s.add(record(0.001, Vec3<double>(0.5, 0.0, 0.0), nan));
+  s.add(record(0.002, Vec3<double>(0.01, 0.5, 0.0), nan));
+  s.add(record(0.003, Vec3<double>(0.005, 0.6, 0.0), nan));
+  EXPECT_DOUBLE_EQ(s.band()[0], 0.02);
+  EXPECT_TRUE(s.settled()[0]);
+  EXPECT_DOUBLE_EQ(s.settling_time()[0], 0.002);  // last outside at 0.001, plus one period
+  EXPECT_FALSE(s.settled()[1]);
+  EXPECT_DOUBLE_EQ(s.settling_time()[1], 0.004);  // the run length: not a settling time
+  EXPECT_TRUE(s.settled()[2]);
+  EXPECT_DOUBLE_EQ(s.settling_time()[2], 0.0);
+}
+
 }  // namespace
 }  // namespace pkm::rt

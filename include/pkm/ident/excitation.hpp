@@ -9,6 +9,7 @@
 /// Setup-time only.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,6 +38,9 @@ struct ExcitationOptions {
   std::uint64_t seed{1};
   double stroke_m{0.04};         ///< bound on |z − z₀|
   double tilt_rad{0.2};          ///< bound on |α|, |β|
+  /// Called after each optimiser step with the steps done and `iterations`
+  /// (a progress display; empty: not called).
+  std::function<void(int done, int total)> progress;
 };
 
 struct ExcitationResult {

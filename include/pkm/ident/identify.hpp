@@ -12,6 +12,7 @@
 ///      ceres::Covariance (DENSE_SVD).
 /// Setup-time code: allocates and throws.
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -95,6 +96,12 @@ struct IdentificationOptions {
   BaseParameterOptions base{};
   bool covariance{true};
   bool verbose{false};           ///< print Ceres' per-iteration progress
+  /// A progress display: called as each stage starts and after each stage-2
+  /// (Ceres) iteration with the fraction of the five stages done (data,
+  /// stage 1, stage 2, covariance, consistent bodies: 0, 0.2, … 0.8, then 1
+  /// at the end) and what runs, e.g. "stage 2: Ceres, 12 iterations". Empty:
+  /// not called.
+  std::function<void(double fraction, const std::string& stage)> progress;
 };
 
 struct ParameterEstimate {

@@ -25,9 +25,11 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "pkm/core/types.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/robot_file.hpp"
 #include "pkm/prs3/workspace.hpp"
@@ -53,11 +55,25 @@ std::vector<std::string> fk_input_columns(Mechanism mechanism);
 /// Inverse kinematics of every row of `poses` (columns above).
 TableResult compute_ik_table(const RobotDescription& robot, const CsvTable& poses);
 
-/// Forward kinematics of every row of `sliders`. The 3-PRS solve is iterative:
-/// each row starts from the previous row's solution, the first row and any
-/// row after a failed one from prs3::forward_kinematics_cold_start. A solution
-/// with the platform upside down (the other assembly mode) is a failure.
-TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& sliders);
+/// Settings of compute_fk_table.
+struct FkTableOptions {
+  /// prs3: the pose (z [m], α [rad], β [rad]) Newton starts from on the first
+  /// row and on every row after a failed one, to pick an assembly; empty: the
+  /// level platform at the mean slider height (prs3::forward_kinematics_cold_start).
+  /// A linear delta's forward kinematics is closed form: a guess is refused
+  /// (std::invalid_argument).
+  std::optional<Vec3<double>> guess;
+};
+
+/// Forward kinematics of every row of `sliders`. The 3-PRS solve is iterative
+/// and returns the assembly Newton reaches from its start (docs/kinematics.md
+/// §6, "which assembly"): each row starts from the previous row's solution,
+/// the first row and any row after a failed one from `options.guess`, or
+/// without one from prs3::forward_kinematics_cold_start. A solution with the
+/// platform upside down (the other assembly mode) is a failure. Throws
+/// std::invalid_argument for a non-finite guess or a guess for a linear delta.
+TableResult compute_fk_table(const RobotDescription& robot, const CsvTable& sliders,
+                             const FkTableOptions& options = {});
 
 /// `count` evenly spaced values from `start` to `stop` inclusive (count ≥ 1;
 /// count = 1 gives `start`).

@@ -9,10 +9,13 @@
 /// encoders); from_truth() says which one the statistics are of.
 /// Settling time of axis i: the first time after which |eᵢ| stays within the
 /// band max(band_fraction · |eᵢ(0)|, absolute_bandᵢ) to the end of the run
-/// (0 if it never leaves it). Defaults: 2 % of the initial error, absolute
-/// 10 µm (lengths) / 1e-4 rad (angles).
+/// (0 if it never leaves it). An axis whose last |eᵢ| is outside the band has
+/// not settled: settled() says so, and its settling_time() is then the run
+/// length, not a settling time (print "not settled"). Defaults: 2 % of the
+/// initial error, absolute 10 µm (lengths) / 1e-4 rad (angles).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pkm/core/types.hpp"
@@ -40,6 +43,7 @@ class TrackingSummary {
       sum_sq_[i] += a * a;
       max_[i] = std::max(max_[i], a);
       if (a > band_[i]) settle_[i] = r.t_s + dt_guess(r.t_s);
+      settled_[i] = a <= band_[i];
       peak_force_ = std::max(peak_force_, std::abs(r.force_N[i]));
       peak_torque_ = std::max(peak_torque_, std::abs(r.torque_Nm[i]));
     }
@@ -53,7 +57,11 @@ class TrackingSummary {
   std::size_t truth_count() const { return truth_count_; }
   Vec3<double> rms() const { return count_ ? Vec3<double>((sum_sq_ / double(count_)).cwiseSqrt()) : Vec3<double>::Zero(); }
   const Vec3<double>& max_abs() const { return max_; }
+  /// Per axis: the time after which |eᵢ| stayed within band(); meaningful
+  /// only where settled() (else the run length).
   const Vec3<double>& settling_time() const { return settle_; }
+  /// Per axis: the last record's |eᵢ| is within band() (false before any record).
+  const std::array<bool, 3>& settled() const { return settled_; }
   const Vec3<double>& band() const { return band_; }
   const Vec3<double>& initial_error() const { return e0_; }
   double peak_force() const { return peak_force_; }
@@ -66,6 +74,7 @@ class TrackingSummary {
   Vec3<double> band_{Vec3<double>::Zero()}, e0_{Vec3<double>::Zero()};
   Vec3<double> sum_sq_{Vec3<double>::Zero()}, max_{Vec3<double>::Zero()}, settle_{Vec3<double>::Zero()};
   double peak_force_{0}, peak_torque_{0}, last_t_{0};
+  std::array<bool, 3> settled_{false, false, false};
   std::size_t count_{0};
   std::size_t truth_count_{0};
 };
