@@ -53,7 +53,14 @@ Command add_identify_command(CLI::App& pkm);  ///< ident.cpp
 
 /// Text for --robot's help.
 inline constexpr const char* kRobotHelp =
-    "robot file (YAML), or the name of one shipped in config/robots (e.g. huang2025)";
+    "robot file (YAML), or the name of one shipped in config/robots (e.g. huang2025; an unknown name "
+    "lists them)";
+
+/// The last line of a help footer: the exit codes of a command whose output
+/// has rows that can fail one by one (ik, fk, id).
+inline constexpr const char* kRowExitCodes =
+    "Exit codes: 0 every row succeeded, 1 some rows failed (listed on stderr, marked reachable = 0),\n"
+    "2 usage or input error.";
 
 /// `robot` if it names a file; else, for a bare name, <dir>/<name>.yaml in the
 /// shipped robot directories when that exists; else `robot` unchanged (so
@@ -64,7 +71,16 @@ std::string resolve_robot_path(const std::string& robot);
 /// file's bare robot name is looked up.
 std::vector<std::string> shipped_robot_dirs();
 
-/// Loads the robot named by --robot (throws RobotFileError).
+/// The names of the shipped robots (config/robots/*.yaml stems), sorted.
+std::vector<std::string> shipped_robot_names();
+
+/// "--robot: 'X' is neither a file nor a shipped robot; did you mean 'Y'?"
+/// and the list of shipped robots.
+std::string unknown_robot_message(const std::string& robot);
+
+/// Loads the robot named by --robot (throws RobotFileError). A bare name that
+/// is neither a file nor a shipped robot is a UsageError naming the closest
+/// shipped robot and listing them all.
 io::RobotDescription load_robot_argument(const std::string& robot);
 
 /// Refuses (UsageError naming `option`) an output path that cannot be written,

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "suggest.hpp"
 #include "pkm/io/csv.hpp"
 
 namespace pkm::app {
@@ -58,8 +60,40 @@ std::string resolve_robot_path(const std::string& robot) {
   return robot;
 }
 
+std::vector<std::string> shipped_robot_names() {
+  std::vector<std::string> names;
+  for (const std::string& dir : robot_directories()) {
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+      if (entry.path().extension() == ".yaml" && entry.is_regular_file(error)) {
+        names.push_back(entry.path().stem().string());
+      }
+    }
+  }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
+std::string unknown_robot_message(const std::string& robot) {
+  const std::vector<std::string> names = shipped_robot_names();
+  const std::string stem = robot.ends_with(".yaml") ? robot.substr(0, robot.size() - 5) : robot;
+  const std::string guess = closest_name(stem, names);
+  std::string list;
+  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+  return "--robot: '" + robot + "' is neither a file nor a shipped robot" +
+         (guess.empty() ? "" : "; did you mean '" + guess + "'?") +
+         (list.empty() ? std::string(" (no shipped robots found)") : "\nshipped robots: " + list);
+}
+
 io::RobotDescription load_robot_argument(const std::string& robot) {
-  return io::load_robot(resolve_robot_path(robot));
+  const std::string path = resolve_robot_path(robot);
+  // A bare name that is no file and no shipped robot: say which ones exist.
+  if (path == robot && robot.find('/') == std::string::npos && !is_file(robot)) {
+    struct stat s {};
+    if (::stat(robot.c_str(), &s) != 0) throw UsageError(unknown_robot_message(robot));
+  }
+  return io::load_robot(path);
 }
 
 void check_output_path(const std::string& option, const std::string& path, bool stdout_allowed) {

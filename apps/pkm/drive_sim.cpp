@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "values.hpp"
 #include "stop_signals.hpp"
 #include "pkm/can/fault_injection.hpp"
 #include "pkm/can/simulated_drive.hpp"
@@ -42,7 +43,7 @@ struct DriveSimOptions {
   std::string robot;
   std::string listen{"127.0.0.1:29536"};
   double duration_s{0};
-  double z_m{0}, alpha_deg{0}, beta_deg{0};
+  double z_m{0}, alpha_rad{0}, beta_rad{0};
   std::optional<std::string> fault;  ///< --fault given (an empty string is an error)
   std::string bus_file;
   std::string supported_modes;       ///< --supported-modes: 0x6502 of every drive
@@ -106,8 +107,7 @@ int run_drive_sim(const DriveSimOptions& o) {
   popt.method = sim::Method::kOde;
   popt.encoder_noise = false;
   sim::Plant plant(robot.prs3, popt);
-  const double deg = 3.14159265358979323846 / 180;
-  const Vec3<double> q0(o.z_m, o.alpha_deg * deg, o.beta_deg * deg);
+  const Vec3<double> q0(o.z_m, o.alpha_rad, o.beta_rad);
   if (plant.reset(q0) != sim::SimStatus::kOk) throw UsageError("drive-sim: the start pose is not reachable");
 
   // The drives: a bus description's, or today's nodes 1–3 in CST.
@@ -242,10 +242,21 @@ Command add_drive_sim_command(CLI::App& pkm) {
   CLI::App* app = pkm.add_subcommand("drive-sim", "simulated CiA 402 drives on a simulated plant, over socketcand/TCP");
   app->add_option("--robot", o->robot, kRobotHelp)->required();
   app->add_option("--listen", o->listen, "HOST:PORT to listen on (port 0: any)")->capture_default_str();
-  app->add_option("--duration-s", o->duration_s, "stop after this many seconds (0: run until killed)");
-  app->add_option("--z", o->z_m, "start pose z, m");
-  app->add_option("--alpha-deg", o->alpha_deg, "start pose alpha, deg");
-  app->add_option("--beta-deg", o->beta_deg, "start pose beta, deg");
+  app->add_option("--duration,--duration-s", o->duration_s,
+                  "stop after this many seconds (0: run until killed); --duration-s: the earlier spelling")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--z", o->z_m, "start pose z, m")->transform(si_number(Quantity::kLength));
+  CLI::Option* alpha = app->add_option("--alpha", o->alpha_rad, "start pose alpha, rad (suffix deg for degrees)")
+                           ->transform(si_number(Quantity::kAngle));
+  CLI::Option* beta = app->add_option("--beta", o->beta_rad, "start pose beta, rad (suffix deg for degrees)")
+                          ->transform(si_number(Quantity::kAngle));
+  // The spellings before issue #16, degree-valued as they were.
+  app->add_option("--alpha-deg", o->alpha_rad, "deprecated: start pose alpha in deg (use --alpha 20deg)")
+      ->transform(si_number(Quantity::kAngle, true))
+      ->excludes(alpha);
+  app->add_option("--beta-deg", o->beta_rad, "deprecated: start pose beta in deg (use --beta 20deg)")
+      ->transform(si_number(Quantity::kAngle, true))
+      ->excludes(beta);
   app->add_option("--fault", o->fault, "inject a drive fault: AXIS@SECONDS[:HEXCODE] (SYNC time)");
   app->add_option("--bus", o->bus_file,
                   "bus description (config/buses/*.yaml): play the drives it describes (node ids, modes with their "
@@ -256,7 +267,7 @@ Command add_drive_sim_command(CLI::App& pkm) {
   app->add_flag("--no-home-switch", o->no_home_switch, "the home switch never triggers (a homing that times out)");
   app->add_flag("--quiet", o->quiet, "no summary at exit");
   app->footer(
-      "Exit codes: 0 --duration-s reached, 2 usage or input error, 130 / 143 stopped by SIGINT / SIGTERM (every\n"
+      "Exit codes: 0 --duration reached, 2 usage or input error, 130 / 143 stopped by SIGINT / SIGTERM (every\n"
       "drive goes to Quick stop active with zero torque and is not enabled again, the drives answer 50 ms more,\n"
       "then the summary).");
   return {app, [o] { return run_drive_sim(*o); }};

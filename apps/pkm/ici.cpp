@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "values.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/dynamics_table.hpp"
 #include "pkm/io/plot.hpp"
@@ -30,43 +31,6 @@ struct IciOptions {
   std::string plot;
   std::string alpha, beta, z;
 };
-
-/// A bound in rad (angles) or m; an angle may carry a `deg` or `rad` suffix.
-double parse_value(const std::string& text, const std::string& option, bool angle) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw UsageError(option + ": '" + text + "' is not a number");
-  }
-  const std::string unit = text.substr(used);
-  if (angle && unit == "deg") return value / kDegPerRad;
-  if (unit.empty() || (angle && unit == "rad") || (!angle && unit == "m")) return value;
-  throw UsageError(option + ": unit '" + unit + "' in '" + text + "' (" +
-                   (angle ? "angles are in rad; suffix deg for degrees" : "lengths are in m") + ")");
-}
-
-/// START:STOP:N → GridAxis.
-io::GridAxis parse_range(const std::string& text, const std::string& option, bool angle) {
-  const std::size_t first = text.find(':');
-  const std::size_t second = first == std::string::npos ? first : text.find(':', first + 1);
-  if (second == std::string::npos) throw UsageError(option + ": '" + text + "' is not START:STOP:N");
-  io::GridAxis axis;
-  axis.start = parse_value(text.substr(0, first), option, angle);
-  axis.stop = parse_value(text.substr(first + 1, second - first - 1), option, angle);
-  const std::string count = text.substr(second + 1);
-  char* end = nullptr;
-  const long n = std::strtol(count.c_str(), &end, 10);
-  if (count.empty() || *end != '\0' || n < 1 || n > 100000) {
-    throw UsageError(option + ": N = '" + count + "' must be an integer from 1 to 100000");
-  }
-  axis.count = static_cast<int>(n);
-  if (!std::isfinite(axis.start) || !std::isfinite(axis.stop)) {
-    throw UsageError(option + ": bounds must be finite");
-  }
-  return axis;
-}
 
 std::string fixed(double value) {
   char buffer[48];
@@ -167,16 +131,16 @@ Command add_ici_command(CLI::App& pkm) {
                   "picture (.png or .svg; needs gnuplot): one range with N > 1 gives a line plot "
                   "of ici1..3 in this file; two give heat maps FILE-ici1, FILE-ici2, FILE-ici3");
   ici->footer(
-      "Columns alpha,beta,z,ici1,ici2,ici3,reachable (rad, rad, m, kg.m); rows alpha\n"
+      "Columns (units): alpha, beta (rad), z (m), ici1,ici2,ici3 (kg.m), reachable (1/0); rows alpha\n"
       "outermost, then beta, z innermost. ICIi = sum over k != i of |M_I[i,k]|, M_I =\n"
       "(P/2pi) M_h the motor-side inertia (Wang 2016 eq. (25)): motor torque per slider\n"
       "acceleration, kg.m. Unreachable grid points (prs3 check as for ik) get reachable = 0,\n"
-      "NaN indices and a count on stderr; they are expected in a map: exit 0 unless the\n"
-      "input is bad (2).");
+      "NaN indices and a count on stderr; they are expected in a map.\n"
+      "Exit codes: 0 the map is written, 2 usage or input error.");
   return {ici, [options]() {
-            const io::IciScan scan{parse_range(options->alpha, "--alpha", true),
-                                   parse_range(options->beta, "--beta", true),
-                                   parse_range(options->z, "--z", false)};
+            const io::IciScan scan{parse_range(options->alpha, "--alpha", Quantity::kAngle),
+                                   parse_range(options->beta, "--beta", Quantity::kAngle),
+                                   parse_range(options->z, "--z", Quantity::kLength)};
             int varying = 0;
             for (const io::GridAxis* axis : {&scan.alpha, &scan.beta, &scan.z}) varying += axis->count > 1;
             if (!options->plot.empty() && (varying < 1 || varying > 2)) {

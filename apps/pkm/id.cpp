@@ -44,8 +44,9 @@ Command add_id_command(CLI::App& pkm) {
   id->add_option("--in", options->in, "trajectory CSV (see below; pkm traj writes one)")->required();
   id->add_option("--out", options->out, "output CSV (stdout when omitted or -)");
   id->add_option("--friction", options->friction,
-                 "on: the robot file's friction section (none: frictionless); off: frictionless")
-      ->check(CLI::IsMember({"on", "off"}));
+                 "on: the robot file's friction section (default; a file without one is frictionless); off or "
+                 "none: frictionless")
+      ->check(CLI::IsMember({"on", "off", "none"}));
   id->add_option("--payload", options->payload_kg,
                  "payload mass in kg, replacing payload.mass of the robot file (at payload.com)");
   id->footer(
@@ -64,7 +65,8 @@ Command add_id_command(CLI::App& pkm) {
       "  friction_iterations, friction_converged (1/0), reachable (1/0).\n"
       "Newton-Euler with load-dependent friction iterated to a fixed point (Chen 2021\n"
       "eq. (36)-(52)). Unreachable rows get reachable = 0, NaN results and 'row N: reason'\n"
-      "on stderr. Exit 0 all rows ok, 1 some failed, 2 bad input.");
+      "on stderr.\n"
+      "Exit codes: 0 every row succeeded, 1 some rows failed, 2 usage or input error.");
   return {id, [options]() {
             const io::RobotDescription robot = load_robot_argument(options->robot);
             if (robot.mechanism != io::Mechanism::kPrs3) {
@@ -112,7 +114,10 @@ Command add_traj_command(CLI::App& pkm) {
       "analytic; rows t_k = k/rate for k = 0 .. round(T rate).\n"
       "  chen2021: alpha = 0.3 sin(0.4 pi t), beta = 0.3 cos(0.4 pi t), z = 0 (Chen 2021 eq. (1))\n"
       "  id1:      z = 0.02 sin(pi t), alpha = 0.1 sin(0.4 pi t), beta = 0.1 cos(0.4 pi t) - 0.1\n"
-      "            (the reference table test/data/ID1.csv)");
+      "            (the reference table test/data/ID1.csv)\n"
+      "Units: t (s); z (m), alpha, beta (rad); dz (m/s), dalpha, dbeta (rad/s); ddz (m/s^2),\n"
+      "ddalpha, ddbeta (rad/s^2).\n"
+      "Exit codes: 0 written, 2 usage or input error.");
   return {traj, [options]() {
             check_output_rows("--duration × --rate", options->duration_s * options->rate_hz + 1);
             io::CsvTable table;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "pkm/ident/excitation.hpp"
 #include "pkm/ident/identify.hpp"
 #include "pkm/ident/motion_data.hpp"
@@ -142,9 +143,10 @@ Command add_excite_command(CLI::App& pkm) {
       "central pose (Swevers 1997), coefficients optimised for the condition number of the\n"
       "column-scaled base regressor plus slider Coulomb and viscous columns, inside the workspace\n"
       "(check_pose) and |F| <= force_max (docs/identification.md §5).\n"
-      "Columns t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta,h1..h3,dh1..dh3,ddh1..ddh3:\n"
+      "Columns (units): t (s), z (m), alpha, beta (rad), dz (m/s), dalpha, dbeta (rad/s), ddz\n"
+      "(m/s^2), ddalpha, ddbeta (rad/s^2), h1..h3 (m), dh1..dh3 (m/s), ddh1..ddh3 (m/s^2):\n"
       "input for `pkm id --in` and a `pkm run` trajectory {type: csv, file: TRAJ.csv}.\n"
-      "Exit 0 in the workspace, 1 the force or workspace check failed, 2 bad input.");
+      "Exit codes: 0 in the workspace, 1 the force or workspace check failed, 2 usage or input error.");
   return {excite, [options]() {
             check_output_rows("--duration × --rate", options->duration_s * options->rate_hz + 1);
             check_output_path("--out", options->out, true);
@@ -156,7 +158,13 @@ Command add_excite_command(CLI::App& pkm) {
             o.iterations = options->iterations;
             o.seed = options->seed;
             const ident::BaseParameters base = ident::compute_base_parameters(model);
+            ProgressLine progress("pkm excite");
+            o.progress = [&progress](int done, int total) {
+              progress.update(double(done) / double(total),
+                              std::to_string(done) + "/" + std::to_string(total) + " optimiser steps");
+            };
             const ident::ExcitationResult r = ident::optimise_excitation(model, base, o);
+            progress.finish();
             const io::CsvTable table =
                 ident::sample_trajectory(model, r.trajectory, options->duration_s, options->rate_hz);
             write_table(table, options->out);
@@ -195,8 +203,9 @@ Command add_identify_command(CLI::App& pkm) {
       ->delimiter(',');
   identify->add_option("--out", options->out, "identified robot file (YAML)")->required();
   identify->add_option("--friction", options->friction,
-                       "friction model: none | viscous (slider Coulomb + viscous) | load (+ mu |reaction| at "
-                       "P, R, S; default) | static (+ slider static level, Stribeck)");
+                       "friction model to identify: none (or off) | viscous (slider Coulomb + viscous) | load "
+                       "(+ mu |reaction| at P, R, S; default, also 'on') | static (+ slider static level, "
+                       "Stribeck)");
   identify->add_option("--smoothing-velocity", options->smoothing,
                        "where v_eps of the slider friction's tanh(dh/v_eps) comes from: data (chosen by the "
                        "stage-1 residual; default) | file (the robot file's)")
@@ -219,8 +228,8 @@ Command add_identify_command(CLI::App& pkm) {
       "load-dependent slider friction from the Coulomb level when the guide load hardly varies\n"
       "along one motion, and identify the drive gain (screw efficiency) from torque logs.\n"
       "The robot file is written only when it loads (re-loaded before it replaces --out).\n"
-      "Exit 0 identified and written, 1 Ceres did not converge (file written) or the identified\n"
-      "file does not load (nothing written; the loader's message), 2 bad input.");
+      "Exit codes: 0 identified and written, 1 Ceres did not converge (file written) or the\n"
+      "identified file does not load (nothing written; the loader's message), 2 usage or input error.");
   return {identify, [options]() {
             const auto t0 = std::chrono::steady_clock::now();
             // The outputs are checked before minutes of computation, not after.
@@ -230,7 +239,11 @@ Command add_identify_command(CLI::App& pkm) {
             const prs3::Parameters<double>& guess = prs3_robot(robot, "pkm identify");
             ident::IdentificationOptions o;
             try {
-              o.friction = ident::parse_friction_model(options->friction);
+              // One --friction vocabulary (docs/cli.md): on = the default model, off = none.
+              const std::string model = options->friction == "on"    ? std::string("load")
+                                        : options->friction == "off" ? std::string("none")
+                                                                     : options->friction;
+              o.friction = ident::parse_friction_model(model);
             } catch (const std::invalid_argument& e) {
               throw UsageError(std::string("--friction: ") + e.what());
             }
@@ -274,7 +287,12 @@ Command add_identify_command(CLI::App& pkm) {
             }
             std::optional<LoadedLog> held_out;
             if (!options->validate.empty()) held_out = load_log(options->validate, guess, filter);
+            ProgressLine progress("pkm identify");
+            if (progress.enabled()) {
+              o.progress = [&progress](double fraction, const std::string& stage) { progress.update(fraction, stage); };
+            }
             const ident::IdentificationResult r = ident::identify(guess, experiments, o);
+            progress.finish();
 
             std::printf("identification of %s from %s: %d samples, friction model %s%s\n", robot.name.c_str(),
                         sources.c_str(), r.samples, ident::to_string(o.friction),

@@ -25,12 +25,14 @@ Command add_ik_command(CLI::App& pkm) {
   ik->add_option("--in", options->in, "poses CSV")->required();
   ik->add_option("--out", options->out, "output CSV (stdout when omitted or -)");
   ik->footer(
-      "prs3: needs z,alpha,beta (m, rad); adds x,y,gamma,h1,h2,h3,theta1,theta2,theta3,reachable.\n"
-      "linear_delta3: needs x,y,z (m); adds h1,h2,h3,theta1,theta2,theta3,reachable.\n"
-      "theta: rod angle from its column (rad). Input columns are kept first, in order;\n"
+      "Columns (units): prs3 needs z (m), alpha, beta (rad); adds x, y (m), gamma (rad),\n"
+      "h1,h2,h3 (m), theta1,theta2,theta3 (rad), reachable (1/0). linear_delta3 needs x,y,z (m);\n"
+      "adds h1,h2,h3 (m), theta1,theta2,theta3 (rad), reachable (1/0).\n"
+      "theta: rod angle from its column. Input columns are kept first, in order;\n"
       "one named like a computed column is overwritten. Unreachable rows (geometry,\n"
       "stroke, rod angle limit, singular Jacobian) get reachable = 0 and NaN results,\n"
-      "and a line 'row N: reason' on stderr. Exit 0 all rows ok, 1 some failed, 2 bad input.");
+      "and a line 'row N: reason' on stderr.\n"
+      "Exit codes: 0 every row succeeded, 1 some rows failed, 2 usage or input error.");
   return {ik, [options]() {
             const io::RobotDescription robot = load_robot_argument(options->robot);
             const io::CsvTable poses = io::read_csv(options->in);

@@ -3,11 +3,13 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "suggest.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
 #include "pkm/io/robot_file.hpp"
@@ -17,14 +19,60 @@
 #define PKM_VERSION "unknown"
 #endif
 
+namespace {
+
+/// Every long name of `app`'s options ("--robot", ...) and "--help".
+std::vector<std::string> option_names(const CLI::App& app) {
+  std::vector<std::string> names{"--help"};
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  return names;
+}
+
+/// "Did you mean" lines for a command line the parser refused: an unknown
+/// subcommand, or an unknown --option of the subcommand given (issue #16).
+std::string usage_hints(CLI::App& pkm, int argc, char** argv) {
+  if (argc < 2) return {};
+  const std::string first = argv[1];
+  if (first.empty() || first[0] == '-') return {};
+  std::vector<std::string> subcommands;
+  for (const CLI::App* sub : pkm.get_subcommands({})) subcommands.push_back(sub->get_name());
+  CLI::App* sub = nullptr;
+  try {
+    sub = pkm.get_subcommand(first);
+  } catch (const CLI::OptionNotFound&) {
+    const std::string guess = pkm::app::closest_name(first, subcommands);
+    std::string list;
+    for (const std::string& name : subcommands) list += (list.empty() ? "" : ", ") + name;
+    return "pkm: no subcommand '" + first + "'" + (guess.empty() ? "" : "; did you mean 'pkm " + guess + "'?") +
+           "\nsubcommands: " + list + "\n";
+  }
+  std::string hints;
+  const std::vector<std::string> names = option_names(*sub);
+  for (int k = 2; k < argc; ++k) {
+    std::string token = argv[k];
+    if (token.rfind("--", 0) != 0 || token == "--") continue;  // values, '-', negative numbers
+    token = token.substr(0, token.find('='));
+    bool known = false;
+    for (const std::string& name : names) known = known || name == token;
+    if (known) continue;
+    const std::string guess = pkm::app::closest_name(token, names);
+    hints += "pkm " + first + ": no option '" + token + "'" +
+             (guess.empty() ? "" : "; did you mean '" + guess + "'?") + " (pkm " + first + " --help lists them)\n";
+  }
+  return hints;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App pkm{"pkm: kinematics, dynamics and control of parallel kinematic machines (pkmcore)",
                "pkm"};
   pkm.set_version_flag("--version", "pkm (pkmcore) " PKM_VERSION);
   pkm.require_subcommand(1);
-  pkm.footer(
-      "Exit codes: 0 every row succeeded, 1 some rows failed (listed on stderr, marked\n"
-      "reachable = 0 in the output), 2 usage or input error.");
+  // Inherited by a subcommand that states no exit codes of its own.
+  pkm.footer("Exit codes: 0 done, 2 usage or input error.");
 
   std::vector<pkm::app::Command> commands{
       pkm::app::add_ik_command(pkm), pkm::app::add_fk_command(pkm),
@@ -42,12 +90,28 @@ int main(int argc, char** argv) {
   commands.push_back(pkm::app::add_excite_command(pkm));
   commands.push_back(pkm::app::add_identify_command(pkm));
 #endif
+  pkm.footer(
+      "One vocabulary (docs/cli.md): --robot names a robot file or a shipped robot; a bare angle is\n"
+      "in rad and a 'deg' suffix means degrees (20deg); ranges are START:STOP:N. Each subcommand's\n"
+      "--help lists its CSV columns with their units and its exit codes (2: usage or input error).");
 
   try {
     pkm.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = pkm.exit(e);
-    return code == 0 ? pkm::app::kExitOk : pkm::app::kExitUsage;
+    if (e.get_exit_code() == 0) {
+      (void)pkm.exit(e);  // --help, --version
+      return pkm::app::kExitOk;
+    }
+    // The typo first: CLI11 reports an unknown name as what it then misses
+    // ("A subcommand is required", "--robot is required").
+    const std::string hints = usage_hints(pkm, argc, argv);
+    std::cerr << hints;
+    if (hints.rfind("pkm: no subcommand", 0) == 0) {
+      std::cerr << "Run with --help for more information.\n";
+    } else {
+      (void)pkm.exit(e);
+    }
+    return pkm::app::kExitUsage;
   }
 
   for (const pkm::app::Command& command : commands) {

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "stop_signals.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
@@ -183,11 +184,17 @@ void print_summary(const runs::RunConfig& cfg, const rt::SessionResult& res, con
     const bool angle = !is_delta && i > 0;
     const double s = angle ? 180 / std::numbers::pi : 1000;
     const char* u = angle ? "deg" : "mm";
-    std::printf("  %-5s RMS %.4g %s  max %.4g %s  initial %.4g %s  settling %.3f s (band %.3g %s)\n", ax[i],
-                ts.rms()[i] * s, u, ts.max_abs()[i] * s, u, ts.initial_error()[i] * s, u, ts.settling_time()[i],
-                ts.band()[i] * s, u);
+    char settling[48];
+    if (ts.settled()[i]) {
+      std::snprintf(settling, sizeof settling, "settling %.3f s", ts.settling_time()[i]);
+    } else {
+      std::snprintf(settling, sizeof settling, "not settled");  // outside the band at the end (issue #16)
+    }
+    std::printf("  %-5s RMS %.4g %s  max %.4g %s  initial %.4g %s  %s (band %.3g %s)\n", ax[i], ts.rms()[i] * s, u,
+                ts.max_abs()[i] * s, u, ts.initial_error()[i] * s, u, settling, ts.band()[i] * s, u);
   }
-  std::printf("  settling time: the last time |e| leaves max(2 %% of |e(0)|, 0.01 mm / 0.0057 deg), to the end\n");
+  std::printf("  settling time: the last time |e| leaves max(2 %% of |e(0)|, 0.01 mm / 0.0057 deg); not settled: "
+              "outside it at the end\n");
   std::printf("peak |slider force| %.4g N, peak |motor torque| %.4g N·m (Huang 2025 eq. (56))\n", ts.peak_force(),
               ts.peak_torque());
   auto us = [](rt::Nanoseconds ns) { return static_cast<double>(ns) * 1e-3; };
@@ -217,7 +224,11 @@ void print_summary(const runs::RunConfig& cfg, const rt::SessionResult& res, con
 
 int run_command(const RunArgs& a) {
   const StopSignals signals;
+  // Every flag is checked before the run file is read and long before the run (issue #16).
   if (a.realtime && a.lockstep) throw UsageError("--realtime and --lockstep exclude each other");
+  if (!a.plot.empty() && a.out.empty()) {
+    throw UsageError("--plot needs --out (the plot is drawn from the telemetry CSV)");
+  }
   const bool can_plant = a.plant_method == "can";
   if (!can_plant && !a.can_url.empty()) throw UsageError("--can URL is used only with --plant can");
   if (!can_plant && !a.bus_file.empty()) throw UsageError("--bus FILE is used only with --plant can");
@@ -260,9 +271,6 @@ int run_command(const RunArgs& a) {
   if (can_plant && cfg.robot.mechanism != io::Mechanism::kPrs3) {
     throw UsageError("--plant can drives the three slider drives of a 3-PRS; " + cfg.robot.name + " is not one");
   }
-  if (!a.plot.empty() && a.out.empty()) {
-    throw UsageError("--plot needs --out (the plot is drawn from the telemetry CSV)");
-  }
   const bool realtime = a.realtime;
   const bool is_delta = cfg.robot.mechanism == io::Mechanism::kLinearDelta3;
   // IDA plant on a delta run: the run file's delta plant, as before.
@@ -271,7 +279,8 @@ int run_command(const RunArgs& a) {
   }
 
   if (a.out == "-") throw UsageError("--out: give a file (the summary goes to stdout)");
-  if (!a.out.empty() && std::filesystem::is_directory(a.out)) throw UsageError("--out: " + a.out + " is a directory");
+  check_output_path("--out", a.out, false);
+  check_output_path("--plot", a.plot, false);
   options.stop_request = &g_stop_requested;
   const std::unique_ptr<runs::AssembledRun> run = runs::assemble_run(cfg, options);
   if (g_stop_requested.load()) {
@@ -292,11 +301,19 @@ int run_command(const RunArgs& a) {
   rt::TrackingSummary summary;
   if (is_delta) summary = rt::TrackingSummary(Vec3<double>::Constant(1e-5), 0.02);
   Vec3<double> q_start = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
+  ProgressLine progress("pkm run");
+  const double duration_s = cfg.duration_s;
   const runs::RunOutcome outcome = runs::execute_run(*run, [&](const rt::CycleRecord& r) {
     if (summary.count() == 0) q_start = r.q;
     summary.add(r);
     if (csv) csv->write(r);
+    if (progress.enabled() && (r.cycle & 63) == 0) {
+      char detail[64];
+      std::snprintf(detail, sizeof detail, "t = %.2f of %.2f s", r.t_s, duration_s);
+      progress.update(duration_s > 0 ? r.t_s / duration_s : 1.0, detail);
+    }
   });
+  progress.finish();
   const rt::SessionResult& res = outcome.session;
   if (csv) {
     const std::string write_error = csv->close();
@@ -347,6 +364,13 @@ Command add_run_command(CLI::App& pkm) {
                   "encoders, homing, limits; overrides the run file's can:")
       ->check(CLI::ExistingFile);
   app->footer(
+      "The run file names its robot (robot:), its controller, trajectory and plant (docs/control.md).\n"
+      "Telemetry columns (units; prs3 axes z,alpha,beta, delta x,y,z): t (s); <axis>_ref, <axis>,\n"
+      "e_<axis>, <axis>_true (m or rad: reference, estimate, estimate - reference, plant truth);\n"
+      "h1..h3, h1_ref..h3_ref (m); F1..F3 (N); tau1..tau3 (N.m); s1..s3 (sliding variable, m/s or\n"
+      "rad/s; 0 for other laws); wake_latency_us, compute_us (us); limit_flags, stop_reason (bits);\n"
+      "late (1/0), skipped_before (slots), cycle (count). Settling: 'not settled' when the error is\n"
+      "outside its band at the end. A progress line (elapsed time, fraction) is shown on a terminal.\n"
       "Exit codes: 0 the run completed, 1 it ended in a safe stop, 2 usage or input error, 130 / 143 stopped by\n"
       "SIGINT / SIGTERM (the loop stops at the next cycle, the drives get their quick stop, whole rows are\n"
       "flushed, the summary is printed). --out is written to <out>.partial and renamed at the end.");

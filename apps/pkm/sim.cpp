@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "progress.hpp"
+#include "values.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
 #include "pkm/sim/open_loop.hpp"
@@ -30,8 +32,8 @@ struct SimOptions {
   std::string force_csv;
   std::string friction{"off"};
   double payload_kg{0};
-  std::vector<double> start{0, 0, 0};
-  std::vector<double> start_rates{0, 0, 0};
+  std::string start{"0,0,0"};
+  std::string start_rates{"0,0,0"};
   std::string method{"ida"};
   double rtol{1e-10};
   int substeps{1};
@@ -97,23 +99,31 @@ Command add_sim_command(CLI::App& pkm) {
                     ->expected(3);
   sim->add_option("--force-csv", o->force_csv, "slider forces t,F1,F2,F3 (linear interpolation, held at the ends)")
       ->excludes(force);
-  sim->add_option("--friction", o->friction, "slider friction from the robot file (load-independent part)")
-      ->check(CLI::IsMember({"on", "off"}));
+  sim->add_option("--friction", o->friction,
+                  "on: the robot file's slider friction (its load-independent part); off or none: frictionless "
+                  "(default off)")
+      ->check(CLI::IsMember({"on", "off", "none"}));
   sim->add_option("--payload", o->payload_kg, "payload at the platform centre, kg")->check(CLI::NonNegativeNumber);
-  sim->add_option("--start", o->start, "start pose z,alpha,beta (m, rad)")->delimiter(',')->expected(3);
-  sim->add_option("--start-rates", o->start_rates, "start rates dz,dalpha,dbeta")->delimiter(',')->expected(3);
+  sim->add_option("--start", o->start, "start pose z,alpha,beta (m, rad; suffix deg for degrees, e.g. 0,5deg,0)");
+  sim->add_option("--start-rates", o->start_rates, "start rates dz,dalpha,dbeta (m/s, rad/s)");
   sim->add_option("--method", o->method, "ida (GGL DAE, SUNDIALS IDA) or ode (RK4, minimal coordinates)")
       ->check(CLI::IsMember({"ida", "ode"}));
   sim->add_option("--rtol", o->rtol, "IDA relative tolerance")->check(CLI::PositiveNumber);
   sim->add_option("--substeps", o->substeps, "RK4 steps per 1 ms (ode)")->check(CLI::PositiveNumber);
-  sim->add_option("--plot", o->plot, "picture of z, alpha, beta over time (.png or .svg)");
+  sim->add_option("--plot", o->plot, "picture of z (m) and alpha, beta (rad) over time, one panel per unit "
+                                     "(.png or .svg)");
   sim->footer(
       "Forces act as a continuous function of time inside the integrator (constant, or the\n"
-      "CSV interpolated linearly); the state is written every 1 ms. Output:\n"
-      "t,z,alpha,beta,x,y,gamma,h1,h2,h3,dh1,dh2,dh3,constraint_residual,\n"
-      "kinetic_energy,potential_energy,work. Exit 0 ok, 1 the simulation failed (status on\n"
-      "stderr; rows up to the failure written), 2 bad input.");
+      "CSV interpolated linearly); the state is written every 1 ms. Columns (units): t (s),\n"
+      "z (m), alpha, beta (rad), x, y (m), gamma (rad), h1,h2,h3 (m), dh1,dh2,dh3 (m/s),\n"
+      "constraint_residual (m), kinetic_energy, potential_energy, work (J).\n"
+      "Exit codes: 0 ok, 1 the simulation failed (status on stderr; rows up to the failure\n"
+      "written), 2 usage or input error.");
   return {sim, [o]() {
+            const Vec3<double> start_q =
+                parse_triple(o->start, "--start", {Quantity::kLength, Quantity::kAngle, Quantity::kAngle});
+            const Vec3<double> start_qd = parse_triple(o->start_rates, "--start-rates",
+                                                       {Quantity::kNumber, Quantity::kNumber, Quantity::kNumber});
             check_output_rows("--duration (one row per ms)", o->duration_s * 1000 + 1);
             check_output_path("--out", o->out, true);
             check_output_path("--plot", o->plot, false);
@@ -141,8 +151,8 @@ Command add_sim_command(CLI::App& pkm) {
             }
             sim::OpenLoopOptions opt;
             opt.duration_s = o->duration_s;
-            opt.start_q = three(o->start, "--start");
-            opt.start_qd = three(o->start_rates, "--start-rates");
+            opt.start_q = start_q;
+            opt.start_qd = start_qd;
             opt.plant.method = o->method == "ode" ? sim::Method::kOde : sim::Method::kIda;
             opt.plant.ida.rtol = o->rtol;
             opt.plant.ode.substeps = o->substeps;
@@ -157,12 +167,19 @@ Command add_sim_command(CLI::App& pkm) {
                              "dh1", "dh2", "dh3",   "constraint_residual", "kinetic_energy",
                              "potential_energy", "work"};
             table.rows.reserve(static_cast<std::size_t>(o->duration_s / 1e-3) + 2);
+            ProgressLine progress("pkm sim");
             const sim::OpenLoopSummary sum =
                 sim::simulate_open_loop(p, opt, force_fn, [&](const sim::MechanismState& s, double work) {
+                  if (progress.enabled() && table.rows.size() % 64 == 0) {
+                    char detail[64];
+                    std::snprintf(detail, sizeof detail, "t = %.2f of %.2f s", s.t_s, o->duration_s);
+                    progress.update(s.t_s / o->duration_s, detail);
+                  }
                   table.rows.push_back({s.t_s, s.q[0], s.q[1], s.q[2], s.x_m, s.y_m, s.gamma_rad, s.h_m[0],
                                         s.h_m[1], s.h_m[2], s.hd_m_s[0], s.hd_m_s[1], s.hd_m_s[2],
                                         s.constraint_residual_m, s.kinetic_J, s.potential_J, work});
                 });
+            progress.finish();
             write_table(table, o->out);
             std::ostream& info = (o->out == "-" ? std::cerr : std::cout);
             char line[512];
@@ -197,8 +214,7 @@ Command add_sim_command(CLI::App& pkm) {
               plot.title = robot.name + " open loop (" + o->method + ")";
               plot.x_column = "t";
               plot.x_label = "t [s]";
-              plot.y_columns = {"z", "alpha", "beta"};
-              plot.y_label = "z [m], alpha, beta [rad]";
+              plot.panels = {{{"z"}, "z [m]"}, {{"alpha", "beta"}, "alpha, beta [rad]"}};  // one panel per unit
               const io::PlotResult r = io::plot_lines(table, plot, o->plot);
               if (!r.rendered) std::cerr << "pkm sim: warning: no picture: " << r.message << "\n";
             }

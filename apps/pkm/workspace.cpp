@@ -2,7 +2,6 @@
 /// `pkm workspace`: the reachable (α, β) region of a 3-PRS at one height (or
 /// the reachable (x, y) region of a linear delta), as a CSV and a heat map.
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +12,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "progress.hpp"
+#include "values.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/kinematics_table.hpp"
 #include "pkm/io/plot.hpp"
@@ -26,67 +27,9 @@ struct WorkspaceOptions {
   std::string out;
   std::string plot;
   std::optional<double> z_m;
-  std::string alpha, beta;  ///< prs3 grid, degrees by default
+  std::string alpha, beta;  ///< prs3 grid, rad (suffix deg)
   std::string x, y;         ///< delta grid, m
 };
-
-/// A number with an optional unit suffix, converted to rad or m.
-double parse_bound(const std::string& text, const std::string& option, bool angle) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw UsageError(option + ": '" + text + "' is not a number");
-  }
-  const std::string unit = text.substr(used);
-  if (angle) {
-    if (unit.empty() || unit == "deg") return value * std::numbers::pi / 180.0;
-    if (unit == "rad") return value;
-    throw UsageError(option + ": unit '" + unit + "' in '" + text + "' (use deg or rad)");
-  }
-  if (unit.empty() || unit == "m") return value;
-  throw UsageError(option + ": unit '" + unit + "' in '" + text + "' (lengths are in m)");
-}
-
-/// START:STOP:N → GridAxis.
-io::GridAxis parse_axis(const std::string& text, const std::string& option, bool angle) {
-  const std::size_t first = text.find(':');
-  const std::size_t second = first == std::string::npos ? first : text.find(':', first + 1);
-  if (second == std::string::npos) {
-    throw UsageError(option + ": '" + text + "' is not START:STOP:N");
-  }
-  io::GridAxis axis;
-  axis.start = parse_bound(text.substr(0, first), option, angle);
-  axis.stop = parse_bound(text.substr(first + 1, second - first - 1), option, angle);
-  const std::string count = text.substr(second + 1);
-  char* end = nullptr;
-  const long n = std::strtol(count.c_str(), &end, 10);
-  if (count.empty() || *end != '\0' || n < 1 || n > 100000) {
-    throw UsageError(option + ": N = '" + count + "' must be an integer from 1 to 100000");
-  }
-  axis.count = static_cast<int>(n);
-  if (!std::isfinite(axis.start) || !std::isfinite(axis.stop)) {
-    throw UsageError(option + ": bounds must be finite");
-  }
-  return axis;
-}
-
-/// Percent lines on stderr once the scan has run > 1 s, or from the start
-/// for more than 10 000 cells.
-io::ProgressCallback progress_printer() {
-  const auto start = std::chrono::steady_clock::now();
-  auto last_decile = std::make_shared<int>(-1);
-  return [start, last_decile](std::size_t done, std::size_t total) {
-    const double elapsed_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (total <= 10000 && elapsed_s <= 1.0) return;
-    const int percent = static_cast<int>(100.0 * double(done) / double(total));
-    if (percent / 10 == *last_decile) return;
-    *last_decile = percent / 10;
-    std::cerr << "pkm workspace: " << percent << "% (" << done << "/" << total << " cells)\n";
-  };
-}
 
 std::string fixed(double value, const char* pattern = "%.4g") {
   char buffer[48];
@@ -107,13 +50,17 @@ Command add_workspace_command(CLI::App& pkm) {
                  "platform height in m (default: the level platform with the sliders at "
                  "mid-stroke; z = 0 when a stroke limit is infinite)");
   ws->add_option("--alpha", options->alpha,
-                 "prs3: alpha grid START:STOP:N, degrees (suffix rad for radians); default -45:45:91");
-  ws->add_option("--beta", options->beta, "prs3: beta grid START:STOP:N; default -45:45:91");
+                 "prs3: alpha grid START:STOP:N in rad (suffix deg for degrees, e.g. -45deg:45deg:91, the "
+                 "default)");
+  ws->add_option("--beta", options->beta,
+                 "prs3: beta grid START:STOP:N in rad (suffix deg for degrees); default -45deg:45deg:91");
   ws->add_option("--x", options->x, "linear_delta3: x grid START:STOP:N in m; default -l/2:l/2:91");
   ws->add_option("--y", options->y, "linear_delta3: y grid START:STOP:N in m; default -l/2:l/2:91");
   ws->footer(
-      "Columns: z,alpha,beta,reachable,reason,rcond,h1,h2,h3 (prs3; rad, m) or\n"
-      "z,x,y,reachable,reason,rcond,h1,h2,h3 (linear_delta3). reason codes, prs3:\n"
+      "Columns (units): prs3 z (m), alpha, beta (rad), reachable (1/0), reason (code), rcond (1),\n"
+      "h1,h2,h3 (m); linear_delta3 z, x, y (m), reachable, reason, rcond, h1,h2,h3 (m).\n"
+      "A bare angle is in rad (before issue #16 workspace read degrees: -45:45:91 is now refused\n"
+      "as more than a turn; write -45deg:45deg:91). reason codes, prs3:\n"
       "0 reachable, 1 non-finite pose, 2 rod too short, 3 slider below stroke, 4 slider\n"
       "above stroke, 5 rod angle limit, 6 actuation singularity, 7 constraint singularity,\n"
       "8 ill-conditioned Jacobian; linear_delta3: 0-4 the same, 5 leg angle limit,\n"
@@ -121,7 +68,8 @@ Command add_workspace_command(CLI::App& pkm) {
       "on stderr names them). rcond: reciprocal condition number of the actuation\n"
       "Jacobian (prs3: dh/d(z,alpha,beta) with the angle columns divided by r; delta:\n"
       "dh/dp), NaN where not computed. The picture shows rcond over the grid in degrees, unreachable cells\n"
-      "grey. Unreachable cells are expected: exit 0 unless the input is bad (2).");
+      "grey. Unreachable cells are expected.\n"
+      "Exit codes: 0 the map is written (whatever is reachable), 2 usage or input error.");
   return {ws, [options]() {
             const io::RobotDescription robot = load_robot_argument(options->robot);
             const bool delta_robot = robot.mechanism == io::Mechanism::kLinearDelta3;
@@ -133,20 +81,25 @@ Command add_workspace_command(CLI::App& pkm) {
                                  " is a linear_delta3 (translation only): use --x/--y, not "
                                  "--alpha/--beta");
               }
-              if (!options->x.empty()) scan.first = parse_axis(options->x, "--x", false);
-              if (!options->y.empty()) scan.second = parse_axis(options->y, "--y", false);
+              if (!options->x.empty()) scan.first = parse_range(options->x, "--x", Quantity::kLength);
+              if (!options->y.empty()) scan.second = parse_range(options->y, "--y", Quantity::kLength);
             } else {
               if (!options->x.empty() || !options->y.empty()) {
                 throw UsageError(robot.source_path +
                                  " is a prs3 (x, y are parasitic): use --alpha/--beta, not --x/--y");
               }
-              if (!options->alpha.empty()) scan.first = parse_axis(options->alpha, "--alpha", true);
-              if (!options->beta.empty()) scan.second = parse_axis(options->beta, "--beta", true);
+              if (!options->alpha.empty()) scan.first = parse_range(options->alpha, "--alpha", Quantity::kAngle);
+              if (!options->beta.empty()) scan.second = parse_range(options->beta, "--beta", Quantity::kAngle);
             }
 
             check_output_rows("the grid", double(scan.first.count) * double(scan.second.count));
-            const io::TableResult result =
-                io::compute_workspace_map(robot, scan, progress_printer());
+            ProgressLine progress("pkm workspace");
+            const io::TableResult result = io::compute_workspace_map(
+                robot, scan, [&progress](std::size_t done, std::size_t total) {
+                  progress.update(double(done) / double(total),
+                                  std::to_string(done) + "/" + std::to_string(total) + " cells");
+                });
+            progress.finish();
             write_table(result.table, options->out);
 
             // Summary: how many cells for each reason.

@@ -170,3 +170,17 @@ pkm_cli_test(pkm_cli.info_huang2025 0
   "home sliders +h = 0.4, 0.4, 0.4 m.*drive scale +tau/F = 0.000884194 m"
   info --robot huang2025)
 pkm_cli_test(pkm_cli.info_missing_robot 2 "no_such_robot" info --robot no_such_robot)
+# Issue #16: an axis whose error is outside its band at the end of the run is
+# "not settled", not "settling <run length> s" (huang2025-smc: z still creeps
+# at 3 s, alpha and beta settle).
+pkm_cli_test(pkm_cli.run_not_settled 0
+  "z +RMS [^\n]* not settled \\(band[^\n]*\n +alpha +RMS [^\n]* settling [0-9.]+ s \\(band"
+  run --config ${PROJECT_SOURCE_DIR}/config/runs/huang2025-smc.yaml)
+if(TARGET pkm_ident)
+  # The progress line of `pkm excite`, forced on (PKM_PROGRESS=1: stderr is not a terminal here).
+  add_test(NAME pkm_cli.excite_progress
+    COMMAND ${CMAKE_COMMAND} -E env PKM_PROGRESS=1 $<TARGET_FILE:pkm> excite --robot huang2025 --duration 1
+            --iterations 40 --out ${CMAKE_CURRENT_BINARY_DIR}/excite_progress.csv)
+  set_tests_properties(pkm_cli.excite_progress PROPERTIES LABELS "unit;cli"
+    PASS_REGULAR_EXPRESSION "pkm excite: 100% \\(40/40 optimiser steps\\), [0-9.]+ s")
+endif()

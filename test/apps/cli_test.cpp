@@ -19,6 +19,8 @@
 
 #include "pkm/io/csv.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/prs3/forward_kinematics.hpp"
+#include "pkm/prs3/inverse_kinematics.hpp"
 #include "run_pkm.hpp"
 #include "test_data.hpp"
 
@@ -188,7 +190,7 @@ TEST_F(Cli, WorkspaceWritesMapAndPicture) {
 
   // Options: a small grid in rad at a given height, an SVG.
   const RunResult small = pkm({"workspace", "--robot", robot_, "--z", "0.01", "--alpha", "-0.2rad:0.2rad:5",
-                         "--beta", "-10:10:3", "--out", path("small.csv"), "--plot", path("small.svg")});
+                         "--beta", "-10deg:10deg:3", "--out", path("small.csv"), "--plot", path("small.svg")});
   ASSERT_EQ(small.exit_code, 0) << small.err;
   const CsvTable s = read_csv(path("small.csv"));
   ASSERT_EQ(s.row_count(), 15u);
@@ -199,7 +201,7 @@ TEST_F(Cli, WorkspaceWritesMapAndPicture) {
 }
 
 TEST_F(Cli, WorkspaceWithoutGnuplotStillWritesTheCsv) {
-  const RunResult run = pkm({"workspace", "--robot", robot_, "--alpha", "-5:5:3", "--beta", "-5:5:3",
+  const RunResult run = pkm({"workspace", "--robot", robot_, "--alpha", "-5deg:5deg:3", "--beta", "-5deg:5deg:3",
                        "--out", path("map.csv"), "--plot", path("map.png")},
                       "PATH=" + shell_quote(path("empty_bin")) + " ");
   EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -208,11 +210,36 @@ TEST_F(Cli, WorkspaceWithoutGnuplotStillWritesTheCsv) {
   EXPECT_FALSE(fs::exists(path("map.png")));
 }
 
-TEST_F(Cli, WorkspaceProgressForLargeGrids) {
-  const RunResult run = pkm({"workspace", "--robot", robot_, "--alpha", "-30:30:101", "--beta", "-30:30:101",
-                       "--out", path("map.csv")});
+// Issue #16: progress is one status line, drawn only on a terminal (or with
+// PKM_PROGRESS=1); a pipe or a file gets none.
+TEST_F(Cli, WorkspaceProgressOnlyWhereItIsWanted) {
+  const std::vector<std::string> args{"workspace", "--robot", robot_, "--alpha", "-30deg:30deg:101",
+                                      "--beta",    "-30deg:30deg:101", "--out", path("map.csv")};
+  RunResult run = pkm(args, "PKM_PROGRESS=1 ");
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_NE(run.err.find("pkm workspace: 100% (10201/10201 cells)"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("\rpkm workspace: 100% (10201/10201 cells), "), std::string::npos) << run.err;
+  run = pkm(args);  // stdout and stderr are files here
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err.find("10201 cells)"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find('\r'), std::string::npos) << run.err;
+}
+
+// On a terminal (script(1) gives the command a pty) a scan that runs over half
+// a second shows the line and clears it at the end; the summary follows.
+TEST_F(Cli, WorkspaceProgressOnATerminal) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) not installed";
+  const std::string command = test::shell_quote(PKM_BINARY) + " workspace --robot " + test::shell_quote(robot_) +
+                              " --alpha -45deg:45deg:401 --beta -45deg:45deg:401 --out " +
+                              test::shell_quote(path("map.csv"));
+  const std::string typescript = path("typescript.txt");
+  const int status = std::system(("PKM_PROGRESS= script -qec " + test::shell_quote(command) + " " +
+                                  test::shell_quote(typescript) + " >/dev/null 2>&1")
+                                     .c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  const std::string screen = slurp(typescript);
+  EXPECT_NE(screen.find("\rpkm workspace: "), std::string::npos) << screen;
+  EXPECT_NE(screen.find("/160801 cells), "), std::string::npos) << screen;
+  EXPECT_NE(screen.find("cells reachable"), std::string::npos) << screen;
 }
 
 TEST_F(Cli, LinearDeltaIkThenFk) {
@@ -320,6 +347,169 @@ TEST_F(Cli, InputPolicyOnFilesAndSizes) {
   EXPECT_NE(run.err.find("the grid gives 1e+10 rows"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(path("x.csv")));
   EXPECT_FALSE(fs::exists(path("w.csv")));
+}
+
+
+// Issue #16: `fk` from the heights of a valid pose can return another assembly
+// (ik of (0.25, 1.2, 0) on huang2025 → fk (0.2175, 0.789, −0.390), reachable).
+// --guess starts Newton near the pose and returns it; without one the
+// documented rule holds (docs/kinematics.md §6): Newton from the level
+// platform at the mean slider height.
+TEST_F(Cli, FkGuessPicksTheAssembly) {
+  const std::array<double, 3> pose{0.25, 1.2, 0.0};
+  RunResult run = pkm({"ik", "--robot", robot_, "--in", write_poses("p.csv", {pose, pose}), "--out",
+                       path("ik.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const CsvTable ik = read_csv(path("ik.csv"));
+  const Vec3<double> h(ik.at(0, "h1"), ik.at(0, "h2"), ik.at(0, "h3"));
+  const prs3::Model<double> model(load_robot(robot_).prs3);
+
+  // Without a guess: a valid assembly, but not the pose; the one Newton reaches from the cold start.
+  run = pkm({"fk", "--robot", robot_, "--in", path("ik.csv"), "--out", path("fk.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const CsvTable fk = read_csv(path("fk.csv"));
+  const Vec3<double> other(fk.at(0, "z"), fk.at(0, "alpha"), fk.at(0, "beta"));
+  EXPECT_GT((other - Vec3<double>(pose[0], pose[1], pose[2])).norm(), 0.1) << other.transpose();
+  prs3::Configuration<double> config;
+  Mat3<double> J;
+  const prs3::ForwardKinematicsReport cold = prs3::compute_forward_kinematics(
+      model, h, prs3::forward_kinematics_cold_start(model, h), config, J);
+  ASSERT_EQ(cold.status, KinematicsStatus::kOk);
+  EXPECT_LT((config.q - other).norm(), 1e-12) << config.q.transpose() << " vs " << other.transpose();
+  ASSERT_EQ(prs3::compute_inverse_kinematics(model, other, config), KinematicsStatus::kOk);
+  EXPECT_LT((config.h_m - h).cwiseAbs().maxCoeff(), 1e-12);  // it is an assembly of these heights
+
+  // With a guess near the pose (in rad, or in degrees): the pose, on both rows (the second warm-started).
+  for (const char* guess : {"0.24,1.1,0.05", "0.25,65deg,0"}) {
+    run = pkm({"fk", "--robot", robot_, "--in", path("ik.csv"), "--guess", guess, "--out", path("g.csv")});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const CsvTable g = read_csv(path("g.csv"));
+    for (std::size_t r = 0; r < 2; ++r) {
+      EXPECT_NEAR(g.at(r, "z"), pose[0], 1e-9) << guess;
+      EXPECT_NEAR(g.at(r, "alpha"), pose[1], 1e-9) << guess;
+      EXPECT_NEAR(g.at(r, "beta"), pose[2], 1e-9) << guess;
+      EXPECT_NEAR(g.at(r, "x"), ik.at(0, "x"), 1e-9) << guess;
+      EXPECT_EQ(g.at(r, "reachable"), 1.0);
+    }
+  }
+  // A guess for a delta (closed form) and a malformed guess are refused.
+  run = pkm({"fk", "--robot", "minh2020", "--in", path("ik.csv"), "--guess", "0,0,0"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("closed form"), std::string::npos) << run.err;
+  run = pkm({"fk", "--robot", "huang2025", "--in", path("ik.csv"), "--guess", "0.25,1.2"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--guess: expected three comma-separated values"), std::string::npos) << run.err;
+}
+
+// Issue #16, "one command line": a mistyped subcommand, option or robot name
+// gets the closest right one, and an unknown robot the list of shipped ones.
+TEST_F(Cli, DidYouMean) {
+  RunResult run = pkm({"wrokspace", "--robot", "huang2025"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("no subcommand 'wrokspace'; did you mean 'pkm workspace'?"), std::string::npos) << run.err;
+  run = pkm({"ik", "--robto", "huang2025", "--in", "x.csv"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("pkm ik: no option '--robto'; did you mean '--robot'?"), std::string::npos) << run.err;
+  run = pkm({"sim", "--robot", "huang2025", "--duraton=1", "--out", path("s.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("no option '--duraton'; did you mean '--duration'?"), std::string::npos) << run.err;
+  run = pkm({"info", "--robot", "huang205"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("'huang205' is neither a file nor a shipped robot; did you mean 'huang2025'?"),
+            std::string::npos)
+      << run.err;
+  // Every shipped robot is listed, read from config/robots itself.
+  std::vector<std::string> shipped;
+  for (const auto& entry : fs::directory_iterator(std::string(PKM_SOURCE_DIR) + "/config/robots")) {
+    if (entry.path().extension() == ".yaml") shipped.push_back(entry.path().stem().string());
+  }
+  ASSERT_GE(shipped.size(), 4u);
+  EXPECT_NE(run.err.find("shipped robots: "), std::string::npos) << run.err;
+  for (const std::string& name : shipped) EXPECT_NE(run.err.find(name), std::string::npos) << name;
+  // Nothing close: no guess, still the list.
+  run = pkm({"fk", "--robot", "zzzzzzzz", "--in", "x.csv"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err.find("did you mean"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("shipped robots: "), std::string::npos) << run.err;
+}
+
+// One value parser: a bare angle is rad, `deg` marks degrees, in every command;
+// a bare angle beyond a turn (a degree value from before issue #16) is refused.
+TEST_F(Cli, OneParserForAnglesAndRanges) {
+  RunResult run = pkm({"workspace", "--robot", robot_, "--alpha", "-0.2:0.2:3", "--beta", "-5deg:5deg:3", "--out",
+                       path("w.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const CsvTable w = read_csv(path("w.csv"));
+  EXPECT_NEAR(w.at(0, "alpha"), -0.2, 1e-16);
+  EXPECT_NEAR(w.at(0, "beta"), -5 * M_PI / 180, 1e-16);
+  run = pkm({"workspace", "--robot", robot_, "--alpha", "-45:45:91", "--out", path("old.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--alpha: '-45' is more than a full turn; a bare angle is in rad (write -45deg"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(path("old.csv")));
+  run = pkm({"workspace", "--robot", robot_, "--alpha", "-5grad:5:3"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("unit 'grad'"), std::string::npos) << run.err;
+  // The same syntax in sim --start: 2deg is 2 · π/180 rad in the first row.
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "0.002", "--method", "ode", "--start", "0,2deg,0",
+             "--out", path("sim.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NEAR(read_csv(path("sim.csv")).at(0, "alpha"), 2 * M_PI / 180, 1e-12);
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "0.002", "--start", "0,2,0", "--start-rates", "0,0",
+             "--out", path("sim2.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--start-rates: expected three comma-separated values"), std::string::npos) << run.err;
+  // drive-sim: --alpha-deg (degrees, the earlier spelling) and --alpha exclude each other.
+  run = pkm({"drive-sim", "--robot", "huang2025", "--alpha", "1deg", "--alpha-deg", "1", "--duration", "0.1"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("excludes"), std::string::npos) << run.err;
+  run = pkm({"drive-sim", "--robot", "huang2025", "--alpha", "400deg", "--duration", "0.1"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("more than a full turn"), std::string::npos) << run.err;
+}
+
+// Help footers: each command states its own exit codes and the units of its
+// columns; the row-failure codes only where there are rows.
+TEST_F(Cli, HelpFootersAreTheCommandsOwn) {
+  for (const char* sub : {"urdf", "drive-sim", "workspace", "ici", "sim", "run", "traj", "firmware-header"}) {
+    const RunResult run = pkm({sub, "--help"});
+    EXPECT_EQ(run.exit_code, 0) << sub;
+    EXPECT_NE(run.out.find("Exit codes: 0"), std::string::npos) << sub << "\n" << run.out;
+    EXPECT_EQ(run.out.find("rows failed"), std::string::npos) << sub << "\n" << run.out;
+  }
+  for (const char* sub : {"ik", "fk", "id"}) {
+    const RunResult run = pkm({sub, "--help"});
+    EXPECT_NE(run.out.find("Exit codes: 0 every row succeeded, 1 some rows failed"), std::string::npos)
+        << sub << "\n" << run.out;
+  }
+  EXPECT_NE(pkm({"ik", "--help"}).out.find("h1,h2,h3 (m), theta1,theta2,theta3 (rad), reachable (1/0)"),
+            std::string::npos);
+  EXPECT_NE(pkm({"sim", "--help"}).out.find("dh1,dh2,dh3 (m/s)"), std::string::npos);
+  EXPECT_NE(pkm({"run", "--help"}).out.find("F1..F3 (N); tau1..tau3 (N.m)"), std::string::npos);
+  EXPECT_NE(pkm({"ici", "--help"}).out.find("ici1,ici2,ici3 (kg.m)"), std::string::npos);
+}
+
+// Every input checked before the work: run --plot without --out is refused
+// before the run file's run (a 30 s real-time run here) starts.
+TEST_F(Cli, RunRefusesAPlotWithoutOutAtOnce) {
+  const RunResult run = pkm({"run", "--config", std::string(PKM_SOURCE_DIR) + "/test/apps/data/hold-run.yaml",
+                             "--realtime", "--plot", path("p.png")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--plot needs --out"), std::string::npos) << run.err;
+  EXPECT_LT(run.seconds, 5.0);  // the run is 30 s long
+}
+
+// `pkm sim --plot`: metres and radians in separate panels (issue #16).
+TEST_F(Cli, SimPlotsOnePanelPerUnit) {
+  const RunResult run = pkm({"sim", "--robot", "huang2025", "--duration", "0.05", "--method", "ode", "--out",
+                             path("sim.csv"), "--plot", path("sim.svg")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string svg = slurp(path("sim.svg"));
+  ASSERT_NE(svg.find("<svg"), std::string::npos) << run.err;
+  EXPECT_NE(svg.find(">z [m]<"), std::string::npos);
+  EXPECT_NE(svg.find(">alpha, beta [rad]<"), std::string::npos);
+  EXPECT_EQ(svg.find("z [m], alpha"), std::string::npos);
 }
 
 }  // namespace

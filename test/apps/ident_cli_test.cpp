@@ -74,8 +74,8 @@ class IdentCli : public ::testing::Test {
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  RunResult pkm(const std::vector<std::string>& args) const {
-    return test::run_binary(PKM_BINARY, args, dir_);
+  RunResult pkm(const std::vector<std::string>& args, const std::string& prefix = "") const {
+    return test::run_binary(PKM_BINARY, args, dir_, prefix);
   }
 
   /// `pkm excite` then `pkm id` with the truth: the trajectory with true forces.
@@ -190,10 +190,16 @@ TEST_F(IdentCli, RunLogWithAnExcitationTrajectoryIsAcceptedAsIs) {
   }
   run = pkm({"run", "--config", path("ident-run.yaml"), "--out", path("run.csv")});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
-  run = pkm({"identify", "--robot", path("guess.yaml"), "--log", path("run.csv"), "--out", path("from_run.yaml")});
+  run = pkm({"identify", "--robot", path("guess.yaml"), "--log", path("run.csv"), "--out", path("from_run.yaml")},
+            "PKM_PROGRESS=1 ");
   // Accepted as-is: no input error (2). Exit 1 means Ceres stopped at its
   // iteration cap on this closed-loop log; the file is written either way.
   EXPECT_NE(run.exit_code, 2) << run.out << run.err;
+  // The progress line (forced on: stderr is a file here), through every stage (issue #16).
+  for (const char* stage : {"\rpkm identify:   0% (reading the logs)", "\rpkm identify:  40% (stage 2: Ceres",
+                            "\rpkm identify: 100% (done), "}) {
+    EXPECT_NE(run.err.find(stage), std::string::npos) << stage << "\n" << run.err;
+  }
   ASSERT_TRUE(fs::exists(path("from_run.yaml"))) << run.out << run.err;
   EXPECT_NE(run.out.find("samples, friction model load"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("derivatives filtered"), std::string::npos) << run.out;  // the log has no dh, ddh

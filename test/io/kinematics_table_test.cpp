@@ -205,6 +205,43 @@ TEST(KinematicsTable, DeltaFkInvertsIk) {
   }
 }
 
+// FkTableOptions::guess (issue #16): the heights of a strongly tilted huang2025
+// pose also fit a second, less tilted upright assembly, which the cold start
+// reaches; a guess near the pose returns the pose (and warm-starts the next
+// row from it), and a failed row restarts from the guess, not the cold start.
+TEST(FkTable, GuessPicksTheAssembly) {
+  const RobotDescription robot = huang2025();
+  CsvTable poses;
+  poses.source = "tilted";
+  poses.columns = {"z", "alpha", "beta"};
+  poses.rows = {{0.25, 1.2, 0.0}};
+  const TableResult ik = compute_ik_table(robot, poses);
+  ASSERT_TRUE(ik.all_rows_ok());
+  CsvTable sliders;
+  sliders.source = "sliders";
+  sliders.columns = {"h1", "h2", "h3"};
+  const std::vector<double> h{ik.table.at(0, "h1"), ik.table.at(0, "h2"), ik.table.at(0, "h3")};
+  sliders.rows = {h, {h[0], h[1], 5.0}, h};  // the middle row is out of the stroke: a failure
+  const TableResult cold = compute_fk_table(robot, sliders);
+  ASSERT_EQ(cold.failures.size(), 1u);
+  EXPECT_GT(std::abs(cold.table.at(0, "alpha") - 1.2), 0.1);  // the other assembly
+  EXPECT_EQ(cold.table.at(0, "reachable"), 1.0);
+  FkTableOptions options;
+  options.guess = Vec3<double>(0.24, 1.1, 0.05);
+  const TableResult guessed = compute_fk_table(robot, sliders, options);
+  ASSERT_EQ(guessed.failures.size(), 1u);
+  EXPECT_EQ(guessed.failures[0].row, 2u);
+  for (std::size_t r : {0u, 2u}) {  // row 3 restarts from the guess after the failure
+    EXPECT_NEAR(guessed.table.at(r, "z"), 0.25, 1e-12);
+    EXPECT_NEAR(guessed.table.at(r, "alpha"), 1.2, 1e-12);
+    EXPECT_NEAR(guessed.table.at(r, "beta"), 0.0, 1e-12);
+  }
+  options.guess = Vec3<double>(0.25, std::nan(""), 0);
+  EXPECT_THROW((void)compute_fk_table(robot, sliders, options), std::invalid_argument);
+  options.guess = Vec3<double>::Zero();
+  EXPECT_THROW((void)compute_fk_table(minh2020(), sliders, options), std::invalid_argument);
+}
+
 TEST(Workspace, HomeHeightPutsTheLevelPlatformAtMidStroke) {
   const RobotDescription robot = huang2025();
   const double z = home_height_m(robot);
