@@ -19,7 +19,9 @@ add_library(pkm_io
   io/plot.cpp
   io/kinematics_table.cpp
   io/robot_summary.cpp
-  io/dynamics_table.cpp)
+  io/dynamics_table.cpp
+  io/closest_name.cpp
+  io/robot_names.cpp)
 add_library(pkm::io ALIAS pkm_io)
 set_target_properties(pkm_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(pkm_io PUBLIC pkm_core PRIVATE yaml-cpp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY} csv)

@@ -71,12 +71,6 @@ std::string resolve_robot_path(const std::string& robot);
 /// file's bare robot name is looked up.
 std::vector<std::string> shipped_robot_dirs();
 
-/// The names of the shipped robots (config/robots/*.yaml stems), sorted.
-std::vector<std::string> shipped_robot_names();
-
-/// "--robot: 'X' is neither a file nor a shipped robot; did you mean 'Y'?"
-/// and the list of shipped robots.
-std::string unknown_robot_message(const std::string& robot);
 
 /// Loads the robot named by --robot (throws RobotFileError). A bare name that
 /// is neither a file nor a shipped robot is a UsageError naming the closest
@@ -88,6 +82,10 @@ io::RobotDescription load_robot_argument(const std::string& robot);
 /// and "-" unless `stdout_allowed`. Commands that compute for a while
 /// (identify, excite, sim, run) check their outputs first.
 void check_output_path(const std::string& option, const std::string& path, bool stdout_allowed);
+
+/// check_output_path for a picture, and its type: .png or .svg (what
+/// io::plot_lines and io::plot_heat_map draw), before any work.
+void check_plot_path(const std::string& option, const std::string& path);
 
 /// Refuses (UsageError) work whose output would have more rows than a CSV
 /// may (io::kMaxCsvRows, docs/robustness.md): `rows` computed by the caller

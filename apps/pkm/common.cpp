@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,8 +15,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "suggest.hpp"
 #include "pkm/io/csv.hpp"
+#include "pkm/io/robot_names.hpp"
 
 namespace pkm::app {
 
@@ -60,38 +61,14 @@ std::string resolve_robot_path(const std::string& robot) {
   return robot;
 }
 
-std::vector<std::string> shipped_robot_names() {
-  std::vector<std::string> names;
-  for (const std::string& dir : robot_directories()) {
-    std::error_code error;
-    for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
-      if (entry.path().extension() == ".yaml" && entry.is_regular_file(error)) {
-        names.push_back(entry.path().stem().string());
-      }
-    }
-  }
-  std::sort(names.begin(), names.end());
-  names.erase(std::unique(names.begin(), names.end()), names.end());
-  return names;
-}
-
-std::string unknown_robot_message(const std::string& robot) {
-  const std::vector<std::string> names = shipped_robot_names();
-  const std::string stem = robot.ends_with(".yaml") ? robot.substr(0, robot.size() - 5) : robot;
-  const std::string guess = closest_name(stem, names);
-  std::string list;
-  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
-  return "--robot: '" + robot + "' is neither a file nor a shipped robot" +
-         (guess.empty() ? "" : "; did you mean '" + guess + "'?") +
-         (list.empty() ? std::string(" (no shipped robots found)") : "\nshipped robots: " + list);
-}
-
 io::RobotDescription load_robot_argument(const std::string& robot) {
   const std::string path = resolve_robot_path(robot);
   // A bare name that is no file and no shipped robot: say which ones exist.
   if (path == robot && robot.find('/') == std::string::npos && !is_file(robot)) {
     struct stat s {};
-    if (::stat(robot.c_str(), &s) != 0) throw UsageError(unknown_robot_message(robot));
+    if (::stat(robot.c_str(), &s) != 0) {
+      throw UsageError("--robot: " + io::unknown_robot_message(robot, robot_directories()));
+    }
   }
   return io::load_robot(path);
 }
@@ -111,6 +88,17 @@ void check_output_path(const std::string& option, const std::string& path, bool 
   }
   if (::access(parent.c_str(), W_OK) != 0) {
     throw UsageError(option + ": cannot write in " + parent.string() + " (" + std::strerror(errno) + ")");
+  }
+}
+
+void check_plot_path(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  check_output_path(option, path, false);
+  const std::string extension = std::filesystem::path(path).extension().string();
+  std::string lower;
+  for (const char c : extension) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower != ".png" && lower != ".svg") {
+    throw UsageError(option + ": " + path + ": unknown image type '" + extension + "' (use .png or .svg)");
   }
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "values.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/dynamics_table.hpp"
@@ -138,6 +139,8 @@ Command add_ici_command(CLI::App& pkm) {
       "NaN indices and a count on stderr; they are expected in a map.\n"
       "Exit codes: 0 the map is written, 2 usage or input error.");
   return {ici, [options]() {
+            check_output_path("--out", options->out, true);
+            check_plot_path("--plot", options->plot);
             const io::IciScan scan{parse_range(options->alpha, "--alpha", Quantity::kAngle),
                                    parse_range(options->beta, "--beta", Quantity::kAngle),
                                    parse_range(options->z, "--z", Quantity::kLength)};
@@ -154,7 +157,13 @@ Command add_ici_command(CLI::App& pkm) {
             }
             check_output_rows("the grid --alpha × --beta × --z",
                               double(scan.alpha.count) * double(scan.beta.count) * double(scan.z.count));
-            const io::TableResult result = io::compute_ici_map(robot, scan);
+            ProgressLine progress("pkm ici");
+            const io::TableResult result =
+                io::compute_ici_map(robot, scan, [&progress](std::size_t done, std::size_t total) {
+                  progress.update(double(done) / double(total),
+                                  std::to_string(done) + "/" + std::to_string(total) + " grid points");
+                });
+            progress.finish();
             write_table(result.table, options->out);
             if (!result.failures.empty()) {
               std::cerr << "pkm ici: " << result.failures.size() << " of " << result.table.row_count()

@@ -234,7 +234,7 @@ Command add_identify_command(CLI::App& pkm) {
             const auto t0 = std::chrono::steady_clock::now();
             // The outputs are checked before minutes of computation, not after.
             check_output_path("--out", options->out, false);
-            check_output_path("--plot", options->plot, false);
+            check_plot_path("--plot", options->plot);
             const io::RobotDescription robot = load_robot_argument(options->robot);
             const prs3::Parameters<double>& guess = prs3_robot(robot, "pkm identify");
             ident::IdentificationOptions o;

@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "suggest.hpp"
+#include "pkm/io/closest_name.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
 #include "pkm/io/robot_file.hpp"
@@ -42,7 +42,7 @@ std::string usage_hints(CLI::App& pkm, int argc, char** argv) {
   try {
     sub = pkm.get_subcommand(first);
   } catch (const CLI::OptionNotFound&) {
-    const std::string guess = pkm::app::closest_name(first, subcommands);
+    const std::string guess = pkm::io::closest_name(first, subcommands);
     std::string list;
     for (const std::string& name : subcommands) list += (list.empty() ? "" : ", ") + name;
     return "pkm: no subcommand '" + first + "'" + (guess.empty() ? "" : "; did you mean 'pkm " + guess + "'?") +
@@ -57,7 +57,7 @@ std::string usage_hints(CLI::App& pkm, int argc, char** argv) {
     bool known = false;
     for (const std::string& name : names) known = known || name == token;
     if (known) continue;
-    const std::string guess = pkm::app::closest_name(token, names);
+    const std::string guess = pkm::io::closest_name(token, names);
     hints += "pkm " + first + ": no option '" + token + "'" +
              (guess.empty() ? "" : "; did you mean '" + guess + "'?") + " (pkm " + first + " --help lists them)\n";
   }

@@ -25,6 +25,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "values.hpp"
 #include "stop_signals.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/plot.hpp"
@@ -100,26 +101,6 @@ void print_can_summary(const runs::CanRig& rig, const rt::SessionResult& res, bo
               static_cast<unsigned long long>(mc.emcy), static_cast<unsigned long long>(mc.foreign_syncs),
               static_cast<unsigned long long>(mc.later_errors),
               stopped ? "in quick stop" : "NOT confirmed stopped");
-}
-
-Vec3<double> parse_vec3(const std::string& text, const std::string& option) {
-  Vec3<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  int i = 0;
-  while (std::getline(ss, item, ',')) {
-    if (i >= 3) throw UsageError(option + ": expected three comma-separated numbers, got '" + text + "'");
-    try {
-      std::size_t used = 0;
-      v[i] = std::stod(item, &used);
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw UsageError(option + ": '" + item + "' is not a number");
-    }
-    ++i;
-  }
-  if (i != 3) throw UsageError(option + ": expected three comma-separated numbers, got '" + text + "'");
-  return v;
 }
 
 /// `from_truth`: plot the plant truth (`<axis>_true`), else the estimate (`<axis>`: the CAN plant has no truth).
@@ -251,7 +232,8 @@ int run_command(const RunArgs& a) {
     if (cfg.loop.controller != rt::ControllerKind::kDecoupling) {
       throw UsageError("--virtual-input needs a decoupling controller");
     }
-    cfg.loop.virtual_input = parse_vec3(a.virtual_input, "--virtual-input");
+    cfg.loop.virtual_input = parse_triple(a.virtual_input, "--virtual-input",
+                                          {Quantity::kNumber, Quantity::kNumber, Quantity::kNumber});
   }
   runs::RunOptions options;
   options.realtime = a.realtime;
@@ -280,7 +262,7 @@ int run_command(const RunArgs& a) {
 
   if (a.out == "-") throw UsageError("--out: give a file (the summary goes to stdout)");
   check_output_path("--out", a.out, false);
-  check_output_path("--plot", a.plot, false);
+  check_plot_path("--plot", a.plot);
   options.stop_request = &g_stop_requested;
   const std::unique_ptr<runs::AssembledRun> run = runs::assemble_run(cfg, options);
   if (g_stop_requested.load()) {

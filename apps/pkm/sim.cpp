@@ -126,7 +126,7 @@ Command add_sim_command(CLI::App& pkm) {
                                                        {Quantity::kNumber, Quantity::kNumber, Quantity::kNumber});
             check_output_rows("--duration (one row per ms)", o->duration_s * 1000 + 1);
             check_output_path("--out", o->out, true);
-            check_output_path("--plot", o->plot, false);
+            check_plot_path("--plot", o->plot);
             const io::RobotDescription robot = load_robot_argument(o->robot);
             if (robot.mechanism != io::Mechanism::kPrs3) {
               throw UsageError(robot.source_path + ": pkm sim supports prs3 robots only (this one is " +

@@ -71,6 +71,8 @@ Command add_workspace_command(CLI::App& pkm) {
       "grey. Unreachable cells are expected.\n"
       "Exit codes: 0 the map is written (whatever is reachable), 2 usage or input error.");
   return {ws, [options]() {
+            check_output_path("--out", options->out, true);
+            check_plot_path("--plot", options->plot);
             const io::RobotDescription robot = load_robot_argument(options->robot);
             const bool delta_robot = robot.mechanism == io::Mechanism::kLinearDelta3;
             io::WorkspaceScan scan = io::default_workspace_scan(robot);

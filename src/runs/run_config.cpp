@@ -7,6 +7,7 @@
 #include "pkm/io/csv.hpp"
 #include "pkm/io/input_file.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/io/robot_names.hpp"
 #include "pkm/prs3/parameter_check.hpp"
 #include "bus_config_yaml.hpp"
 #include "yaml_reader.hpp"
@@ -70,6 +71,16 @@ std::string resolve_robot(const std::string& value, const std::string& base_dir,
     if (fs::is_regular_file(c, error)) return c.string();
   }
   return value;
+}
+
+/// A bare robot name (no '/') that resolve_robot found nowhere: the run
+/// file's key names what exists (issue #16: the closest name, the list).
+void check_robot_found(const Reader& rd, const std::string& key, const std::string& value,
+                       const std::string& resolved, const std::vector<std::string>& dirs, const YAML::Node& at) {
+  if (resolved != value || value.find('/') != std::string::npos) return;
+  std::error_code error;
+  if (std::filesystem::exists(value, error)) return;  // a file here: load_robot reads or names it
+  rd.fail(key, io::unknown_robot_message(value, dirs), at);
 }
 
 /// The given rate columns of a CSV trajectory agree with its positions
@@ -399,7 +410,9 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
   cfg.name = std::filesystem::path(file_label).stem().string();
   if (!root["robot"]) rd.fail("robot", "missing (a robot file path or a name in config/robots)", root);
   const std::string robot = rd.text(root, "robot", "", "");
-  cfg.robot = load_robot(resolve_robot(robot, base_dir, robot_dirs));
+  const std::string robot_path = resolve_robot(robot, base_dir, robot_dirs);
+  check_robot_found(rd, "robot", robot, robot_path, robot_dirs, root["robot"]);
+  cfg.robot = load_robot(robot_path);
   const bool is_delta = cfg.robot.mechanism == Mechanism::kLinearDelta3;
 
   cfg.duration_s = rd.positive(root, "duration", "", 1.0);
@@ -504,7 +517,9 @@ RunConfig load_run_config_from_string(const std::string& yaml_text, const std::s
       // decoding stay right (docs/control.md, plant.robot).
       if (is_delta) rd.fail("plant.robot", "a plant robot is implemented for the 3-PRS only", pl["robot"]);
       const std::string value = rd.text(pl, "robot", p, "");
-      io::RobotDescription plant_robot = load_robot(resolve_robot(value, base_dir, robot_dirs));
+      const std::string plant_path = resolve_robot(value, base_dir, robot_dirs);
+      check_robot_found(rd, "plant.robot", value, plant_path, robot_dirs, pl["robot"]);
+      io::RobotDescription plant_robot = load_robot(plant_path);
       if (plant_robot.mechanism != Mechanism::kPrs3) {
         rd.fail("plant.robot", "'" + value + "' is not a 3-PRS robot file", pl["robot"]);
       }

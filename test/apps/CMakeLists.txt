@@ -184,3 +184,6 @@ if(TARGET pkm_ident)
   set_tests_properties(pkm_cli.excite_progress PROPERTIES LABELS "unit;cli"
     PASS_REGULAR_EXPRESSION "pkm excite: 100% \\(40/40 optimiser steps\\), [0-9.]+ s")
 endif()
+pkm_cli_test(pkm_cli.run_unknown_robot 2
+  "unknown-robot-run.yaml:3: key 'robot': 'huang2052' is neither a file nor a shipped robot; did you mean 'huang2025'.*shipped robots: .*minh2020"
+  run --config ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown-robot-run.yaml)

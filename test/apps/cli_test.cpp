@@ -500,6 +500,22 @@ TEST_F(Cli, RunRefusesAPlotWithoutOutAtOnce) {
   EXPECT_LT(run.seconds, 5.0);  // the run is 30 s long
 }
 
+// A picture of an unknown type is refused before the scan, nothing written.
+TEST_F(Cli, PlotTypeCheckedBeforeWork) {
+  for (const char* sub : {"workspace", "ici"}) {
+    std::vector<std::string> args{sub, "--robot", "wang2016", "--out", path("w.csv"), "--plot", path("w.jpg")};
+    if (std::string(sub) == "ici") {
+      for (const char* a : {"--alpha", "0:0.1:3", "--beta", "0:0:1", "--z", "1.2:1.2:1"}) args.push_back(a);
+    }
+    const RunResult run = pkm(args);
+    EXPECT_EQ(run.exit_code, 2) << sub;
+    EXPECT_NE(run.err.find("--plot: " + path("w.jpg") + ": unknown image type '.jpg' (use .png or .svg)"),
+              std::string::npos)
+        << run.err;
+    EXPECT_FALSE(fs::exists(path("w.csv"))) << sub;
+  }
+}
+
 // `pkm sim --plot`: metres and radians in separate panels (issue #16).
 TEST_F(Cli, SimPlotsOnePanelPerUnit) {
   const RunResult run = pkm({"sim", "--robot", "huang2025", "--duration", "0.05", "--method", "ode", "--out",

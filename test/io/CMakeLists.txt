@@ -10,6 +10,7 @@ pkm_add_test(pkm_io_tests SOURCES
   robot_writer_test.cpp
   input_file_test.cpp
   robot_summary_test.cpp
+  closest_name_test.cpp
   LIBS pkm_io)
 target_compile_definitions(pkm_io_tests PRIVATE
   PKM_APP_TEST_ROBOT="${PROJECT_SOURCE_DIR}/config/robots/huang2025.yaml"

@@ -1,12 +1,12 @@
-/// \file suggest.cpp
-/// The edit distance and closest-name lookup of suggest.hpp.
+/// \file closest_name.cpp
+/// The edit distance and closest-name lookup of closest_name.hpp.
 
-#include "suggest.hpp"
+#include "pkm/io/closest_name.hpp"
 
 #include <algorithm>
 #include <cctype>
 
-namespace pkm::app {
+namespace pkm::io {
 
 int edit_distance(const std::string& a, const std::string& b) {
   const std::size_t n = a.size(), m = b.size();
@@ -43,4 +43,4 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
   return best;
 }
 
-}  // namespace pkm::app
+}  // namespace pkm::io
