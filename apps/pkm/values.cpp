@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 
@@ -83,18 +83,18 @@ io::GridAxis parse_range(const std::string& text, const std::string& option, Qua
 
 Vec3<double> parse_triple(const std::string& text, const std::string& option,
                           const std::array<Quantity, 3>& quantities) {
-  Vec3<double> v;
-  std::stringstream stream(text);
-  std::string item;
-  int i = 0;
-  while (std::getline(stream, item, ',')) {
-    if (i >= 3) break;
-    v[i] = parse_value(item, option, quantities[i]);
-    ++i;
+  std::vector<std::string> items;
+  std::size_t begin = 0;
+  for (std::size_t comma = text.find(','); ; comma = text.find(',', begin)) {
+    items.push_back(text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
   }
-  if (i != 3 || !stream.eof() || (!text.empty() && text.back() == ',')) {
+  if (items.size() != 3) {
     throw UsageError(option + ": expected three comma-separated values, got '" + text + "'");
   }
+  Vec3<double> v;
+  for (int i = 0; i < 3; ++i) v[i] = parse_value(items[i], option, quantities[i]);
   return v;
 }
 

@@ -460,6 +460,13 @@ TEST_F(Cli, OneParserForAnglesAndRanges) {
              "--out", path("sim2.csv")});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--start-rates: expected three comma-separated values"), std::string::npos) << run.err;
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "0.002", "--start", "0,0,0,1", "--out", path("sim3.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--start: expected three comma-separated values, got '0,0,0,1'"), std::string::npos)
+      << run.err;
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "0.002", "--start", "0,,0", "--out", path("sim3.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--start: '' is not a number"), std::string::npos) << run.err;
   // drive-sim: --alpha-deg (degrees, the earlier spelling) and --alpha exclude each other.
   run = pkm({"drive-sim", "--robot", "huang2025", "--alpha", "1deg", "--alpha-deg", "1", "--duration", "0.1"});
   EXPECT_EQ(run.exit_code, 2);
