@@ -229,6 +229,24 @@ def build_cases(s):
                                                                            "--out", "no/such/dir/x.csv"],
            r"--out: the directory", keep=keep)
 
+    # Issue #16, one command line: one value parser (a bare angle is rad), names
+    # that are not there get the closest one, inputs refused before the work.
+    k = "command line"
+    s.case(k, "workspace grid in degrees without deg (the spelling before issue #16)",
+           ["workspace", "--robot", r, "--alpha", "-45:45:91", "--out", "w16.csv"], r"more than a full turn")
+    s.case(k, "fk --guess with a nan", ["fk", "--robot", r, "--in", s.file("h16.csv", "h1,h2,h3\n0.4,0.4,0.4\n"),
+                                        "--guess", "0,nan,0"], r"--guess: 'nan' is not finite")
+    s.case(k, "sim --start with an empty value", ["sim", "--robot", r, "--duration", "0.01", "--start", "0,,0",
+                                                   "--out", "s16.csv"], r"--start: '' is not a number")
+    s.case(k, "drive-sim --alpha 400deg", ["drive-sim", "--robot", r, "--alpha", "400deg"], r"more than a full turn")
+    s.case(k, "mistyped subcommand", ["wrokspace", "--robot", r], r"did you mean 'pkm workspace'")
+    s.case(k, "mistyped option", ["ik", "--robto", r, "--in", "x.csv"], r"did you mean '--robot'")
+    s.case(k, "unknown robot name", ["info", "--robot", "huang2052"], r"did you mean 'huang2025'.*shipped robots: ")
+    s.case(k, "run --plot without --out", ["run", "--config", s.file("run16.yaml", hold), "--plot", "p16.png"],
+           r"--plot needs --out")
+    s.case(k, "--plot of an unknown image type", ["workspace", "--robot", r, "--out", "w16.csv", "--plot", "w16.jpg"],
+           r"unknown image type '\.jpg'")
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -45,8 +45,8 @@ std::string usage_hints(CLI::App& pkm, int argc, char** argv) {
     const std::string guess = pkm::io::closest_name(first, subcommands);
     std::string list;
     for (const std::string& name : subcommands) list += (list.empty() ? "" : ", ") + name;
-    return "pkm: no subcommand '" + first + "'" + (guess.empty() ? "" : "; did you mean 'pkm " + guess + "'?") +
-           "\nsubcommands: " + list + "\n";
+    return "subcommands: " + list + "\npkm: no subcommand '" + first + "'" +
+           (guess.empty() ? "" : "; did you mean 'pkm " + guess + "'?") + "\n";
   }
   std::string hints;
   const std::vector<std::string> names = option_names(*sub);
@@ -102,15 +102,12 @@ int main(int argc, char** argv) {
       (void)pkm.exit(e);  // --help, --version
       return pkm::app::kExitOk;
     }
-    // The typo first: CLI11 reports an unknown name as what it then misses
-    // ("A subcommand is required", "--robot is required").
+    // The typo last, where it is read: CLI11 reports an unknown name as what
+    // it then misses ("--robot is required"); for an unknown subcommand its
+    // "A subcommand is required" is left out.
     const std::string hints = usage_hints(pkm, argc, argv);
+    if (hints.find("pkm: no subcommand") == std::string::npos) (void)pkm.exit(e);
     std::cerr << hints;
-    if (hints.rfind("pkm: no subcommand", 0) == 0) {
-      std::cerr << "Run with --help for more information.\n";
-    } else {
-      (void)pkm.exit(e);
-    }
     return pkm::app::kExitUsage;
   }
 
