@@ -187,3 +187,12 @@ endif()
 pkm_cli_test(pkm_cli.run_unknown_robot 2
   "unknown-robot-run.yaml:3: key 'robot': 'huang2052' is neither a file nor a shipped robot; did you mean 'huang2025'.*shipped robots: .*minh2020"
   run --config ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown-robot-run.yaml)
+if(TARGET pkm_ident)
+  # identify --friction on / off are the model names load / none (issue #16): accepted, so the
+  # refusal is the log's (parsed after the model), not "unknown friction model".
+  foreach(word on off)
+    pkm_cli_test(pkm_cli.identify_friction_${word} 2 "log_without_forces.csv.*F1,F2,F3" identify
+      --robot ${PKM_APP_TEST_ROBOT} --log ${CMAKE_CURRENT_SOURCE_DIR}/data/log_without_forces.csv
+      --out ${CMAKE_CURRENT_BINARY_DIR}/unused_identified.yaml --friction ${word})
+  endforeach()
+endif()

@@ -91,6 +91,10 @@ TEST_F(DynamicsCli, FrictionSwitchAndPayload) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   run = pkm({"id", "--robot", chen, "--in", in, "--payload", "20", "--friction", "off", "--out", path("off20.csv")});
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  // One --friction vocabulary (issue #16): none is off.
+  run = pkm({"id", "--robot", chen, "--in", in, "--payload", "60", "--friction", "none", "--out", path("none.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(test::slurp(path("none.csv")), test::slurp(path("off.csv")));
   const CsvTable on = read_csv(path("on.csv")), off = read_csv(path("off.csv")), light = read_csv(path("off20.csv"));
   ASSERT_EQ(on.row_count(), 101u);
   double max_change = 0;
