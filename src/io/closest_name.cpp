@@ -34,6 +34,11 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
   std::string best;
   int best_distance = allowed + 1;
   for (const std::string& candidate : candidates) {
+    // The distance is at least the difference in length: a long word (a
+    // hostile 5000-character name) costs nothing.
+    const std::size_t longer = std::max(word.size(), candidate.size());
+    const std::size_t shorter = std::min(word.size(), candidate.size());
+    if (longer - shorter > static_cast<std::size_t>(allowed)) continue;
     const int distance = edit_distance(word, candidate);
     if (distance < best_distance) {
       best = candidate;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "pkm/core/message_format.hpp"
 #include "pkm/io/closest_name.hpp"
 
 namespace pkm::io {
@@ -30,7 +31,7 @@ std::string unknown_robot_message(const std::string& name, const std::vector<std
   const std::string guess = closest_name(stem, names);
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return "'" + name + "' is neither a file nor a shipped robot" +
+  return "'" + printable(name) + "' is neither a file nor a shipped robot" +
          (guess.empty() ? "" : "; did you mean '" + guess + "'?") +
          (list.empty() ? std::string(" (no shipped robots found)") : "; shipped robots: " + list);
 }

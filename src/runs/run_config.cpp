@@ -73,14 +73,15 @@ std::string resolve_robot(const std::string& value, const std::string& base_dir,
   return value;
 }
 
-/// A bare robot name (no '/') that resolve_robot found nowhere: the run
-/// file's key names what exists (issue #16: the closest name, the list).
+/// A bare robot name (no '/') that resolve_robot found nowhere: a robot file
+/// error (as load_robot's would be) at the run file's key, naming what exists
+/// (issue #16: the closest name, the list).
 void check_robot_found(const Reader& rd, const std::string& key, const std::string& value,
                        const std::string& resolved, const std::vector<std::string>& dirs, const YAML::Node& at) {
   if (resolved != value || value.find('/') != std::string::npos) return;
   std::error_code error;
   if (std::filesystem::exists(value, error)) return;  // a file here: load_robot reads or names it
-  rd.fail(key, io::unknown_robot_message(value, dirs), at);
+  throw io::RobotFileError(rd.file(), key, io::unknown_robot_message(value, dirs), line_of(at));
 }
 
 /// The given rate columns of a CSV trajectory agree with its positions
