@@ -53,7 +53,14 @@ Command add_identify_command(CLI::App& pkm);  ///< ident.cpp
 
 /// Text for --robot's help.
 inline constexpr const char* kRobotHelp =
-    "robot file (YAML), or the name of one shipped in config/robots (e.g. huang2025)";
+    "robot file (YAML), or the name of one shipped in config/robots (e.g. huang2025; an unknown name "
+    "lists them)";
+
+/// The last line of a help footer: the exit codes of a command whose output
+/// has rows that can fail one by one (ik, fk, id).
+inline constexpr const char* kRowExitCodes =
+    "Exit codes: 0 every row succeeded, 1 some rows failed (listed on stderr, marked reachable = 0),\n"
+    "2 usage or input error.";
 
 /// `robot` if it names a file; else, for a bare name, <dir>/<name>.yaml in the
 /// shipped robot directories when that exists; else `robot` unchanged (so
@@ -64,7 +71,10 @@ std::string resolve_robot_path(const std::string& robot);
 /// file's bare robot name is looked up.
 std::vector<std::string> shipped_robot_dirs();
 
-/// Loads the robot named by --robot (throws RobotFileError).
+
+/// Loads the robot named by --robot (throws RobotFileError). A bare name that
+/// is neither a file nor a shipped robot is a UsageError naming the closest
+/// shipped robot and listing them all.
 io::RobotDescription load_robot_argument(const std::string& robot);
 
 /// Refuses (UsageError naming `option`) an output path that cannot be written,
@@ -72,6 +82,10 @@ io::RobotDescription load_robot_argument(const std::string& robot);
 /// and "-" unless `stdout_allowed`. Commands that compute for a while
 /// (identify, excite, sim, run) check their outputs first.
 void check_output_path(const std::string& option, const std::string& path, bool stdout_allowed);
+
+/// check_output_path for a picture, and its type: .png or .svg (what
+/// io::plot_lines and io::plot_heat_map draw), before any work.
+void check_plot_path(const std::string& option, const std::string& path);
 
 /// Refuses (UsageError) work whose output would have more rows than a CSV
 /// may (io::kMaxCsvRows, docs/robustness.md): `rows` computed by the caller

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,7 @@
 
 #include "commands.hpp"
 #include "pkm/io/csv.hpp"
+#include "pkm/io/robot_names.hpp"
 
 namespace pkm::app {
 
@@ -59,7 +61,15 @@ std::string resolve_robot_path(const std::string& robot) {
 }
 
 io::RobotDescription load_robot_argument(const std::string& robot) {
-  return io::load_robot(resolve_robot_path(robot));
+  const std::string path = resolve_robot_path(robot);
+  // A bare name that is no file and no shipped robot: say which ones exist.
+  if (path == robot && robot.find('/') == std::string::npos && !is_file(robot)) {
+    struct stat s {};
+    if (::stat(robot.c_str(), &s) != 0) {
+      throw UsageError("--robot: " + io::unknown_robot_message(robot, robot_directories()));
+    }
+  }
+  return io::load_robot(path);
 }
 
 void check_output_path(const std::string& option, const std::string& path, bool stdout_allowed) {
@@ -77,6 +87,17 @@ void check_output_path(const std::string& option, const std::string& path, bool 
   }
   if (::access(parent.c_str(), W_OK) != 0) {
     throw UsageError(option + ": cannot write in " + parent.string() + " (" + std::strerror(errno) + ")");
+  }
+}
+
+void check_plot_path(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  check_output_path(option, path, false);
+  const std::string extension = std::filesystem::path(path).extension().string();
+  std::string lower;
+  for (const char c : extension) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower != ".png" && lower != ".svg") {
+    throw UsageError(option + ": " + path + ": unknown image type '" + extension + "' (use .png or .svg)");
   }
 }
 
