@@ -13,6 +13,7 @@ add_library(pkm_io
   io/robot_writer.cpp
   io/urdf.cpp
   io/urdf_xml_check.cpp
+  io/mjcf.cpp
   io/csv.cpp
   io/input_file.cpp
   io/output_file.cpp

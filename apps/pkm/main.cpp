@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       pkm::app::add_workspace_command(pkm), pkm::app::add_urdf_command(pkm),
       pkm::app::add_id_command(pkm),        pkm::app::add_traj_command(pkm),
       pkm::app::add_ici_command(pkm),
+      pkm::app::add_mjcf_command(pkm),
       pkm::app::add_sim_command(pkm),
       pkm::app::add_drive_sim_command(pkm),
       pkm::app::add_run_command(pkm),
