@@ -62,8 +62,6 @@ std::string inertial(double mass, const Vec3<double>& com, const Mat3<double>& I
          triple(I(0, 0), I(1, 1), I(2, 2)) + " " + triple(I(0, 1), I(0, 2), I(1, 2)) + "\"/>";
 }
 
-double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
-
 Mat3<double> rot_z(double a) { return Eigen::AngleAxisd(a, Vec3<double>::UnitZ()).toRotationMatrix(); }
 Mat3<double> rot_y(double a) { return Eigen::AngleAxisd(a, Vec3<double>::UnitY()).toRotationMatrix(); }
 
@@ -80,10 +78,10 @@ std::string write_prs3_mjcf(const prs3::Parameters<double>& p, const std::string
   const double theta = std::atan2(s * vertical, r - R);
   // Limits as write_prs3_urdf's (docs/robot-format.md §Limits): the stroke, the
   // rod angle |θ_rod| ≤ θ_max about the hinge angle of a vertical rod, the
-  // force limit (without one the rated screw force 2π η τ_rated / P, Huang
-  // 2025 eq. (56)) as the motors' ctrlrange.
-  const double force_N = finite_or(p.limits.force_max_N, 2 * std::numbers::pi * p.actuator.efficiency *
-                                                             p.actuator.rated_torque_Nm / p.actuator.screw_lead_m);
+  // force limit as the motors' ctrlrange. What the robot leaves unlimited stays
+  // unlimited (MuJoCo clamps ctrl to ctrlrange: a made-up limit would change
+  // the dynamics).
+  const bool force_limited = std::isfinite(p.limits.force_max_N);
   const bool stroke = std::isfinite(p.limits.slider_min_m) && std::isfinite(p.limits.slider_max_m);
   const bool rod_limited = std::isfinite(p.limits.rod_angle_max_rad) && p.limits.rod_angle_max_rad < std::numbers::pi;
   const double rod_centre = s * std::numbers::pi / 2 - theta;
@@ -196,8 +194,9 @@ std::string write_prs3_mjcf(const prs3::Parameters<double>& p, const std::string
       << "  <actuator>\n";
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
-    out << "    <motor name=\"motor_" << n << "\" joint=\"slider_" << n << "\" gear=\"1\" ctrlrange=\""
-        << num(-force_N) << " " << num(force_N) << "\"/>\n";
+    out << "    <motor name=\"motor_" << n << "\" joint=\"slider_" << n << "\" gear=\"1\"";
+    if (force_limited) out << " ctrlrange=\"" << num(-p.limits.force_max_N) << " " << num(p.limits.force_max_N) << "\"";
+    out << "/>\n";
   }
   out << "  </actuator>\n"
       << "</mujoco>\n";

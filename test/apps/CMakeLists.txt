@@ -173,3 +173,7 @@ pkm_cli_test(pkm_cli.info_missing_robot 2 "no_such_robot" info --robot no_such_r
 
 # `pkm urdf` loaded by MuJoCo and Pinocchio (label interop; test/interop/urdf_interop.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/urdf_interop.cmake)
+# `pkm mjcf`: prs3 only; its MJCF in MuJoCo (label interop; test/interop/mjcf_mujoco.cmake).
+pkm_cli_test(pkm_cli.mjcf_stdout 0 "<mujoco model=.huang2025.>.*<connect name=.leg_3_sphere." mjcf --robot huang2025)
+pkm_cli_test(pkm_cli.mjcf_delta 2 "mechanism is linear_delta3; pkm mjcf writes prs3 robots only" mjcf --robot minh2020)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/mjcf_mujoco.cmake)
