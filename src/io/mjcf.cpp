@@ -105,7 +105,8 @@ std::string write_prs3_mjcf(const prs3::Parameters<double>& p, const std::string
 
   std::ostringstream out;
   const std::string name = xml_escaped(robot_name);
-  out << "<!-- 3-PRS '" << name << "' written by pkmcore (write_prs3_mjcf); convention:\n"
+  // The name goes into the model attribute only (an XML comment cannot hold "--").
+  out << "<!-- 3-PRS written by pkmcore (write_prs3_mjcf); convention:\n"
       << "     docs/robot-format.md §MJCF export (the frames of its URDF export). Zero configuration =\n"
       << "     home pose (sliders at h = 0, platform level at z = " << num(-s * vertical) << " m). The platform\n"
       << "     hangs from rod 1 by a ball joint; <equality><connect> closes the spherical joints of legs 2\n"

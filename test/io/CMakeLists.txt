@@ -1,6 +1,7 @@
 pkm_add_test(pkm_io_tests SOURCES
   robot_file_test.cpp
   urdf_test.cpp
+  mjcf_test.cpp
   delta_parameter_check_test.cpp
   shipped_robots_kinematics_test.cpp
   csv_test.cpp
