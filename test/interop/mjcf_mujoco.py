@@ -30,7 +30,9 @@ Bounds (all derived, docs/results/huang2025-mujoco.md):
   by about half a step, so |delta q| ~ |qdot| dt / 2 (measured: halving dt
   halves the error). Asserted: |delta q| <= LAG_MARGIN * max|qdot| * dt / 2
   with LAG_MARGIN = 2, qdot from our trajectory; plus the loop opening for z.
-  A model difference of 1e-4 in an inertia would exceed it (3e-6 rad in alpha).
+  Measured by perturbing MuJoCo's model: 1e-3 more platform inertia moves
+  alpha by 1.9e-6 rad (5 times the bound), 1e-5 more platform mass z by
+  2.3e-4 m.
 
 usage: mjcf_mujoco.py PKM SOURCE_DIR WORK_DIR
 """

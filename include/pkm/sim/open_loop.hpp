@@ -1,8 +1,8 @@
 #pragma once
 /// \file open_loop.hpp
 /// Batch open-loop simulation (what `pkm sim` runs): a Plant stepped every
-/// dt with slider forces F(t) sampled at the start of each period and held
-/// (zero-order hold), a callback per sample, and a summary — steps, the
+/// dt with slider forces F(t) acting as a continuous function of time inside
+/// the integrator (src/sim/open_loop.cpp), a callback per sample, and a summary — steps, the
 /// largest loop-closure residual, energy drift where the run is
 /// conservative, wall time and real-time factor. Setup-level code.
 
@@ -19,7 +19,7 @@ namespace pkm::sim {
 
 struct OpenLoopOptions {
   double duration_s{1.0};
-  double dt_s{1e-3};  ///< output and force-sampling period
+  double dt_s{1e-3};  ///< output period (the forces are evaluated wherever the integrator needs them)
   Vec3<double> start_q{Vec3<double>::Zero()};
   Vec3<double> start_qd{Vec3<double>::Zero()};
   PlantOptions plant{};
@@ -38,7 +38,7 @@ struct OpenLoopSummary {
   double t_end_s{0};
   double max_constraint_residual_m{0};
   double max_velocity_residual_m_s{0};
-  /// E = T + V − W (W: work of the held slider forces). Meaningful when
+  /// E = T + V − W (W: work of the slider forces). Meaningful when
   /// `conservative` (no friction, no disturbance).
   bool conservative{false};
   bool end_stop_contact{false};  ///< a slider went past its stroke into an end stop (end_stop.hpp): not conservative
