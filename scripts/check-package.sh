@@ -9,7 +9,8 @@
 #      (io, sim, rt, …) found and linked (full builds only; a PKM_CORE_ONLY
 #      tree installs only the core);
 #   3. examples/cpp — the three C++ examples, built from the prefix and run
-#      (full builds only).
+#      (full builds only);
+#   4. the Python module `pkmcore` imported from the prefix alone (when built).
 # Each checks huang2025 inverse kinematics at the home pose (h = 0.2537715508 m).
 #
 #   scripts/check-package.sh BUILD_DIR [WORK_DIR]
@@ -101,6 +102,33 @@ if [[ $with_io == ON ]]; then
     echo "check-package: running examples/cpp $example"
     "$work/examples/$example"
   done
+
+  # The Python module from the prefix (issue #16: `import pkmcore` after install),
+  # when the tree built it: imported from the prefix only, the installed robot file
+  # loaded by path, inverse kinematics at the home pose.
+  # The interpreter the module was built for (CMake's Python3 search), not whatever
+  # python3 comes first on PATH.
+  python_dir=$(sed -n 's/^PKM_PYTHON_INSTALL_DIR:STRING=//p' "$build_dir/CMakeCache.txt")
+  python=$(sed -n 's/^_Python3_EXECUTABLE:INTERNAL=//p' "$build_dir/CMakeCache.txt")
+  if [[ -n $python_dir && -n $python ]] && compgen -G "$prefix/$python_dir/pkmcore*.so" >/dev/null; then
+    echo "check-package: $python -c 'import pkmcore' from $prefix/$python_dir"
+    (cd "$work" && PYTHONPATH="$prefix/$python_dir" PYTHONNOUSERSITE=1 "$python" - "$prefix" "$python_dir" <<'PY'
+import os, sys
+import pkmcore
+prefix, python_dir = sys.argv[1], sys.argv[2]
+where = os.path.realpath(pkmcore.__file__)
+if not where.startswith(os.path.realpath(os.path.join(prefix, python_dir))):
+    sys.exit(f"check-package: pkmcore imported from {where}, not from the prefix")
+robot = pkmcore.load_robot(os.path.join(prefix, "share/pkmcore/robots/huang2025.yaml"))
+h = robot.inverse_kinematics([[0.0, 0.0, 0.0]]).h
+if h.shape != (1, 3) or abs(h - 0.2537715508).max() > 1e-10:
+    sys.exit(f"check-package: installed pkmcore gives h = {h}")
+print(f"check-package: installed pkmcore {pkmcore.__version__}: h = {h[0]} m at home: OK")
+PY
+    )
+  else
+    echo "check-package: no Python module in this tree (PKM_BUILD_PYTHON off or pybind11 missing)"
+  fi
 else
   echo "check-package: consumer 2/2 not applicable: PKM_CORE_ONLY build installs only pkm::core"
 fi
