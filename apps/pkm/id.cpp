@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/dynamics_table.hpp"
+#include "pkm/io/robot_summary.hpp"
 
 namespace pkm::app {
 
@@ -31,6 +32,7 @@ struct TrajOptions {
   std::string kind;
   double duration_s{0};
   double rate_hz{0};
+  std::string robot;  ///< optional: z is offset by this robot's home height
   std::string out;
 };
 
@@ -108,11 +110,15 @@ Command add_traj_command(CLI::App& pkm) {
   traj->add_option("--duration", options->duration_s, "duration T in s (samples t = 0 .. T)")
       ->required();
   traj->add_option("--rate", options->rate_hz, "sample rate in Hz")->required();
+  traj->add_option("--robot", options->robot,
+                   "3-PRS robot whose home height z0 (pkm info) the trajectory is centred on: z = z0 + "
+                   "the kind's z (without it z0 = 0, which suits huang2025 and chen2021 only)");
   traj->add_option("--out", options->out, "output CSV (stdout when omitted or -)");
   traj->footer(
       "Columns t,z,alpha,beta,dz,dalpha,dbeta,ddz,ddalpha,ddbeta (s, m, rad), derivatives\n"
       "analytic; rows t_k = k/rate for k = 0 .. round(T rate).\n"
       "  chen2021: alpha = 0.3 sin(0.4 pi t), beta = 0.3 cos(0.4 pi t), z = 0 (Chen 2021 eq. (1))\n"
+      "  (--robot R adds R's home height z0 to z: a trajectory pkm id --robot R can follow)\n"
       "  id1:      z = 0.02 sin(pi t), alpha = 0.1 sin(0.4 pi t), beta = 0.1 cos(0.4 pi t) - 0.1\n"
       "            (the reference table test/data/ID1.csv)\n"
       "Units: t (s); z (m), alpha, beta (rad); dz (m/s), dalpha, dbeta (rad/s); ddz (m/s^2),\n"
@@ -120,12 +126,27 @@ Command add_traj_command(CLI::App& pkm) {
       "Exit codes: 0 written, 2 usage or input error.");
   return {traj, [options]() {
             check_output_rows("--duration × --rate", options->duration_s * options->rate_hz + 1);
+            double z0_m = 0;  // the home height of --robot, checked before any work
+            if (!options->robot.empty()) {
+              const io::RobotDescription robot = load_robot_argument(options->robot);
+              if (robot.mechanism != io::Mechanism::kPrs3) {
+                throw UsageError("--robot: " + robot.source_path + " is a " + mechanism_name(robot.mechanism) +
+                                 "; pkm traj writes 3-PRS poses (z, alpha, beta)");
+              }
+              z0_m = io::summarize_robot(robot).home_pose[0];
+            }
             io::CsvTable table;
             try {
               table = io::generate_trajectory(io::parse_trajectory_kind(options->kind),
                                               options->duration_s, options->rate_hz);
             } catch (const std::invalid_argument& e) {
               throw UsageError(e.what());
+            }
+            if (z0_m != 0) {
+              for (std::size_t c = 0; c < table.columns.size(); ++c) {
+                if (table.columns[c] != "z") continue;
+                for (auto& row : table.rows) row[c] += z0_m;
+              }
             }
             write_table(table, options->out);
             return kExitOk;

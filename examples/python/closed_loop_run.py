@@ -33,8 +33,9 @@ def main():
     for k, axis in enumerate(s["axes"]):
         angle = axis in ("alpha", "beta")
         scale, unit = (180 / math.pi, "deg") if angle else (1000, "mm")
+        settling = f"settling {s['settling_time_s'][k]:.3f} s" if s["settled"][k] else "not settled"
         print(f"  {axis:5s} RMS {s['rms'][k] * scale:.4g} {unit}  max {s['max_abs'][k] * scale:.4g} {unit}"
-              f"  settling {s['settling_time_s'][k]:.3f} s")
+              f"  {settling}")
     print(f"peak |slider force| {s['peak_force_N']:.4g} N; stop: {', '.join(s['stop_reasons']) or 'none'}")
 
     if args.plot:

@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <map>
 #include <optional>
@@ -261,7 +262,7 @@ class Robot {
   const Limits<double>& limits() const { return is_delta() ? d_.delta.limits : d_.prs3.limits; }
 
   Table inverse_kinematics(const Array& q) const;
-  Table forward_kinematics(const Array& h) const;
+  Table forward_kinematics(const Array& h, std::optional<std::array<double, 3>> guess = std::nullopt) const;
   Table inverse_dynamics(const Array& q, const Array& qd, const Array& qdd, bool friction,
                          std::optional<double> payload_mass, int max_iterations, double tolerance) const;
   Table workspace(std::optional<double> z, std::optional<std::tuple<double, double, int>> first,

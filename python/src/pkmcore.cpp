@@ -117,11 +117,21 @@ Table Robot::inverse_kinematics(const Array& q) const {
   return Table(std::move(c), groups());
 }
 
-/// `pkm fk` on the rows of h.
-Table Robot::forward_kinematics(const Array& h) const {
+/// `pkm fk [--guess z,alpha,beta]` on the rows of h.
+Table Robot::forward_kinematics(const Array& h, std::optional<std::array<double, 3>> guess) const {
   auto rows = rows_of(h, 3, "forward_kinematics: h");
+  io::FkTableOptions options;
+  if (guess) {
+    if (d_.mechanism != io::Mechanism::kPrs3) {
+      throw py::value_error("forward_kinematics: guess: a linear delta's forward kinematics is closed form");
+    }
+    for (double v : *guess) {
+      if (!std::isfinite(v)) throw py::value_error("forward_kinematics: guess: every value must be finite");
+    }
+    options.guess = Vec3<double>((*guess)[0], (*guess)[1], (*guess)[2]);
+  }
   Columns c = compute(io::fk_input_columns(d_.mechanism), std::move(rows),
-                      [this](const io::CsvTable& t) { return io::compute_fk_table(d_, t); });
+                      [this, &options](const io::CsvTable& t) { return io::compute_fk_table(d_, t, options); });
   return Table(std::move(c), groups());
 }
 
@@ -371,12 +381,21 @@ py::dict run(const std::string& run_file, std::optional<double> duration, std::o
   for (std::uint16_t b = 1; b != 0 && b <= rt::kStopHighestBit; b = static_cast<std::uint16_t>(b << 1)) {
     if (session.stop_reason & b) stop_names.append(std::string(rt::stop_reason_name(b)));
   }
+  // An axis still outside its band at the end has no settling time: NaN, and settled False
+  // (`pkm run` prints "not settled"; rt::TrackingSummary::settled()).
+  Vec3<double> settling_s = summary.settling_time();
+  py::list settled;
+  for (int i = 0; i < 3; ++i) {
+    const bool done = summary.settled()[static_cast<std::size_t>(i)];
+    settled.append(done);
+    if (!done) settling_s[i] = std::numeric_limits<double>::quiet_NaN();
+  }
   py::dict s("run"_a = cfg.name, "robot"_a = cfg.robot.name,
              "controller"_a = std::string(rt::to_string(cfg.loop.controller)), "axes"_a = axis_names(cfg.robot.mechanism),
              "cycles"_a = session.cycles, "rate_hz"_a = cfg.rate_hz, "duration_s"_a = cfg.duration_s,
              "from_truth"_a = summary.from_truth(), "rms"_a = vec3(summary.rms()),
              "max_abs"_a = vec3(summary.max_abs()), "initial_error"_a = vec3(summary.initial_error()),
-             "settling_time_s"_a = vec3(summary.settling_time()), "band"_a = vec3(summary.band()),
+             "settling_time_s"_a = vec3(settling_s), "settled"_a = settled, "band"_a = vec3(summary.band()),
              "peak_force_N"_a = summary.peak_force(), "peak_torque_Nm"_a = summary.peak_torque(),
              "stop_reason"_a = session.stop_reason, "stop_reasons"_a = stop_names,
              "stop_time_s"_a = session.stop_time_s, "plant_fault"_a = session.plant_fault,
@@ -473,11 +492,13 @@ PYBIND11_MODULE(pkmcore, m) {
            "(x, y, z) [m] for a delta. Returns a Table: h (N, 3) slider heights [m], theta (N, 3) rod "
            "angles [rad], for a 3-PRS the parasitic x, y, gamma; reachable (N,) bool, reason. "
            "As `pkm ik`.")
-      .def("forward_kinematics", &Robot::forward_kinematics, "h"_a,
+      .def("forward_kinematics", &Robot::forward_kinematics, "h"_a, py::kw_only(), "guess"_a = py::none(),
            "Forward kinematics of each row of h (N, 3) [m]. Returns a Table with q (N, 3), reachable, "
            "reason, for a 3-PRS x, y, gamma and iterations, for a delta theta. A 3-PRS row starts from "
-           "the previous row's solution (the first one, and any after a failure, from the cold start). "
-           "As `pkm fk`.")
+           "the previous row's solution; the first one, and any after a failure, from guess = "
+           "(z [m], alpha [rad], beta [rad]) when given, else from the cold start (level platform at the "
+           "mean slider height): the start picks the assembly (docs/kinematics.md §6). As `pkm fk "
+           "[--guess]`.")
       .def("jacobian", &Robot::jacobian, "q"_a,
            "Actuation Jacobian of each row: dh/dq (3-PRS, q = z, alpha, beta) or dh/dp (delta). Returns "
            "(J (N, 3, 3), ok (N,) bool, status list of str); J is NaN where ok is False.")
@@ -516,6 +537,6 @@ PYBIND11_MODULE(pkmcore, m) {
         "A lock-step closed-loop run from a run file (config/runs/*.yaml) on the simulated plant, as "
         "`pkm run --lockstep`. duration overrides the run file's (s); plant 'ida' or 'ode' overrides a "
         "3-PRS run file's plant.method. Returns {'records': dict of 1-D arrays with the columns of "
-        "`pkm run --out`, 'summary': dict (cycles, rms, max_abs, settling_time_s, peak_force_N, "
+        "`pkm run --out`, 'summary': dict (cycles, rms, max_abs, settling_time_s (NaN: not settled), settled, peak_force_N, "
         "stop_reasons, ...)}. The GIL is released while it runs.");
 }

@@ -149,6 +149,24 @@ def test_fk_equals_cpp_bit_for_bit(huang, tmp_path):
     assert_bitwise(res, ref)
 
 
+def test_fk_guess_picks_the_assembly(huang, delta):
+    # Issue #16: the heights of (0.25, 1.2, 0) on huang2025 have another assembly, the one Newton
+    # reaches from the cold start; a start near the pose returns the pose (docs/kinematics.md §6).
+    pose = np.array([[0.25, 1.2, 0.0]])
+    h = huang.inverse_kinematics(pose).h
+    cold = huang.forward_kinematics(h)
+    assert cold.reachable.all()
+    assert np.abs(cold.q - pose).max() > 0.1
+    np.testing.assert_allclose(huang.inverse_kinematics(cold.q).h, h, rtol=0, atol=1e-12)
+    guided = huang.forward_kinematics(np.vstack([h, h]), guess=(0.24, 1.1, 0.05))
+    assert guided.reachable.all()
+    np.testing.assert_allclose(guided.q, np.vstack([pose, pose]), rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match="closed form"):
+        delta.forward_kinematics(delta.inverse_kinematics(delta_positions(delta)).h, guess=(0, 0, 0))
+    with pytest.raises(ValueError, match="finite"):
+        huang.forward_kinematics(h, guess=(0.25, float("nan"), 0))
+
+
 def test_fk_of_ik_returns_q(huang, delta):
     q = huang_poses(huang)
     ik = huang.inverse_kinematics(q)
@@ -273,6 +291,11 @@ def test_run_huang2025_smc():
     e = np.column_stack([rec["z_true"] - rec["z_ref"], rec["alpha_true"] - rec["alpha_ref"],
                          rec["beta_true"] - rec["beta_ref"]])
     np.testing.assert_allclose(s["rms"], np.sqrt((e * e).mean(axis=0)), rtol=1e-12)
+    # z still creeps into its band at 3 s (as `pkm run` says: pkm_cli.run_not_settled): no settling
+    # time, NaN; alpha and beta settle inside the run.
+    assert s["settled"] == [False, True, True]
+    assert math.isnan(s["settling_time_s"][0])
+    assert 0 < s["settling_time_s"][1] < 3 and 0 < s["settling_time_s"][2] < 3
     if REFERENCE:
         lines = subprocess.run([REFERENCE, "run", str(RUNS / "huang2025-smc.yaml")], check=True,
                                capture_output=True, text=True).stdout.splitlines()

@@ -8,7 +8,9 @@
 set -euo pipefail
 pkm=$1 run_file=$2 work=$3
 mkdir -p "$work"
-log= run_log=
+log= run_log= pid= run_pid=
+# Whatever happens, no drive-sim or run outlives the test.
+trap 'kill "$pid" "$run_pid" 2>/dev/null || true' EXIT
 # A failure prints its reason and both processes' output so far.
 fail() {
   echo "$1"

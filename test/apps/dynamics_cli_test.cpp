@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "pkm/io/csv.hpp"
+#include "pkm/io/robot_file.hpp"
+#include "pkm/io/robot_summary.hpp"
 #include "run_pkm.hpp"
 #include "test_data.hpp"
 
@@ -163,6 +165,37 @@ TEST_F(DynamicsCli, IdErrors) {
   run = pkm({"traj", "--kind", "id1", "--duration", "1", "--rate", "0"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("rate"), std::string::npos) << run.err;
+}
+
+// Issue #16: `pkm traj` wrote z = 0, so `pkm id --robot wang2016` (home z = 1.2 m) failed on
+// every row; `--robot R` centres the trajectory on R's home height (io::summarize_robot).
+TEST_F(DynamicsCli, TrajOnTheRobotsHomeHeight) {
+  const std::string wang = robot("wang2016");
+  const std::string at_zero = trajectory("chen2021", "1", "20", "at_zero.csv");
+  RunResult run = pkm({"id", "--robot", wang, "--in", at_zero, "--out", path("id_zero.csv")});
+  EXPECT_EQ(run.exit_code, 1) << "z = 0 is outside wang2016's workspace";
+
+  run = pkm({"traj", "--kind", "chen2021", "--duration", "1", "--rate", "20", "--robot", wang, "--out",
+             path("at_home.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const double z0 = io::summarize_robot(io::load_robot(wang)).home_pose[0];
+  ASSERT_GT(z0, 1.0);
+  const CsvTable zero = read_csv(at_zero);
+  const CsvTable home = read_csv(path("at_home.csv"));
+  ASSERT_EQ(home.row_count(), zero.row_count());
+  for (std::size_t r = 0; r < home.row_count(); ++r) {
+    EXPECT_EQ(home.at(r, "z"), zero.at(r, "z") + z0) << "row " << r;
+    EXPECT_EQ(home.at(r, "alpha"), zero.at(r, "alpha")) << "row " << r;
+    EXPECT_EQ(home.at(r, "dz"), zero.at(r, "dz")) << "row " << r;
+  }
+  run = pkm({"id", "--robot", wang, "--in", path("at_home.csv"), "--out", path("id_home.csv")});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const CsvTable forces = read_csv(path("id_home.csv"));
+  for (std::size_t r = 0; r < forces.row_count(); ++r) EXPECT_EQ(forces.at(r, "reachable"), 1.0) << "row " << r;
+
+  run = pkm({"traj", "--kind", "id1", "--duration", "1", "--rate", "10", "--robot", "minh2020"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("3-PRS"), std::string::npos) << run.err;
 }
 
 TEST_F(DynamicsCli, IciCsvPlotsAndSymmetry) {
