@@ -22,7 +22,9 @@ add_library(pkm_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/io/urdf_xml_check.cpp
   ${PROJECT_SOURCE_DIR}/src/io/csv.cpp
   ${PROJECT_SOURCE_DIR}/src/io/input_file.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/output_file.cpp)
+  ${PROJECT_SOURCE_DIR}/src/io/output_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/closest_name.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/robot_names.cpp)
 target_link_libraries(pkm_fuzz_io PUBLIC pkm_core PRIVATE yaml-cpp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY} csv)
 target_include_directories(pkm_fuzz_io PRIVATE ${urdfdom_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
 pkm_set_warnings(pkm_fuzz_io)
