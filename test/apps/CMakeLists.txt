@@ -203,3 +203,15 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/urdf_interop.cmake)
 pkm_cli_test(pkm_cli.mjcf_stdout 0 "<mujoco model=.huang2025.>.*<connect name=.leg_3_sphere." mjcf --robot huang2025)
 pkm_cli_test(pkm_cli.mjcf_delta 2 "mechanism is linear_delta3; pkm mjcf writes prs3 robots only" mjcf --robot minh2020)
 include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/mjcf_mujoco.cmake)
+
+# docs/results/minh2020-control.md "Model 1 versus Model 2" (issue #15): each run's RMS / max
+# error per axis and peak slider force, as `pkm run` prints them, must equal the doc's table row
+# (reproduce_doc_row.cmake); the full 5 s lock-step runs take < 1 s each.
+foreach(run minh2020-pd minh2020-pid minh2020-pd-model2 minh2020-pid-model2)
+  add_test(NAME reproduce.${run} COMMAND ${CMAKE_COMMAND} -DPKM=$<TARGET_FILE:pkm>
+    -DCONFIG=${PROJECT_SOURCE_DIR}/config/runs/${run}.yaml
+    -DDOC=${PROJECT_SOURCE_DIR}/docs/results/minh2020-control.md -DROW=${run}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_doc_row.cmake)
+  set_tests_properties(reproduce.${run} PROPERTIES LABELS "reproduce;cli"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
