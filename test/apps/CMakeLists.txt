@@ -203,3 +203,14 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/urdf_interop.cmake)
 pkm_cli_test(pkm_cli.mjcf_stdout 0 "<mujoco model=.huang2025.>.*<connect name=.leg_3_sphere." mjcf --robot huang2025)
 pkm_cli_test(pkm_cli.mjcf_delta 2 "mechanism is linear_delta3; pkm mjcf writes prs3 robots only" mjcf --robot minh2020)
 include(${CMAKE_CURRENT_SOURCE_DIR}/../interop/mjcf_mujoco.cmake)
+
+# Wang 2016 §4 motor currents (docs/results/wang2016-currents.md): the script's
+# fast path (no plot) and every number the doc quotes.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME reproduce.wang2016_currents COMMAND ${CMAKE_COMMAND}
+    -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/reproduce-wang2016-currents.py
+    -DBUILD=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/work/wang2016-currents
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/wang2016_currents.cmake)
+  set_tests_properties(reproduce.wang2016_currents PROPERTIES LABELS "reproduce;cli" TIMEOUT 20)
+endif()
