@@ -6,6 +6,7 @@ the poses α = 0° and α = 20° (β = 0, Z = 1.2 m). Results: docs/results/wang
 
   scripts/reproduce-wang2016-currents.py [--build BUILD_DIR] [--out DIR] [--no-plot]
 
+Also, not in the paper, Z3 alone ("z3") and Z1 with Z3 ("z1z3", Z2 held).
 Per case it writes DIR/<case>.csv (t, h1..3, z, alpha, beta, tau3, I3) and
 DIR/summary.txt; with the plot, DIR/wang2016-currents.png. Model (stated ASSUMPTIONS):
 - each moving slider runs 40 mm strokes back and forth about its height at the pose
@@ -113,9 +114,18 @@ def simulate(pkm, robot, out, alpha_deg, moving):
     write_csv(tcsv, traj)
     run(pkm, "id", "--robot", robot, "--in", tcsv, "--out", tcsv + ".id", "--friction", "off")
     tau3 = read_csv(tcsv + ".id")["tau3"]
-    for f in (pose, pose + ".ik", hcsv, hcsv + ".fk", tcsv, tcsv + ".id"):
+    # The same poses at rest: the gravity (holding) part; tau3 − that is the inertial part.
+    for name in ("z", "alpha", "beta"):
+        traj["d" + name] = 0 * t
+        traj["dd" + name] = 0 * t
+    scsv = os.path.join(out, "static.csv")
+    write_csv(scsv, traj)
+    run(pkm, "id", "--robot", robot, "--in", scsv, "--out", scsv + ".id", "--friction", "off")
+    tau3_static = read_csv(scsv + ".id")["tau3"]
+    for f in (pose, pose + ".ik", hcsv, hcsv + ".fk", tcsv, tcsv + ".id", scsv, scsv + ".id"):
         os.remove(f)
-    return {"t": t, **h, "z": fk["z"], "alpha": fk["alpha"], "beta": fk["beta"], "tau3": tau3}
+    return {"t": t, **h, "z": fk["z"], "alpha": fk["alpha"], "beta": fk["beta"], "tau3": tau3,
+            "tau3_static": tau3_static, "tau3_inertial": tau3 - tau3_static}
 
 
 def main():
@@ -135,6 +145,9 @@ def main():
     for alpha in (0, 20):
         cases[(alpha, "exp1")] = simulate(pkm, robot, a.out, alpha, moving=(0, 1, 2))
         cases[(alpha, "exp2")] = simulate(pkm, robot, a.out, alpha, moving=(1, 2))
+        # Not in the paper: Z3 alone, and Z3 with Z1 (Z2 held), the coupling Z1 → Z3 on its own.
+        cases[(alpha, "z3")] = simulate(pkm, robot, a.out, alpha, moving=(2,))
+        cases[(alpha, "z1z3")] = simulate(pkm, robot, a.out, alpha, moving=(0, 2))
     # K_t calibrated on experiment 1 at α = 0 (the paper's 3.13 A mean).
     kt = np.mean(np.abs(cases[(0, "exp1")]["tau3"])) / PAPER[0]["exp1"][0]
     lines = [f"# Wang 2016 §4 currents with pkm (scripts/reproduce-wang2016-currents.py)",
@@ -146,17 +159,29 @@ def main():
         write_csv(os.path.join(a.out, f"alpha{alpha}-{exp}.csv"), c)
         i = np.abs(c["I3"])
         tau = np.abs(c["tau3"])
-        tilt = np.degrees(np.max(np.abs(c["alpha"] - math.radians(alpha))) + 0 * np.max(np.abs(c["beta"])))
+        tilt = np.degrees(np.max(np.abs(c["alpha"] - math.radians(alpha))))
+        dyn = np.abs(c["tau3_inertial"])
         lines.append(f"alpha {alpha:2d} {exp}: tau3 mean {tau.mean():.3f} max {tau.max():.3f} N.m; "
-                     f"I3 mean {i.mean():.2f} max {i.max():.2f} A (paper {PAPER[alpha][exp][0]:.2f}, "
-                     f"{PAPER[alpha][exp][1]:.2f}); max |alpha - alpha0| {tilt:.3f} deg, "
+                     f"I3 mean {i.mean():.2f} max {i.max():.2f} A"
+                     + (f" (paper {PAPER[alpha][exp][0]:.2f}, {PAPER[alpha][exp][1]:.2f})" if exp in PAPER[alpha] else "")
+                     + f"; max |alpha - alpha0| {tilt:.3f} deg, "
                      f"max |beta| {np.degrees(np.max(np.abs(c['beta']))):.3f} deg")
+        lines.append(f"alpha {alpha:2d} {exp}: inertial part of tau3 mean {dyn.mean():.3f} max {dyn.max():.3f} N.m, "
+                     f"gravity part {np.min(c['tau3_static']):.3f} .. {np.max(c['tau3_static']):.3f} N.m")
     for alpha in (0, 20):
         m1, x1 = np.mean(np.abs(cases[(alpha, "exp1")]["tau3"])), np.max(np.abs(cases[(alpha, "exp1")]["tau3"]))
         m2, x2 = np.mean(np.abs(cases[(alpha, "exp2")]["tau3"])), np.max(np.abs(cases[(alpha, "exp2")]["tau3"]))
         (pm1, px1), (pm2, px2) = PAPER[alpha]["exp1"], PAPER[alpha]["exp2"]
         lines.append(f"alpha {alpha:2d} exp2 vs exp1: mean {100 * (m2 / m1 - 1):+.1f} % (paper {100 * (pm2 / pm1 - 1):+.1f} %), "
                      f"max {100 * (x2 / x1 - 1):+.1f} % (paper {100 * (px2 / px1 - 1):+.1f} %)")
+        d1, d2 = (np.abs(cases[(alpha, e)]["tau3_inertial"]) for e in ("exp1", "exp2"))
+        lines.append(f"alpha {alpha:2d} exp2 vs exp1, inertial part only: mean {100 * (d2.mean() / d1.mean() - 1):+.1f} %, "
+                     f"max {100 * (d2.max() / d1.max() - 1):+.1f} %")
+        e1, e2 = (np.abs(cases[(alpha, e)]["tau3"]) for e in ("z3", "z1z3"))
+        d1, d2 = (np.abs(cases[(alpha, e)]["tau3_inertial"]) for e in ("z3", "z1z3"))
+        lines.append(f"alpha {alpha:2d} z1z3 vs z3 (not in the paper): mean {100 * (e2.mean() / e1.mean() - 1):+.1f} %, "
+                     f"max {100 * (e2.max() / e1.max() - 1):+.1f} %; inertial part only: mean "
+                     f"{100 * (d2.mean() / d1.mean() - 1):+.1f} %, max {100 * (d2.max() / d1.max() - 1):+.1f} %")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "summary.txt"), "w") as f:
         f.write(text)
@@ -166,9 +191,16 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-        for ax, alpha in zip(axes, (0, 20)):
-            for exp, label in (("exp1", "exp. 1: Z1, Z2, Z3 move"), ("exp2", "exp. 2: Z2, Z3 move, Z1 held")):
+        fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+        for alpha in (0, 20):  # the two curves nearly coincide: their difference, in mA
+            diff = cases[(alpha, "exp2")]["I3"] - cases[(alpha, "exp1")]["I3"]
+            axes[2].plot(cases[(alpha, "exp1")]["t"], 1e3 * diff, label=f"α = {alpha}°", lw=0.9)
+        axes[2].set_title("I3(exp. 2) − I3(exp. 1)")
+        axes[2].set_ylabel("ΔI3 [mA]")
+        axes[2].grid(True, alpha=0.3)
+        axes[2].legend(loc="upper right", fontsize=8)
+        for ax, alpha in zip(axes[:2], (0, 20)):
+            for exp, label in (("exp1", "exp. 1: Z1, Z2, Z3 move"), ("exp2", "exp. 2: Z2, Z3 move, Z1 held")):  # Wang 2016 §4
                 c = cases[(alpha, exp)]
                 ax.plot(c["t"], c["I3"], label=label, lw=0.9)
             ax.set_title(f"axis Z3 current, α = {alpha}°, β = 0, Z = {Z_M} m (K_t = {kt:.2f} N·m/A, calibrated)")
