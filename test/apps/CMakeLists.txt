@@ -215,3 +215,13 @@ foreach(run minh2020-pd minh2020-pid minh2020-pd-model2 minh2020-pid-model2)
   set_tests_properties(reproduce.${run} PROPERTIES LABELS "reproduce;cli"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Wang 2016 §4 motor currents (docs/results/wang2016-currents.md): the script's
+# fast path (no plot) and every number the doc quotes.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME reproduce.wang2016_currents COMMAND ${CMAKE_COMMAND}
+    -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/reproduce-wang2016-currents.py
+    -DBUILD=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/work/wang2016-currents
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/wang2016_currents.cmake)
+  set_tests_properties(reproduce.wang2016_currents PROPERTIES LABELS "reproduce;cli" TIMEOUT 20)
+endif()
