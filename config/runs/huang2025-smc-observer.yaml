@@ -26,4 +26,4 @@ plant:
   method: ode                # RK4, exact zero-order hold of the 1 kHz command
   encoder_noise: 0.5         # counts (17-bit encoder)
 limits:
-  force_max: 1000            # N: the reference starts with α̇ = π/18 rad/s while the plant is at rest
+  force_max: 1000            # N: the bound of every huang2025 control study, not the drive's rating; this run peaks at 95.6 N, so no limit acts

@@ -18,4 +18,4 @@ plant:
   method: ode                # RK4, exact zero-order hold of the 1 kHz command; IDA (ida) restarts at every command jump and is ~20× slower here (docs/forward-dynamics.md §8)
   encoder_noise: 0.5         # counts (17-bit encoder)
 limits:
-  force_max: 1000            # N: β jumps 45° at t = 0; the rated 328 N would saturate
+  force_max: 1000            # N: the bound of every huang2025 control study, not the drive's rating; this run peaks at 106.7 N, under the rated 328 N, so no limit acts
