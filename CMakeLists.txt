@@ -84,6 +84,16 @@ elseif(NOT PKM_CORE_ONLY)
   endif()
 endif()
 
+# One Python interpreter for the whole tree (the module, its tests, the test
+# scripts): Debian's, where python3-numpy, python3-pytest and python3-matplotlib
+# install, before any other python3 on PATH (pyenv, a venv). A cache entry, so
+# that the first find_package(Python3) of any directory (test/ is configured
+# before python/) finds the same one; -DPython3_EXECUTABLE=... overrides.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+      "The Python interpreter of the module and the test scripts (Debian's python3)")
+endif()
+
 if((PKM_BUILD_TESTS OR PKM_BUILD_BENCHMARKS) AND NOT PKM_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(test)

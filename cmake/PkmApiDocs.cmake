@@ -2,7 +2,7 @@
 # `///` comments: target `docs`, HTML in <build>/docs/api/html/index.html.
 # Not part of `all`. Documentation errors (an unknown command, an unclosed tag,
 # a \param that names no parameter) are errors: WARN_AS_ERROR = FAIL_ON_WARNINGS,
-# and scripts/test.sh builds the target in its ci stage. Undocumented members are
+# and scripts/test.sh builds the target in its own docs stage. Undocumented members are
 # not warned about (the headers document what a user needs, docs/ the rest).
 # Skipped with a message when doxygen (Debian package `doxygen`) is missing.
 option(PKM_BUILD_DOCS "Add the `docs` target (Doxygen API reference) when doxygen is found" ON)

@@ -4,11 +4,8 @@
 # <build>/python (PYTHONPATH=build/python) and installs into
 # PKM_PYTHON_INSTALL_DIR under the prefix.
 
-# Debian's interpreter, where python3-numpy and python3-pytest install, before
-# any other python3 on PATH (pyenv, a venv); -DPython3_EXECUTABLE=... overrides.
-if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
-endif()
+# The interpreter: Python3_EXECUTABLE, set for the whole tree in the
+# top-level CMakeLists.txt (Debian's python3 unless overridden).
 find_package(Python3 3.9 COMPONENTS Interpreter Development.Module QUIET)
 if(Python3_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)

@@ -11,7 +11,7 @@
 #   3. examples/cpp — the three C++ examples, built from the prefix and run
 #      (full builds only);
 #   4. the Python module `pkmcore` imported from the prefix alone (when built).
-# Each checks huang2025 inverse kinematics at the home pose (h = 0.2537715508 m).
+# Each checks huang2025 inverse kinematics at the zero pose z = α = β = 0 (h = 0.2537715508 m).
 #
 #   scripts/check-package.sh BUILD_DIR [WORK_DIR]
 # WORK_DIR (prefix and consumer builds) defaults to a temporary directory that
@@ -105,11 +105,11 @@ if [[ $with_io == ON ]]; then
 
   # The Python module from the prefix (issue #16: `import pkmcore` after install),
   # when the tree built it: imported from the prefix only, the installed robot file
-  # loaded by path, inverse kinematics at the home pose.
-  # The interpreter the module was built for (CMake's Python3 search), not whatever
-  # python3 comes first on PATH.
+  # loaded by path, inverse kinematics at the zero pose z = α = β = 0.
+  # The interpreter the module was built for (Python3_EXECUTABLE, CMakeLists.txt),
+  # not whatever python3 comes first on PATH.
   python_dir=$(sed -n 's/^PKM_PYTHON_INSTALL_DIR:STRING=//p' "$build_dir/CMakeCache.txt")
-  python=$(sed -n 's/^_Python3_EXECUTABLE:INTERNAL=//p' "$build_dir/CMakeCache.txt")
+  python=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' "$build_dir/CMakeCache.txt")
   if [[ -n $python_dir && -n $python ]] && compgen -G "$prefix/$python_dir/pkmcore*.so" >/dev/null; then
     echo "check-package: $python -c 'import pkmcore' from $prefix/$python_dir"
     (cd "$work" && PYTHONPATH="$prefix/$python_dir" PYTHONNOUSERSITE=1 "$python" - "$prefix" "$python_dir" <<'PY'
@@ -123,7 +123,7 @@ robot = pkmcore.load_robot(os.path.join(prefix, "share/pkmcore/robots/huang2025.
 h = robot.inverse_kinematics([[0.0, 0.0, 0.0]]).h
 if h.shape != (1, 3) or abs(h - 0.2537715508).max() > 1e-10:
     sys.exit(f"check-package: installed pkmcore gives h = {h}")
-print(f"check-package: installed pkmcore {pkmcore.__version__}: h = {h[0]} m at home: OK")
+print(f"check-package: installed pkmcore {pkmcore.__version__}: h = {h[0]} m at the zero pose: OK")
 PY
     )
   else

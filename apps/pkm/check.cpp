@@ -102,7 +102,9 @@ int run_check(const CheckArgs& a) {
 Command add_check_command(CLI::App& pkm) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* app = pkm.add_subcommand("check", "validate robot, run, bus and EDS files without running anything");
-  app->add_option("files", args->files, "files to check (robot .yaml/.urdf route, run .yaml, bus .yaml, .eds/.dcf)")
+  app->add_option("files", args->files,
+                  "files to check: robot .yaml (a URDF robot through the .yaml that names it, urdf: key), "
+                  "run .yaml, bus .yaml, .eds/.dcf")
       ->required();
   app->add_option("--as", args->as, "the kind of every file: robot, run, bus or eds (default: from the file)");
   app->add_option("--robot", args->robot, std::string("for a bus file: the robot its drive units come from; ") + kRobotHelp);

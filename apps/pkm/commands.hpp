@@ -88,6 +88,11 @@ void check_output_path(const std::string& option, const std::string& path, bool 
 /// io::plot_lines and io::plot_heat_map draw), before any work.
 void check_plot_path(const std::string& option, const std::string& path);
 
+/// Refuses a 3-PRS start pose q = (z [m], α [rad], β [rad]) outside the
+/// robot's workspace (prs3::check_pose: geometry, stroke, rod angle limit,
+/// conditioning), naming `option`, the pose and the reason, before any work.
+void check_start_pose(const prs3::Parameters<double>& parameters, const Vec3<double>& q, const std::string& option);
+
 /// Refuses (UsageError) work whose output would have more rows than a CSV
 /// may (io::kMaxCsvRows, docs/robustness.md): `rows` computed by the caller
 /// in double (duration × rate + 1, or a grid's product), so an overflowing or

@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "pkm/io/csv.hpp"
 #include "pkm/io/robot_names.hpp"
+#include "pkm/prs3/workspace.hpp"
 
 namespace pkm::app {
 
@@ -137,6 +138,18 @@ int report_row_failures(const std::string& command, const io::TableResult& resul
 
 const char* mechanism_name(io::Mechanism mechanism) {
   return mechanism == io::Mechanism::kLinearDelta3 ? "linear_delta3" : "prs3";
+}
+
+void check_start_pose(const prs3::Parameters<double>& parameters, const Vec3<double>& q, const std::string& option) {
+  const prs3::Model<double> model(parameters);
+  prs3::Configuration<double> config;
+  prs3::VelocityKinematics<double> vel;
+  const prs3::WorkspaceCheck check = prs3::check_pose(model, q, config, vel);
+  if (check.reason == prs3::Reachability::kReachable) return;
+  char pose[160];
+  std::snprintf(pose, sizeof pose, "(z, alpha, beta) = (%.6g m, %.6g rad, %.6g rad)", q[0], q[1], q[2]);
+  throw UsageError(option + ": the start pose " + pose + " is outside the workspace: " + prs3::describe(check) +
+                   " (angles are rad unless written with deg, e.g. 5deg)");
 }
 
 }  // namespace pkm::app

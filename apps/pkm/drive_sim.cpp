@@ -108,6 +108,7 @@ int run_drive_sim(const DriveSimOptions& o) {
   popt.encoder_noise = false;
   sim::Plant plant(robot.prs3, popt);
   const Vec3<double> q0(o.z_m, o.alpha_rad, o.beta_rad);
+  check_start_pose(robot.prs3, q0, "--z/--alpha/--beta");
   if (plant.reset(q0) != sim::SimStatus::kOk) throw UsageError("drive-sim: the start pose is not reachable");
 
   // The drives: a bus description's, or today's nodes 1–3 in CST.

@@ -103,11 +103,12 @@ int main(int argc, char** argv) {
       (void)pkm.exit(e);  // --help, --version
       return pkm::app::kExitOk;
     }
-    // The typo last, where it is read: CLI11 reports an unknown name as what
-    // it then misses ("--robot is required"); for an unknown subcommand its
-    // "A subcommand is required" is left out.
+    // An unknown subcommand or option is the error to report: CLI11 reports it
+    // as what it then misses ("--robot is required", "A subcommand is
+    // required"), which would send the user after the wrong thing. Without an
+    // unknown name, CLI11's own message.
     const std::string hints = usage_hints(pkm, argc, argv);
-    if (hints.find("pkm: no subcommand") == std::string::npos) (void)pkm.exit(e);
+    if (hints.empty()) (void)pkm.exit(e);
     std::cerr << hints;
     return pkm::app::kExitUsage;
   }

@@ -90,7 +90,9 @@ Command add_sim_command(CLI::App& pkm) {
                   "on: the robot file's slider friction (its load-independent part); off or none: frictionless "
                   "(default off)")
       ->check(CLI::IsMember({"on", "off", "none"}));
-  sim->add_option("--payload", o->payload_kg, "payload at the platform centre, kg")->check(CLI::NonNegativeNumber);
+  sim->add_option("--payload", o->payload_kg,
+                  "point mass added at the platform centre, kg, on top of the robot file's payload (pkm id "
+                  "--payload replaces that payload's mass instead)")->check(CLI::NonNegativeNumber);
   sim->add_option("--start", o->start, "start pose z,alpha,beta (m, rad; suffix deg for degrees, e.g. 0,5deg,0)");
   sim->add_option("--start-rates", o->start_rates, "start rates dz,dalpha,dbeta (m/s, rad/s)");
   sim->add_option("--method", o->method, "ida (GGL DAE, SUNDIALS IDA) or ode (RK4, minimal coordinates)")
@@ -119,6 +121,7 @@ Command add_sim_command(CLI::App& pkm) {
               throw UsageError(robot.source_path + ": pkm sim supports prs3 robots only (this one is " +
                                mechanism_name(robot.mechanism) + ")");
             }
+            check_start_pose(robot.prs3, start_q, "--start");
             prs3::Parameters<double> p = robot.prs3;
             if (o->gravity_given) {
               // Checked, not ignored (issue #18, defect 10: nan was ignored, inf a start failure).

@@ -50,8 +50,13 @@ double parse(const std::string& text, const std::string& option, Quantity quanti
   // as 45 rad, more than a turn, which no angle of a pose is. Refused, not
   // silently taken.
   if (quantity == Quantity::kAngle && std::abs(value) > 2 * std::numbers::pi) {
-    throw UsageError(option + ": '" + text + "' is more than a full turn; a bare angle is in rad (write " +
-                     text + "deg for degrees)");
+    // Only a bare number read as radians can be degrees written without the
+    // suffix; a value with a unit, or one read as degrees, is just too large.
+    if (unit.empty() && !bare_deg) {
+      throw UsageError(option + ": '" + text + "' is more than a full turn; a bare angle is in rad (write " +
+                       text + "deg for degrees)");
+    }
+    throw UsageError(option + ": '" + text + "' is more than a full turn (|angle| <= 360deg)");
   }
   return value;
 }

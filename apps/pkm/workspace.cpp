@@ -48,7 +48,8 @@ Command add_workspace_command(CLI::App& pkm) {
   ws->add_option("--plot", options->plot, "heat map of rcond: .png or .svg (needs gnuplot)");
   ws->add_option("--z", options->z_m,
                  "platform height in m (default: the level platform with the sliders at "
-                 "mid-stroke; z = 0 when a stroke limit is infinite)");
+                 "mid-stroke; z = 0 when a stroke limit is infinite)")
+      ->transform(si_number(Quantity::kLength));
   ws->add_option("--alpha", options->alpha,
                  "prs3: alpha grid START:STOP:N in rad (suffix deg for degrees, e.g. -45deg:45deg:91, the "
                  "default)");

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <exception>
 #include <string>
 
@@ -40,8 +41,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  // The reference: a rest-to-rest quintic from home, 20 mm up, α = 5°, β = −5°, in 1 s.
-  const double deg = M_PI / 180.0;
+  // The reference: a rest-to-rest quintic from the zero pose (z = α = β = 0), 20 mm up, α = 5°, β = −5°, in 1 s.
+  const double deg = std::numbers::pi / 180.0;
   const pkm::Vec3<double> start = pkm::Vec3<double>::Zero();
   pkm::control::QuinticMove move;
   move.start = start;

@@ -8,13 +8,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include <pkm/prs3.hpp>
 
 int main() {
   // The huang2025 robot (Huang 2025 Table 1; config/robots/huang2025.yaml):
-  // base radius R, platform radius r, rod length l, sliders below the joints.
+  // base radius R, platform radius r, rod length l, sliders above the joints (slider_branch: above).
   pkm::prs3::Parameters<double> parameters;
   parameters.base_radius_m = 0.310;
   parameters.platform_radius_m = 0.150;
@@ -23,7 +24,7 @@ int main() {
   const pkm::prs3::Model<double> model(parameters);
 
   // A pose in the independent coordinates q = (z [m], α [rad], β [rad]).
-  const pkm::Vec3<double> q_target(0.02, 5.0 * M_PI / 180.0, -3.0 * M_PI / 180.0);
+  const pkm::Vec3<double> q_target(0.02, 5.0 * std::numbers::pi / 180.0, -3.0 * std::numbers::pi / 180.0);
 
   // Inverse kinematics: closed form (docs/kinematics.md), allocation-free.
   pkm::prs3::Configuration<double> pose;

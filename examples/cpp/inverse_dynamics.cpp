@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <exception>
 #include <string>
 
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
   const pkm::io::RobotSummary summary = pkm::io::summarize_robot(robot);
 
   // Home → 10 mm up, α = 6°, β = −4° in 1 s, rest to rest.
-  const double deg = M_PI / 180.0;
+  const double deg = std::numbers::pi / 180.0;
   pkm::control::QuinticMove move;
   move.start = summary.home_pose;
   move.goal = summary.home_pose + pkm::Vec3<double>(0.010, 6.0 * deg, -4.0 * deg);

@@ -23,6 +23,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -37,6 +38,7 @@
 #include "pkm/io/dynamics_table.hpp"
 #include "pkm/io/kinematics_table.hpp"
 #include "pkm/io/robot_file.hpp"
+#include "pkm/io/robot_names.hpp"
 #include "pkm/io/robot_writer.hpp"
 #include "pkm/prs3/inverse_kinematics.hpp"
 #include "pkm/prs3/velocity_kinematics.hpp"
@@ -169,11 +171,26 @@ Table Robot::inverse_dynamics(const Array& q, const Array& qd, const Array& qdd,
   return Table(std::move(c), std::move(g));
 }
 
+/// An angle grid (start, stop, n) in rad: an end beyond a full turn is refused,
+/// as `pkm` refuses it (docs/cli.md: almost certainly degrees; np.radians converts).
+void check_angle_grid(const std::tuple<double, double, int>& grid, const char* what) {
+  for (const double a : {std::get<0>(grid), std::get<1>(grid)}) {
+    if (std::abs(a) > 2 * std::numbers::pi) {
+      throw py::value_error(std::string(what) + ": " + std::to_string(a) +
+                            " is more than a full turn; angles are rad (np.radians(...) for degrees)");
+    }
+  }
+}
+
 /// `pkm workspace`: the map at height z over the grid (first, second).
 Table Robot::workspace(std::optional<double> z, std::optional<std::tuple<double, double, int>> first,
                 std::optional<std::tuple<double, double, int>> second) const {
   io::WorkspaceScan scan = io::default_workspace_scan(d_);
   if (z) scan.z_m = *z;
+  if (d_.mechanism == io::Mechanism::kPrs3) {  // (alpha, beta) in rad; the delta's (x, y) are lengths
+    if (first) check_angle_grid(*first, "workspace: first (alpha)");
+    if (second) check_angle_grid(*second, "workspace: second (beta)");
+  }
   if (first) scan.first = {std::get<0>(*first), std::get<1>(*first), std::get<2>(*first)};
   if (second) scan.second = {std::get<0>(*second), std::get<1>(*second), std::get<2>(*second)};
   Columns c;
@@ -197,6 +214,8 @@ Table Robot::workspace(std::optional<double> z, std::optional<std::tuple<double,
 /// `pkm ici`: the inertia-coupling map over (alpha, beta, z).
 Table Robot::ici(std::tuple<double, double, int> alpha, std::tuple<double, double, int> beta,
           std::tuple<double, double, int> z) const {
+  check_angle_grid(alpha, "ici: alpha");
+  check_angle_grid(beta, "ici: beta");
   io::IciScan scan;
   scan.alpha = {std::get<0>(alpha), std::get<1>(alpha), std::get<2>(alpha)};
   scan.beta = {std::get<0>(beta), std::get<1>(beta), std::get<2>(beta)};
@@ -287,6 +306,13 @@ namespace {
 
 Robot load_robot(const std::string& path_or_name) {
   const std::string path = resolve_robot_path(path_or_name);
+  // A bare name that is no file and no shipped robot: the closest name and the
+  // shipped list, as `pkm --robot` says it (io::unknown_robot_message).
+  std::error_code ec;
+  if (path == path_or_name && path_or_name.find('/') == std::string::npos &&
+      !std::filesystem::exists(path_or_name, ec)) {
+    throw io::RobotFileError(path_or_name, "", io::unknown_robot_message(path_or_name, robot_directories()));
+  }
   py::gil_scoped_release release;
   return Robot(io::load_robot(path));
 }

@@ -108,6 +108,14 @@ def test_missing_robot_file_raises_with_the_file():
     assert issubclass(pkmcore.RobotFileError, pkmcore.Error)
 
 
+def test_unknown_robot_name_suggests_and_lists_the_shipped_ones():
+    # As `pkm --robot huang2052` (issue #16): the closest name and the shipped list.
+    with pytest.raises(pkmcore.RobotFileError,
+                       match=r"'huang2052' is neither a file nor a shipped robot; did you mean 'huang2025'.*"
+                             r"shipped robots: .*minh2020.*wang2016"):
+        pkmcore.load_robot("huang2052")
+
+
 def test_malformed_robot_file_raises_library_message(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("mechanism: prs3\ngeometry: {base_radius: -1}\n")
@@ -147,6 +155,15 @@ def test_fk_equals_cpp_bit_for_bit(huang, tmp_path):
     res = huang.forward_kinematics(h)
     ref = reference_table(tmp_path, "fk", huang.source_path, ["h1", "h2", "h3"], h)
     assert_bitwise(res, ref)
+
+
+def test_angle_grids_in_degrees_by_mistake_are_refused(huang):
+    # -45..45 as if degrees: more than a full turn in rad, refused as `pkm workspace` refuses it.
+    with pytest.raises(ValueError, match=r"workspace: first \(alpha\): -45.* more than a full turn"):
+        huang.workspace(first=(-45, 45, 3), second=(0, 0, 1))
+    with pytest.raises(ValueError, match="ici: beta: 45.* more than a full turn"):
+        huang.ici(alpha=(0, 0, 1), beta=(0, 45, 2), z=(0, 0, 1))
+    assert huang.workspace(first=(-0.5, 0.5, 3), second=(0, 0, 1)).reachable.any()
 
 
 def test_fk_guess_picks_the_assembly(huang, delta):

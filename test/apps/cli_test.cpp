@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -410,6 +411,8 @@ TEST_F(Cli, DidYouMean) {
   run = pkm({"ik", "--robto", "huang2025", "--in", "x.csv"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("pkm ik: no option '--robto'; did you mean '--robot'?"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("is required"), std::string::npos) << "not CLI11's misleading '--robot is required'\n"
+                                                            << run.err;
   run = pkm({"sim", "--robot", "huang2025", "--duraton=1", "--out", path("s.csv")});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("no option '--duraton'; did you mean '--duration'?"), std::string::npos) << run.err;
@@ -448,6 +451,11 @@ TEST_F(Cli, OneParserForAnglesAndRanges) {
             std::string::npos)
       << run.err;
   EXPECT_FALSE(fs::exists(path("old.csv")));
+  // A length may carry its unit, as the docs say: --z 0.15m is --z 0.15.
+  run = pkm({"workspace", "--robot", robot_, "--z", "0.15m", "--alpha", "0:0:1", "--beta", "0:0:1", "--out",
+             path("wm.csv")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(read_csv(path("wm.csv")).at(0, "z"), 0.15);
   run = pkm({"workspace", "--robot", robot_, "--alpha", "-5grad:5:3"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("unit 'grad'"), std::string::npos) << run.err;
@@ -471,9 +479,32 @@ TEST_F(Cli, OneParserForAnglesAndRanges) {
   run = pkm({"drive-sim", "--robot", "huang2025", "--alpha", "1deg", "--alpha-deg", "1", "--duration", "0.1"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("excludes"), std::string::npos) << run.err;
+  // A small angle in degrees written bare (5 = 5 rad) passes the full-turn guard; the start
+  // pose check refuses it before any work, naming the reason.
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "0.002", "--start", "0,5,0", "--out", path("s5.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--start: the start pose (z, alpha, beta) = (0 m, 5 rad, 0 rad) is outside the workspace: "),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("angles are rad unless written with deg"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(path("s5.csv")));
+  run = pkm({"drive-sim", "--robot", "huang2025", "--alpha", "5", "--duration", "0.1"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("the start pose (z, alpha, beta) = (0 m, 5 rad, 0 rad) is outside the workspace"),
+            std::string::npos)
+      << run.err;
+  // Beyond a turn with a unit (or in degrees already): too large, and no "write …deg" hint.
   run = pkm({"drive-sim", "--robot", "huang2025", "--alpha", "400deg", "--duration", "0.1"});
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("more than a full turn"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--alpha: '400deg' is more than a full turn (|angle| <= 360deg)"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(run.err.find("for degrees"), std::string::npos) << run.err;
+  run = pkm({"sim", "--robot", "huang2025", "--duration", "0.002", "--start", "0,45rad,0", "--out", path("s4.csv")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("'45rad' is more than a full turn (|angle| <= 360deg)"), std::string::npos) << run.err;
+  run = pkm({"drive-sim", "--robot", "huang2025", "--alpha-deg", "400", "--duration", "0.1"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("'400' is more than a full turn (|angle| <= 360deg)"), std::string::npos) << run.err;
 }
 
 // Help footers: each command states its own exit codes and the units of its
@@ -495,6 +526,35 @@ TEST_F(Cli, HelpFootersAreTheCommandsOwn) {
   EXPECT_NE(pkm({"sim", "--help"}).out.find("dh1,dh2,dh3 (m/s)"), std::string::npos);
   EXPECT_NE(pkm({"run", "--help"}).out.find("F1..F3 (N); tau1..tau3 (N.m)"), std::string::npos);
   EXPECT_NE(pkm({"ici", "--help"}).out.find("ici1,ici2,ici3 (kg.m)"), std::string::npos);
+
+  // Every subcommand `pkm --help` lists states its exit codes, and every one that writes a
+  // CSV the unit of each of its columns (a unit-bearing column named in its help).
+  const RunResult top = pkm({"--help"});
+  ASSERT_EQ(top.exit_code, 0);
+  std::vector<std::string> subcommands;
+  std::istringstream lines(top.out.substr(top.out.find("Subcommands:")));
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line) && line.starts_with("  ") && line.size() > 2 && line[2] != ' ') {
+    subcommands.push_back(line.substr(2, line.find(' ', 2) - 2));
+  }
+  EXPECT_GE(subcommands.size(), 15u) << top.out;
+  for (const std::string& sub : subcommands) {
+    const RunResult run = pkm({sub, "--help"});
+    EXPECT_EQ(run.exit_code, 0) << sub;
+    EXPECT_NE(run.out.find("Exit codes: 0"), std::string::npos) << sub << "\n" << run.out;
+  }
+  const std::vector<std::pair<std::string, std::string>> units{
+      {"fk", "in h1,h2,h3 (m). prs3 adds z (m), alpha, beta (rad)"},
+      {"workspace", "reason (code), rcond (1)"},
+      {"traj", "ddz (m/s^2)"},
+      {"excite", "ddh1..ddh3 (m/s^2)"},
+      {"id", "fricRi N.m"},
+  };
+  for (const auto& [sub, text] : units) {
+    if (std::find(subcommands.begin(), subcommands.end(), sub) == subcommands.end()) continue;  // excite: ident off
+    EXPECT_NE(pkm({sub, "--help"}).out.find(text), std::string::npos) << sub << ": " << text;
+  }
 }
 
 // Every input checked before the work: run --plot without --out is refused

@@ -3,8 +3,8 @@
 §Loading the URDF in other tools): for every shipped prs3 robot, write its URDF
 with `pkm urdf` and
 
-* load it in MuJoCo (PyPI `mujoco`): bodies, joints, joint ranges and body
-  masses against the robot file, no contact at the home pose;
+* load it in MuJoCo (PyPI `mujoco`): bodies, joints, the sliders' ranges and body
+  masses against the robot file (the rod hinges' ranges: test/io/urdf_test.cpp), no contact at the home pose;
 * load it in Pinocchio (PyPI `pin`) with the loop constraints built from its
   <loop_joint> elements by the snippet in docs/robot-format.md (run from the
   document itself, as is its usage block): the joint tree, per-joint masses
