@@ -35,8 +35,8 @@ struct Command {
 Command add_ik_command(CLI::App& pkm);
 Command add_fk_command(CLI::App& pkm);
 Command add_workspace_command(CLI::App& pkm);
-Command add_urdf_command(CLI::App& pkm);
-Command add_mjcf_command(CLI::App& pkm);  ///< mjcf.cpp
+Command add_urdf_command(CLI::App& pkm);  ///< model_export.cpp
+Command add_mjcf_command(CLI::App& pkm);  ///< model_export.cpp
 Command add_id_command(CLI::App& pkm);
 Command add_traj_command(CLI::App& pkm);
 Command add_ici_command(CLI::App& pkm);

@@ -228,7 +228,8 @@ TEST_F(Cli, WorkspaceProgressOnlyWhereItIsWanted) {
 // On a terminal (script(1) gives the command a pty) a scan that runs over half
 // a second shows the line and clears it at the end; the summary follows.
 TEST_F(Cli, WorkspaceProgressOnATerminal) {
-  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) not installed";
+  // script(1) is util-linux's (Debian's essential bsdutils): its absence is a failure, not a skip.
+  ASSERT_EQ(std::system("command -v script >/dev/null 2>&1"), 0) << "script(1) (bsdutils) not found";
   const std::string command = test::shell_quote(PKM_BINARY) + " workspace --robot " + test::shell_quote(robot_) +
                               " --alpha -45deg:45deg:401 --beta -45deg:45deg:401 --out " +
                               test::shell_quote(path("map.csv"));
